@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.22)
+project(forestinv VERSION 0.1.0 LANGUAGES CXX)
+
+# forestinv: LiDAR-inertial forest survey → map → per-tree inventory.
+# Every dependency comes from Debian packages through find_package; nothing is
+# downloaded at configure, build or run time.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FORESTINV_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(FORESTINV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FORESTINV_BUILD_BENCH "Build the benchmark drivers" ON)
+
+set(FORESTINV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+if(FORESTINV_WERROR)
+  list(APPEND FORESTINV_WARNINGS -Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io)
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(GDAL REQUIRED)
+find_package(Torch REQUIRED)
+# ROS 1 bag storage and message definitions (Debian's catkin-generated configs).
+find_package(rosbag_storage REQUIRED)
+find_package(sensor_msgs REQUIRED)
+find_package(roscpp_serialization REQUIRED)
+find_package(rostime REQUIRED)
+
+include(cmake/ForestinvTargets.cmake)
+
+add_subdirectory(lib)
+add_subdirectory(app)
+if(FORESTINV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FORESTINV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,14 @@
+# Dependencies point one way: core ← config ← io ← algorithms ← pipeline ← app.
+forestinv_module(core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads)
+forestinv_module(config PUBLIC forestinv_core)
+
+# ROS 1 message headers are catkin-style: include dirs and libraries as variables.
+forestinv_module(io
+  PUBLIC forestinv_config
+  PRIVATE ${rosbag_storage_LIBRARIES} ${roscpp_serialization_LIBRARIES} ${rostime_LIBRARIES}
+          ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES})
+target_include_directories(forestinv_io SYSTEM PRIVATE
+  ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+
+forestinv_module(pipeline PUBLIC forestinv_io TBB::tbb)

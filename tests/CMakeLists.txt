@@ -1,0 +1,22 @@
+# ../shared/ holds real public files for tests; tests skip when it is absent.
+get_filename_component(_shared "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+set(FORESTINV_SHARED_DIR "${_shared}" CACHE PATH "Folder with the shared real test data")
+
+file(GLOB _support_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(forestinv_test_support STATIC ${_support_srcs})
+target_include_directories(forestinv_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(forestinv_test_support SYSTEM PUBLIC
+  ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS})
+target_compile_definitions(forestinv_test_support PUBLIC
+  FORESTINV_SHARED_DIR="${FORESTINV_SHARED_DIR}"
+  FORESTINV_BINARY="$<TARGET_FILE:forestinv>"
+  FORESTINV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(forestinv_test_support PRIVATE ${FORESTINV_WARNINGS})
+target_link_libraries(forestinv_test_support PUBLIC forestinv_io GTest::gtest
+  ${rosbag_storage_LIBRARIES} ${roscpp_serialization_LIBRARIES} ${rostime_LIBRARIES})
+
+forestinv_test_module(core forestinv_core)
+forestinv_test_module(config forestinv_config)
+forestinv_test_module(io forestinv_io)
+forestinv_test_module(pipeline forestinv_pipeline)
+forestinv_test_module(e2e forestinv_pipeline)
