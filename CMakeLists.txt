@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(forestinv VERSION 0.1.0 LANGUAGES CXX)
+project(forestinv VERSION 0.1.0 LANGUAGES C CXX)
 
 # forestinv: LiDAR-inertial forest survey → map → per-tree inventory.
 # Every dependency comes from Debian packages through find_package; nothing is
@@ -30,12 +30,21 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(BZip2 REQUIRED)
 find_package(Threads REQUIRED)
+# Debian's VTK (pulled in by PCL io) names MPI::MPI_C in its link interface
+# without finding MPI itself.
+find_package(MPI QUIET COMPONENTS C)
 find_package(PCL 1.12 REQUIRED COMPONENTS common io)
 find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(GDAL REQUIRED)
 find_package(Torch REQUIRED)
 # ROS 1 bag storage and message definitions (Debian's catkin-generated configs).
+# rosbag_storage's config pulls in pluginlib → ament_cmake_core, which runs a
+# Python helper needing Debian's python3-ament-package: point it at the system
+# interpreter, not whatever python3 comes first on PATH (e.g. pyenv).
+if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with ament_package")
+endif()
 find_package(rosbag_storage REQUIRED)
 find_package(sensor_msgs REQUIRED)
 find_package(roscpp_serialization REQUIRED)

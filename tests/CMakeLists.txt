@@ -12,7 +12,7 @@ target_compile_definitions(forestinv_test_support PUBLIC
   FORESTINV_BINARY="$<TARGET_FILE:forestinv>"
   FORESTINV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(forestinv_test_support PRIVATE ${FORESTINV_WARNINGS})
-target_link_libraries(forestinv_test_support PUBLIC forestinv_io GTest::gtest
+target_link_libraries(forestinv_test_support PUBLIC forestinv_core GTest::gtest GTest::gmock
   ${rosbag_storage_LIBRARIES} ${roscpp_serialization_LIBRARIES} ${rostime_LIBRARIES})
 
 forestinv_test_module(core forestinv_core)

@@ -1,0 +1,77 @@
+#include <iostream>
+
+#include "cli_options.hpp"
+#include "commands.hpp"
+#include "forestinv/core/error.hpp"
+#include "forestinv/pipeline/runner.hpp"
+#include "forestinv/pipeline/stages.hpp"
+
+namespace forestinv::app {
+namespace {
+
+struct PipelineOptions {
+  CommonOptions common;
+  std::string log_path;
+  std::string from, to;
+  bool force = false;
+  bool dry_run = false;
+};
+
+int RunPipeline(const PipelineOptions& o, const std::string& only_stage) {
+  const config::Config config = ResolveCommonConfig(o.common);
+  if (o.common.print_config) {
+    std::cout << config.ToJson().dump(2) << "\n";
+    return 0;
+  }
+  pipeline::RunRequest request;
+  request.work_dir = o.common.work_dir;
+  request.log_path = o.log_path;
+  request.from = only_stage.empty() ? o.from : only_stage;
+  request.to = only_stage.empty() ? o.to : only_stage;
+  // Naming one stage means "rerun it", the debugging loop.
+  request.force = o.force || !only_stage.empty();
+  request.dry_run = o.dry_run;
+  const pipeline::Runner runner(pipeline::Stages(), config);
+  const pipeline::RunReport report = runner.Run(request);
+  if (o.dry_run) {
+    for (const auto& p : report.plan) {
+      std::cout << p.name << ": " << (p.will_run ? "would run (" + p.reason + ")" : p.reason) << "\n";
+    }
+  } else if (report.ran.empty()) {
+    std::cerr << "nothing to do: every stage is up to date in " << o.common.work_dir << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddPipelineCommands(CLI::App* app, int* exit_code) {
+  const auto& stages = pipeline::Stages();
+  if (stages.empty()) return;  // no stage works yet: offer no command that would do nothing
+
+  auto run = std::make_shared<PipelineOptions>();
+  CLI::App* cmd = app->add_subcommand(
+      "run", "Run every stale stage in order on a survey log (skips up-to-date stages)");
+  cmd->add_option("LOG", run->log_path,
+                  "Survey log (ROS1 bag, scan folder) or point-cloud map; default: the one in the "
+                  "work directory's manifest");
+  AddCommonOptions(cmd, &run->common, /*work_required=*/true);
+  cmd->add_option("--from", run->from, "First stage to consider");
+  cmd->add_option("--to", run->to, "Last stage to consider");
+  cmd->add_flag("--force", run->force, "Rerun the selected stages even when up to date");
+  cmd->add_flag("--dry-run", run->dry_run, "Only say which stages would run and why");
+  cmd->footer(ConfigKeysHelp());
+  cmd->callback([run, exit_code] { *exit_code = RunPipeline(*run, ""); });
+
+  for (const auto& stage : stages) {
+    auto options = std::make_shared<PipelineOptions>();
+    const std::string name(stage->Name());
+    CLI::App* sub = app->add_subcommand(name, std::string(stage->Description()));
+    sub->add_option("LOG", options->log_path, "Survey log; default: the one in the manifest");
+    AddCommonOptions(sub, &options->common, /*work_required=*/true);
+    sub->footer(ConfigKeysHelp());
+    sub->callback([options, exit_code, name] { *exit_code = RunPipeline(*options, name); });
+  }
+}
+
+}  // namespace forestinv::app
