@@ -1,0 +1,23 @@
+#pragma once
+// PCL's PCD point clouds. Reading goes through pcl::PCDReader (ascii, binary
+// and binary_compressed); writing is binary, own code. PCL stays out of this
+// header so only pcd.cpp pays its compile time.
+#include <string>
+
+#include "forestinv/core/point_cloud.hpp"
+
+namespace forestinv::io {
+
+// x, y, z (float or double) are required; every other field keeps its type
+// (64-bit integers become float64). A packed "rgb"/"rgba" field is unpacked
+// into uint8 red, green, blue (and alpha for rgba); a field with COUNT > 1
+// becomes name[0], name[1], ...; PCL's "_" padding fields are skipped.
+// Organized clouds are flattened row by row; NaN points are kept.
+PointCloud ReadPcd(const std::string& path);
+
+// Binary PCD v0.7 with every field and its type; x, y, z as float, or double
+// when float would lose millimetres (NeedsFloat64Coordinates). uint8 red,
+// green and blue are packed into PCL's "rgb" float so PCL tools show colour.
+void WritePcd(const std::string& path, const PointCloud& cloud);
+
+}  // namespace forestinv::io
