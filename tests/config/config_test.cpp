@@ -1,5 +1,7 @@
 #include "forestinv/config/config.hpp"
 
+#include <filesystem>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -102,6 +104,26 @@ TEST(ConfigTest, EveryKeyHasHelp) {
   const auto keys = ConfigKeyHelp();
   EXPECT_EQ(keys.size(), Config().ToJson()["input"].size() + Config().ToJson()["general"].size());
   for (const auto& [key, help] : keys) EXPECT_FALSE(help.empty()) << key;
+}
+
+}  // namespace
+}  // namespace forestinv::config
+
+namespace forestinv::config {
+namespace {
+
+// Every shipped preset must resolve: a preset with a stale key would fail for
+// every user who passes it.
+TEST(ConfigPresetsTest, EveryPresetInConfigsResolves) {
+  int presets = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(FORESTINV_SOURCE_DIR) + "/configs")) {
+    if (e.path().extension() != ".json") continue;
+    ++presets;
+    EXPECT_NO_THROW(ResolveConfig(e.path().string(), {})) << e.path();
+  }
+  EXPECT_GE(presets, 3);
+  const Config mid360 = ResolveConfig(std::string(FORESTINV_SOURCE_DIR) + "/configs/livox_mid360.json", {});
+  EXPECT_EQ(mid360.input.imu_accel_unit, "g");
 }
 
 }  // namespace
