@@ -1,0 +1,339 @@
+#include "forestinv/io/bag_scanner.hpp"
+
+#include <bzlib.h>
+#include <roslz4/lz4s.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "forestinv/core/error.hpp"
+
+namespace forestinv::io {
+namespace {
+
+constexpr char kMagic[] = "#ROSBAG V2.0\n";
+constexpr size_t kMagicSize = sizeof(kMagic) - 1;
+constexpr size_t kCachedChunks = 3;
+
+// Record op codes (Bags/Format/2.0).
+constexpr uint8_t kOpMessageData = 0x02;
+constexpr uint8_t kOpFileHeader = 0x03;
+constexpr uint8_t kOpIndexData = 0x04;
+constexpr uint8_t kOpChunk = 0x05;
+constexpr uint8_t kOpChunkInfo = 0x06;
+constexpr uint8_t kOpConnection = 0x07;
+
+using Fields = std::map<std::string, std::string>;
+
+// A header is a sequence of (uint32 length, "name=value"); values are binary.
+bool ParseFields(const uint8_t* p, uint64_t len, Fields* fields) {
+  fields->clear();
+  uint64_t at = 0;
+  while (at < len) {
+    if (len - at < 4) return false;
+    uint32_t n;
+    std::memcpy(&n, p + at, 4);
+    at += 4;
+    if (n > len - at) return false;
+    const char* s = reinterpret_cast<const char*>(p + at);
+    const char* eq = static_cast<const char*>(std::memchr(s, '=', n));
+    if (eq == nullptr) return false;
+    (*fields)[std::string(s, eq)] = std::string(eq + 1, s + n);
+    at += n;
+  }
+  return true;
+}
+
+template <typename T>
+bool Get(const Fields& fields, const std::string& name, T* value) {
+  const auto it = fields.find(name);
+  if (it == fields.end() || it->second.size() != sizeof(T)) return false;
+  std::memcpy(value, it->second.data(), sizeof(T));
+  return true;
+}
+
+std::string GetString(const Fields& fields, const std::string& name) {
+  const auto it = fields.find(name);
+  return it == fields.end() ? std::string() : it->second;
+}
+
+int64_t GetTime(const Fields& fields, const std::string& name) {
+  uint32_t t[2] = {0, 0};  // sec, nsec
+  Get(fields, name, &t);
+  return int64_t(t[0]) * 1000000000 + t[1];
+}
+
+uint8_t Op(const Fields& fields) {
+  uint8_t op = 0;
+  Get(fields, "op", &op);
+  return op;
+}
+
+bool ReadAt(std::ifstream& in, uint64_t pos, uint64_t n, void* out) {
+  in.clear();
+  in.seekg(std::streamoff(pos));
+  in.read(static_cast<char*>(out), std::streamsize(n));
+  return uint64_t(in.gcount()) == n;
+}
+
+// One record read from the file: its header fields and where its data lies.
+struct FileRecord {
+  Fields fields;
+  uint64_t data_pos = 0;
+  uint32_t data_len = 0;
+  uint64_t end = 0;
+};
+
+// Reads the record header at `pos`; returns a reason on failure ("" on success).
+std::string ReadRecord(std::ifstream& in, uint64_t pos, uint64_t file_size, FileRecord* r) {
+  uint32_t header_len = 0;
+  if (file_size - pos < 4 || !ReadAt(in, pos, 4, &header_len)) return "record header cut off";
+  if (header_len > file_size - pos - 4) return "record header cut off";
+  std::vector<uint8_t> header(header_len);
+  if (!ReadAt(in, pos + 4, header_len, header.data())) return "record header cut off";
+  if (!ParseFields(header.data(), header_len, &r->fields)) return "malformed record header";
+  const uint64_t len_pos = pos + 4 + header_len;
+  if (file_size - len_pos < 4 || !ReadAt(in, len_pos, 4, &r->data_len)) return "record data cut off";
+  r->data_pos = len_pos + 4;
+  if (r->data_len > file_size - r->data_pos) return "record data cut off";
+  r->end = r->data_pos + r->data_len;
+  return "";
+}
+
+BagConnection ParseConnection(const Fields& header, const uint8_t* data, uint32_t len) {
+  BagConnection c;
+  Get(header, "conn", &c.id);
+  c.topic = GetString(header, "topic");
+  Fields info;
+  if (ParseFields(data, len, &info)) {
+    c.type = GetString(info, "type");
+    c.md5sum = GetString(info, "md5sum");
+    c.message_definition = GetString(info, "message_definition");
+  }
+  return c;
+}
+
+std::string Decompress(const std::string& compression, std::vector<uint8_t>& in,
+                       std::vector<uint8_t>* out) {
+  if (compression == "none") {
+    if (in.size() != out->size()) return "uncompressed chunk size mismatch";
+    *out = in;
+    return "";
+  }
+  unsigned int out_size = unsigned(out->size());
+  char* src = reinterpret_cast<char*>(in.data());
+  char* dst = reinterpret_cast<char*>(out->data());
+  if (compression == "bz2") {
+    const int rc = BZ2_bzBuffToBuffDecompress(dst, &out_size, src, unsigned(in.size()), 0, 0);
+    if (rc != BZ_OK) return "bz2 error " + std::to_string(rc);
+  } else if (compression == "lz4") {
+    const int rc = roslz4_buffToBuffDecompress(src, unsigned(in.size()), dst, &out_size);
+    if (rc != ROSLZ4_OK) return "lz4 error " + std::to_string(rc);
+  } else {
+    return "unknown compression '" + compression + "'";
+  }
+  if (out_size != out->size()) return "decompressed size differs from the chunk header";
+  return "";
+}
+
+}  // namespace
+
+BagFileHead ReadBagFileHead(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open for reading");
+  BagFileHead head;
+  head.file_size = std::filesystem::file_size(path, ec);
+  char start[kMagicSize] = {};
+  const uint64_t n = std::min<uint64_t>(kMagicSize, head.file_size);
+  ReadAt(in, 0, n, start);
+  for (uint64_t i = 0; i < n && start[i] != '\n'; ++i) {
+    head.magic += (start[i] >= 32 && start[i] < 127) ? start[i] : '.';
+  }
+  head.is_bag = n == kMagicSize && std::memcmp(start, kMagic, kMagicSize) == 0;
+  if (!head.is_bag) return head;
+  FileRecord r;
+  if (ReadRecord(in, kMagicSize, head.file_size, &r).empty() && Op(r.fields) == kOpFileHeader) {
+    Get(r.fields, "index_pos", &head.index_pos);
+    Get(r.fields, "conn_count", &head.conn_count);
+    Get(r.fields, "chunk_count", &head.chunk_count);
+  }
+  return head;
+}
+
+std::vector<std::string> ReadChunkCompressions(const std::string& path, const BagFileHead& head) {
+  std::vector<std::string> result;
+  if (!head.IndexInFile()) return result;
+  std::ifstream in(path, std::ios::binary);
+  std::vector<uint64_t> chunk_positions;
+  FileRecord r;
+  for (uint64_t pos = head.index_pos; pos < head.file_size; pos = r.end) {
+    if (!ReadRecord(in, pos, head.file_size, &r).empty()) break;
+    uint64_t chunk_pos = 0;
+    if (Op(r.fields) == kOpChunkInfo && Get(r.fields, "chunk_pos", &chunk_pos)) {
+      chunk_positions.push_back(chunk_pos);
+    }
+  }
+  for (const uint64_t pos : chunk_positions) {
+    if (ReadRecord(in, pos, head.file_size, &r).empty() && Op(r.fields) == kOpChunk) {
+      result.push_back(GetString(r.fields, "compression"));
+    }
+  }
+  return result;
+}
+
+std::string CompressionSummary(const std::vector<std::string>& per_chunk) {
+  const std::set<std::string> kinds(per_chunk.begin(), per_chunk.end());
+  if (kinds.empty()) return "none";
+  if (kinds.size() == 1) return *kinds.begin();
+  std::string s = "mixed:";
+  for (const auto& k : kinds) s += (s.back() == ':' ? " " : ", ") + k;
+  return s;
+}
+
+BagScanner::BagScanner(const std::string& path) : path_(path) {
+  const BagFileHead head = ReadBagFileHead(path);
+  if (!head.is_bag) {
+    throw Error(path + ": not a ROS1 bag (starts with \"" + head.magic + "\", expected \"#ROSBAG V2.0\")");
+  }
+  file_bytes_ = head.file_size;
+  file_.open(path, std::ios::binary);
+  if (!file_) throw Error(path + ": cannot open for reading");
+  Scan();
+}
+
+const BagConnection* BagScanner::FindConnection(uint32_t id) const {
+  for (const auto& c : connections_) {
+    if (c.id == id) return &c;
+  }
+  return nullptr;
+}
+
+void BagScanner::Scan() {
+  std::ifstream& in = file_;
+  std::vector<uint8_t> compressed, bytes;
+  FileRecord r;
+  uint64_t pos = kMagicSize;
+  readable_bytes_ = pos;
+  while (pos < file_bytes_) {
+    const std::string problem = ReadRecord(in, pos, file_bytes_, &r);
+    if (!problem.empty()) {
+      stop_reason_ = problem + " at byte " + std::to_string(pos);
+      break;
+    }
+    const uint8_t op = Op(r.fields);
+    if (op == kOpChunk) {
+      Chunk chunk;
+      chunk.data_pos = r.data_pos;
+      chunk.compressed_size = r.data_len;
+      chunk.compression = GetString(r.fields, "compression");
+      Get(r.fields, "size", &chunk.uncompressed_size);
+      compressed.resize(r.data_len);
+      bytes.assign(chunk.uncompressed_size, 0);
+      std::string why = ReadAt(in, r.data_pos, r.data_len, compressed.data()) ? "" : "read error";
+      if (why.empty()) why = Decompress(chunk.compression, compressed, &bytes);
+      if (!why.empty()) {
+        stop_reason_ = "chunk at byte " + std::to_string(pos) + " unreadable (" + why + ")";
+        break;
+      }
+      chunks_.push_back(chunk);
+      compressions_.push_back(chunk.compression);
+      ParseChunkRecords(bytes, uint32_t(chunks_.size() - 1));
+    } else if (op == kOpConnection || op == kOpMessageData) {
+      // Outside a chunk only while a recorder was writing an uncompressed chunk
+      // whose header it never got to finalise.
+      std::vector<uint8_t> data(r.data_len);
+      if (!ReadAt(in, r.data_pos, r.data_len, data.data())) break;
+      if (op == kOpConnection) {
+        const BagConnection c = ParseConnection(r.fields, data.data(), r.data_len);
+        if (FindConnection(c.id) == nullptr) connections_.push_back(c);
+      } else {
+        Entry e;
+        Get(r.fields, "conn", &e.connection_id);
+        e.time_ns = GetTime(r.fields, "time");
+        e.chunk = kNoChunk;
+        e.offset = r.data_pos;
+        e.size = r.data_len;
+        entries_.push_back(e);
+      }
+    } else if (op != kOpFileHeader && op != kOpIndexData && op != kOpChunkInfo) {
+      stop_reason_ = "unknown record op " + std::to_string(int(op)) + " at byte " + std::to_string(pos);
+      break;
+    }
+    pos = r.end;
+    readable_bytes_ = pos;
+  }
+  // A message whose connection record was lost cannot be interpreted.
+  entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
+                                [&](const Entry& e) { return FindConnection(e.connection_id) == nullptr; }),
+                 entries_.end());
+  std::stable_sort(entries_.begin(), entries_.end(),
+                   [](const Entry& a, const Entry& b) { return a.time_ns < b.time_ns; });
+}
+
+void BagScanner::ParseChunkRecords(const std::vector<uint8_t>& bytes, uint32_t chunk) {
+  const uint64_t size = bytes.size();
+  Fields fields;
+  uint64_t pos = 0;
+  while (size - pos >= 8) {
+    uint32_t header_len, data_len;
+    std::memcpy(&header_len, bytes.data() + pos, 4);
+    if (header_len > size - pos - 8) return;
+    if (!ParseFields(bytes.data() + pos + 4, header_len, &fields)) return;
+    std::memcpy(&data_len, bytes.data() + pos + 4 + header_len, 4);
+    const uint64_t data_pos = pos + 8 + header_len;
+    if (data_len > size - data_pos) return;
+    const uint8_t op = Op(fields);
+    if (op == kOpConnection) {
+      const BagConnection c = ParseConnection(fields, bytes.data() + data_pos, data_len);
+      if (FindConnection(c.id) == nullptr) connections_.push_back(c);
+    } else if (op == kOpMessageData) {
+      Entry e;
+      Get(fields, "conn", &e.connection_id);
+      e.time_ns = GetTime(fields, "time");
+      e.chunk = chunk;
+      e.offset = data_pos;
+      e.size = data_len;
+      entries_.push_back(e);
+    }
+    pos = data_pos + data_len;
+  }
+}
+
+const std::vector<uint8_t>& BagScanner::ChunkBytes(uint32_t chunk) {
+  for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+    if (it->chunk == chunk) {
+      cache_.splice(cache_.begin(), cache_, it);
+      return cache_.front().bytes;
+    }
+  }
+  if (cache_.size() >= kCachedChunks) cache_.pop_back();
+  const Chunk& c = chunks_[chunk];
+  std::vector<uint8_t> compressed(c.compressed_size);
+  std::vector<uint8_t> bytes(c.uncompressed_size);
+  std::string why = ReadAt(file_, c.data_pos, c.compressed_size, compressed.data()) ? "" : "read error";
+  if (why.empty()) why = Decompress(c.compression, compressed, &bytes);
+  // The first pass decompressed this chunk, so failing now means the file changed.
+  if (!why.empty()) throw Error(path_ + ": chunk at byte " + std::to_string(c.data_pos) + ": " + why);
+  cache_.push_front(Cached{chunk, std::move(bytes)});
+  return cache_.front().bytes;
+}
+
+std::pair<const uint8_t*, uint32_t> BagScanner::Read(const Entry& entry) {
+  if (entry.chunk == kNoChunk) {
+    file_buffer_.resize(entry.size);
+    if (!ReadAt(file_, entry.offset, entry.size, file_buffer_.data())) {
+      throw Error(path_ + ": cannot read message at byte " + std::to_string(entry.offset));
+    }
+    return {file_buffer_.data(), entry.size};
+  }
+  const std::vector<uint8_t>& bytes = ChunkBytes(entry.chunk);
+  return {bytes.data() + entry.offset, entry.size};
+}
+
+}  // namespace forestinv::io

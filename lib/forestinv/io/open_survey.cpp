@@ -1,0 +1,29 @@
+// io::OpenSurvey: chooses the reader by content. A directory is a scan folder,
+// a file starting with the ROS bag magic is a ROS 1 bag, whatever its name.
+#include <filesystem>
+
+#include "forestinv/core/error.hpp"
+#include "forestinv/io/bag_scanner.hpp"
+#include "forestinv/io/rosbag_reader.hpp"
+#include "forestinv/io/survey_reader.hpp"
+
+namespace forestinv::io {
+
+std::unique_ptr<SurveyReader> OpenSurvey(const std::string& path, const config::InputOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
+  if (std::filesystem::is_directory(path, ec)) {
+    // Scan folders are read by io/scan_folder (not written yet).
+    throw Error(path + ": is a directory; scan folders are not supported yet");
+  }
+  const BagFileHead head = ReadBagFileHead(path);
+  if (head.is_bag) return OpenRosbag(path, options);
+  if (head.magic.rfind("#ROSBAG V", 0) == 0) {
+    throw Error(path + ": not a ROS1 bag v2.0 (found \"" + head.magic +
+                "\"; only bag format 2.0 is supported)");
+  }
+  // Let OpenRosbag phrase the error: a survey log that is a file is a bag.
+  return OpenRosbag(path, options);
+}
+
+}  // namespace forestinv::io

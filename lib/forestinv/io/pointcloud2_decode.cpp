@@ -1,0 +1,380 @@
+#include "forestinv/io/pointcloud2_decode.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "forestinv/core/error.hpp"
+
+namespace forestinv::io {
+namespace {
+
+// A sweep of a spinning or Livox LiDAR lasts 0.05-0.2 s; these bounds accept
+// 2-20 Hz sensors while being narrower than the factor of 1000 between time
+// units, so at most one unit makes the span of a sweep plausible.
+constexpr double kMinSweepS = 1e-3;
+constexpr double kMaxSweepS = 0.5;
+// Relative times stay within about one sweep of the header stamp (which may
+// mark the start or the end of the sweep).
+constexpr double kMaxRelativeS = 1.0;
+// Absolute point times on the header's clock lie within a few seconds of it;
+// further away they are on the sensor's own clock.
+constexpr double kMaxStampGapS = 5.0;
+
+constexpr bool kHostBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
+
+using Loader = double (*)(const uint8_t*);
+
+template <typename T, bool kSwap>
+double Load(const uint8_t* p) {
+  T v;
+  if constexpr (kSwap) {
+    uint8_t b[sizeof(T)];
+    for (size_t i = 0; i < sizeof(T); ++i) b[i] = p[sizeof(T) - 1 - i];
+    std::memcpy(&v, b, sizeof(T));
+  } else {
+    std::memcpy(&v, p, sizeof(T));
+  }
+  return static_cast<double>(v);
+}
+
+template <bool kSwap>
+Loader LoaderFor(uint8_t datatype) {
+  switch (datatype) {
+    case kPfInt8: return &Load<int8_t, kSwap>;
+    case kPfUInt8: return &Load<uint8_t, kSwap>;
+    case kPfInt16: return &Load<int16_t, kSwap>;
+    case kPfUInt16: return &Load<uint16_t, kSwap>;
+    case kPfInt32: return &Load<int32_t, kSwap>;
+    case kPfUInt32: return &Load<uint32_t, kSwap>;
+    case kPfFloat32: return &Load<float, kSwap>;
+    case kPfFloat64: return &Load<double, kSwap>;
+    default: return nullptr;
+  }
+}
+
+uint32_t CodeSize(uint8_t datatype) {
+  static const uint32_t kSizes[] = {0, 1, 1, 2, 2, 4, 4, 4, 8};
+  return datatype >= 1 && datatype <= 8 ? kSizes[datatype] : 0;
+}
+
+FieldType CodeToFieldType(uint8_t datatype) {
+  switch (datatype) {
+    case kPfInt8: return FieldType::kInt8;
+    case kPfUInt8: return FieldType::kUInt8;
+    case kPfInt16: return FieldType::kInt16;
+    case kPfUInt16: return FieldType::kUInt16;
+    case kPfInt32: return FieldType::kInt32;
+    case kPfUInt32: return FieldType::kUInt32;
+    case kPfFloat64: return FieldType::kFloat64;
+    default: return FieldType::kFloat32;
+  }
+}
+
+const RawPointField* Find(const RawPointCloud2& cloud, const std::string& name) {
+  for (const auto& f : cloud.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+std::string FieldList(const RawPointCloud2& cloud) {
+  std::string s;
+  for (const auto& f : cloud.fields) s += (s.empty() ? "" : ", ") + f.name;
+  return s.empty() ? "none" : s;
+}
+
+// Validates the layout against the data so the decoding loop needs no checks.
+void CheckLayout(const RawPointCloud2& cloud, const std::string& where) {
+  const uint64_t n = uint64_t(cloud.width) * cloud.height;
+  if (n == 0) return;
+  if (cloud.point_step == 0) throw Error(where + ": PointCloud2 has point_step 0");
+  for (const auto& f : cloud.fields) {
+    const uint32_t size = CodeSize(f.datatype);
+    if (size == 0) {
+      throw Error(where + ": PointCloud2 field '" + f.name + "' has unknown datatype " +
+                  std::to_string(int(f.datatype)));
+    }
+    if (uint64_t(f.offset) + size > cloud.point_step) {
+      throw Error(where + ": PointCloud2 field '" + f.name + "' (offset " +
+                  std::to_string(f.offset) + ") lies outside point_step " +
+                  std::to_string(cloud.point_step));
+    }
+  }
+  const uint64_t row_bytes = uint64_t(cloud.width) * cloud.point_step;
+  if (cloud.height > 1 && cloud.row_step < row_bytes) {
+    throw Error(where + ": PointCloud2 row_step " + std::to_string(cloud.row_step) +
+                " is smaller than width * point_step = " + std::to_string(row_bytes));
+  }
+  const uint64_t needed = uint64_t(cloud.height - 1) * cloud.row_step + row_bytes;
+  if (cloud.data_size < needed) {
+    throw Error(where + ": PointCloud2 data has " + std::to_string(cloud.data_size) +
+                " bytes but " + std::to_string(cloud.width) + " x " +
+                std::to_string(cloud.height) + " points need " + std::to_string(needed));
+  }
+}
+
+struct Convention {
+  const char* name;
+  const char* field;
+  double seconds_per_unit;  // what the driver documents
+  PointTimeLayout::Reference reference;
+};
+constexpr Convention kConventions[] = {
+    {"velodyne", "time", 1.0, PointTimeLayout::Reference::kRelative},
+    {"ouster", "t", 1e-9, PointTimeLayout::Reference::kRelative},
+    {"livox", "timestamp", 1e-9, PointTimeLayout::Reference::kAbsolute},
+    {"hesai", "timestamp", 1.0, PointTimeLayout::Reference::kAbsolute},
+};
+
+const Convention* ConventionNamed(const std::string& name) {
+  for (const auto& c : kConventions) {
+    if (name == c.name) return &c;
+  }
+  return nullptr;
+}
+
+// By field name; Livox and Hesai both call it `timestamp`, and only Livox has
+// `line` and `tag`.
+const Convention* GuessConvention(const RawPointCloud2& cloud) {
+  if (Find(cloud, "t")) return ConventionNamed("ouster");
+  if (Find(cloud, "time")) return ConventionNamed("velodyne");
+  if (Find(cloud, "timestamp")) {
+    return ConventionNamed(Find(cloud, "line") || Find(cloud, "tag") ? "livox" : "hesai");
+  }
+  return nullptr;
+}
+
+const char* UnitName(double seconds_per_unit) {
+  if (seconds_per_unit == 1.0) return "seconds";
+  if (seconds_per_unit == 1e-3) return "milliseconds";
+  if (seconds_per_unit == 1e-6) return "microseconds";
+  return "nanoseconds";
+}
+
+struct Interpretation {
+  double seconds_per_unit = 1;
+  PointTimeLayout::Reference reference = PointTimeLayout::Reference::kRelative;
+};
+
+// Which unit and reference make the values a plausible sweep. False when no
+// unit does (constant or wildly spread values).
+bool Detect(double lo, double hi, int64_t stamp_ns, const Interpretation& nominal,
+            Interpretation* seen) {
+  using Ref = PointTimeLayout::Reference;
+  const double stamp_s = stamp_ns * 1e-9;
+  std::vector<Interpretation> fits, sensor;
+  for (const double u : {1.0, 1e-3, 1e-6, 1e-9}) {
+    const double span_s = (hi - lo) * u;
+    if (!(span_s >= kMinSweepS && span_s <= kMaxSweepS)) continue;
+    const bool relative = std::max(std::abs(lo), std::abs(hi)) * u <= kMaxRelativeS;
+    const bool absolute = std::abs(lo * u - stamp_s) <= kMaxStampGapS;
+    if (relative) fits.push_back({u, Ref::kRelative});
+    if (absolute) fits.push_back({u, Ref::kAbsolute});
+    if (!relative && !absolute) sensor.push_back({u, Ref::kSensorClock});
+  }
+  const Interpretation* best = nullptr;
+  for (const auto& f : fits) {
+    if (!best && f.seconds_per_unit == nominal.seconds_per_unit && f.reference == nominal.reference) best = &f;
+  }
+  for (const auto& f : fits) {
+    if (!best && f.reference == nominal.reference) best = &f;
+  }
+  if (!best && !fits.empty()) best = &fits.front();
+  if (!best && !sensor.empty()) best = &sensor.front();
+  if (best) *seen = *best;
+  return best != nullptr;
+}
+
+std::string Describe(const PointTimeLayout& t, int64_t stamp_ns, double lo) {
+  std::ostringstream s;
+  s << t.convention << ": field " << t.field << ' ' << PointFieldCodeName(t.datatype) << ", ";
+  switch (t.reference) {
+    case PointTimeLayout::Reference::kRelative:
+      s << UnitName(t.seconds_per_unit) << " relative to the header stamp";
+      break;
+    case PointTimeLayout::Reference::kAbsolute:
+      s << "absolute " << UnitName(t.seconds_per_unit) << " on the header stamp's clock";
+      break;
+    case PointTimeLayout::Reference::kSensorClock:
+      s << UnitName(t.seconds_per_unit) << " on the sensor clock ("
+        << std::abs(lo * t.seconds_per_unit - stamp_ns * 1e-9)
+        << " s from the header stamp), offsets taken from the earliest point";
+      break;
+  }
+  return s.str();
+}
+
+// Chooses the time field and how to read it, from the options, an earlier
+// scan's layout, the field names and the values.
+PointTimeLayout ChooseTimeLayout(const RawPointCloud2& cloud, const PointCloud2DecodeOptions& options,
+                                 const std::vector<double>& raw, const std::string& where) {
+  PointTimeLayout none;
+  none.convention = "none";
+  if (options.point_time == "none") {
+    none.description = "none: per-point time ignored (input.point_time = none)";
+    return none;
+  }
+  if (options.time_layout && options.time_layout->present) {
+    const RawPointField* f = Find(cloud, options.time_layout->field);
+    if (f != nullptr && f->datatype == options.time_layout->datatype) return *options.time_layout;
+  }
+  const bool forced = options.point_time != "auto";
+  const Convention* c = forced ? ConventionNamed(options.point_time) : GuessConvention(cloud);
+  if (forced && c == nullptr) {
+    throw Error(where + ": unknown input.point_time '" + options.point_time + "'");
+  }
+  if (c == nullptr) {
+    none.description = "none: no per-point time field (fields: " + FieldList(cloud) + ")";
+    return none;
+  }
+  const RawPointField* f = Find(cloud, c->field);
+  if (f == nullptr) {
+    throw Error(where + ": input.point_time = " + options.point_time + " but the cloud has no field '" +
+                c->field + "' (fields: " + FieldList(cloud) + ")");
+  }
+  PointTimeLayout t;
+  t.present = true;
+  t.convention = c->name;
+  t.field = f->name;
+  t.datatype = f->datatype;
+  const Interpretation nominal{c->seconds_per_unit, c->reference};
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const double v : raw) lo = std::min(lo, v), hi = std::max(hi, v);
+  Interpretation seen;
+  const bool detected = !raw.empty() && Detect(lo, hi, cloud.stamp_ns, nominal, &seen);
+  std::ostringstream values;
+  values << "values " << lo << " to " << hi;
+  if (forced) {
+    t.seconds_per_unit = nominal.seconds_per_unit;
+    t.reference = nominal.reference;
+    t.description = Describe(t, cloud.stamp_ns, lo) + " (forced by input.point_time)";
+    if (detected && (seen.seconds_per_unit != nominal.seconds_per_unit || seen.reference != nominal.reference)) {
+      PointTimeLayout other = t;
+      other.seconds_per_unit = seen.seconds_per_unit;
+      other.reference = seen.reference;
+      t.warning = "per-point time forced to " + t.description + ", but its " + values.str() +
+                  " look like " + Describe(other, cloud.stamp_ns, lo);
+    }
+    return t;
+  }
+  if (!detected) {
+    none.warning = std::string("field ") + f->name + " does not look like per-point time (" +
+                   values.str() + "; a sweep should span " + "1 ms to 0.5 s): ignored";
+    none.description = "none: field " + t.field + " unusable (" + values.str() + ")";
+    return none;
+  }
+  t.seconds_per_unit = seen.seconds_per_unit;
+  t.reference = seen.reference;
+  t.description = Describe(t, cloud.stamp_ns, lo);
+  if (seen.seconds_per_unit != nominal.seconds_per_unit || seen.reference != nominal.reference) {
+    t.description += " (from the values, not the name: " + values.str() + ")";
+  }
+  if (t.reference == PointTimeLayout::Reference::kSensorClock) {
+    t.warning = "per-point time is not on the header stamp's clock; assuming the header stamp "
+                "marks the earliest point: " + t.description;
+  }
+  return t;
+}
+
+}  // namespace
+
+const char* PointFieldCodeName(uint8_t datatype) {
+  static const char* kNames[] = {"?", "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32",
+                                 "float64"};
+  return datatype >= 1 && datatype <= 8 ? kNames[datatype] : "?";
+}
+
+PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
+                                          const PointCloud2DecodeOptions& options,
+                                          const std::string& where) {
+  CheckLayout(cloud, where);
+  const RawPointField* fx = Find(cloud, "x");
+  const RawPointField* fy = Find(cloud, "y");
+  const RawPointField* fz = Find(cloud, "z");
+  if (!fx || !fy || !fz) {
+    throw Error(where + ": PointCloud2 has no x/y/z fields (fields: " + FieldList(cloud) + ")");
+  }
+  const bool swap = cloud.is_bigendian != kHostBigEndian;
+  auto loader = [swap](const RawPointField& f) {
+    return swap ? LoaderFor<true>(f.datatype) : LoaderFor<false>(f.datatype);
+  };
+  struct Extra {
+    const RawPointField* source;
+    const char* name;
+    Loader load;
+    std::vector<double> values;
+  };
+  std::vector<Extra> extras;
+  auto add_extra = [&](const char* source, const char* name) {
+    if (const RawPointField* f = Find(cloud, source)) extras.push_back({f, name, loader(*f), {}});
+  };
+  add_extra("intensity", fields::kIntensity);
+  add_extra("reflectivity", "reflectivity");
+  add_extra(Find(cloud, "ring") ? "ring" : "line", fields::kRing);
+  add_extra("tag", fields::kTag);
+  // The candidate time field is read for every kept point, then interpreted.
+  const RawPointField* time_field = nullptr;
+  if (options.point_time != "none") {
+    const Convention* c = options.time_layout && options.time_layout->present
+                              ? ConventionNamed(options.time_layout->convention)
+                              : (options.point_time == "auto" ? GuessConvention(cloud)
+                                                              : ConventionNamed(options.point_time));
+    if (c != nullptr) time_field = Find(cloud, c->field);
+  }
+  const Loader lx = loader(*fx), ly = loader(*fy), lz = loader(*fz);
+  const Loader lt = time_field ? loader(*time_field) : nullptr;
+
+  PointCloud2DecodeResult result;
+  Scan& scan = result.scan;
+  scan.stamp_ns = cloud.stamp_ns;
+  scan.frame_id = cloud.frame_id;
+  const size_t n = size_t(cloud.width) * cloud.height;
+  scan.cloud.xyz.reserve(n);
+  for (auto& e : extras) e.values.reserve(n);
+  std::vector<double> raw_time;
+  raw_time.reserve(time_field ? n : 0);
+  const double min_range2 = options.min_range_m * options.min_range_m;
+  for (uint32_t r = 0; r < cloud.height; ++r) {
+    const uint8_t* row = cloud.data + size_t(r) * cloud.row_step;
+    for (uint32_t c = 0; c < cloud.width; ++c) {
+      const uint8_t* p = row + size_t(c) * cloud.point_step;
+      const Eigen::Vector3d xyz(lx(p + fx->offset), ly(p + fy->offset), lz(p + fz->offset));
+      const double time = lt ? lt(p + time_field->offset) : 0.0;
+      if (!xyz.allFinite() || !std::isfinite(time)) {
+        ++scan.dropped_invalid;
+        continue;
+      }
+      if (xyz.squaredNorm() < min_range2) {
+        ++result.dropped_near;
+        continue;
+      }
+      scan.cloud.xyz.push_back(xyz);
+      for (auto& e : extras) e.values.push_back(e.load(p + e.source->offset));
+      if (lt) raw_time.push_back(time);
+    }
+  }
+  for (auto& e : extras) scan.cloud.AddField(e.name, CodeToFieldType(e.source->datatype)) = std::move(e.values);
+
+  result.time = ChooseTimeLayout(cloud, options, raw_time, where);
+  const PointTimeLayout& t = result.time;
+  scan.has_point_time = t.present && !raw_time.empty();
+  if (scan.has_point_time) {
+    const double to_ns = t.seconds_per_unit * 1e9;
+    // Subtract in the field's own unit first: absolute nanoseconds (~1.7e18)
+    // keep their precision better than after scaling.
+    double origin = 0.0;
+    if (t.reference == PointTimeLayout::Reference::kAbsolute) {
+      origin = double(cloud.stamp_ns) * (1e-9 / t.seconds_per_unit);
+    } else if (t.reference == PointTimeLayout::Reference::kSensorClock) {
+      origin = *std::min_element(raw_time.begin(), raw_time.end());
+    }
+    for (double& v : raw_time) v = (v - origin) * to_ns;
+    scan.cloud.AddField(fields::kTimeOffsetNs, FieldType::kFloat64) = std::move(raw_time);
+  }
+  return result;
+}
+
+}  // namespace forestinv::io
