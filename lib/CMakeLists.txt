@@ -11,4 +11,7 @@ forestinv_module(io
 target_include_directories(forestinv_io SYSTEM PRIVATE
   ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 
-forestinv_module(pipeline PUBLIC forestinv_io TBB::tbb)
+# The forest/sensor simulator: pure algorithms, no file access.
+forestinv_module(sim PUBLIC forestinv_config TBB::tbb)
+
+forestinv_module(pipeline PUBLIC forestinv_io forestinv_sim TBB::tbb)

@@ -18,5 +18,6 @@ target_link_libraries(forestinv_test_support PUBLIC forestinv_core GTest::gtest 
 forestinv_test_module(core forestinv_core)
 forestinv_test_module(config forestinv_config)
 forestinv_test_module(io forestinv_io)
+forestinv_test_module(sim forestinv_sim)
 forestinv_test_module(pipeline forestinv_pipeline)
 forestinv_test_module(e2e forestinv_pipeline)
