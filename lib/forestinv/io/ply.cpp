@@ -251,7 +251,8 @@ PointCloud ReadPly(const std::string& path) {
       for (uint64_t row = 0; row < element.count; ++row) {
         for (size_t k = 0; k < element.properties.size(); ++k) {
           const PlyProperty& p = element.properties[k];
-          const double v = source.Next();
+          double v = source.Next();
+          if (p.type == FieldType::kFloat32) v = double(float(v));  // as a binary file would hold it
           if (p.is_list) {
             for (int64_t item = 0; item < int64_t(v); ++item) source.Next();
           } else if (is_vertex) {
