@@ -60,7 +60,9 @@ TEST(CliTest, InfoDescribesARealBag) {
   EXPECT_EQ(info["lidar_topic"], "");
   EXPECT_NEAR(info["duration_s"].get<double>(), 395, 5);
   for (const auto& t : info["topics"]) {
-    if (t["name"] == "/imu/data") EXPECT_NEAR(t["rate_hz"].get<double>(), 30, 1.5);
+    if (t["name"] == "/imu/data") {
+      EXPECT_NEAR(t["rate_hz"].get<double>(), 30, 1.5);
+    }
   }
   EXPECT_NEAR(info["imu_gravity_norm"].get<double>(), 9.8, 0.3);
 }
