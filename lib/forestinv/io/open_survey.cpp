@@ -5,6 +5,7 @@
 #include "forestinv/core/error.hpp"
 #include "forestinv/io/bag_scanner.hpp"
 #include "forestinv/io/rosbag_reader.hpp"
+#include "forestinv/io/scan_folder.hpp"
 #include "forestinv/io/survey_reader.hpp"
 
 namespace forestinv::io {
@@ -13,8 +14,9 @@ std::unique_ptr<SurveyReader> OpenSurvey(const std::string& path, const config::
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
   if (std::filesystem::is_directory(path, ec)) {
-    // Scan folders are read by io/scan_folder (not written yet).
-    throw Error(path + ": is a directory; scan folders are not supported yet");
+    if (IsScanFolder(path)) return OpenScanFolder(path, options);
+    throw Error(path + ": not a survey log (a directory without .bin, .pcd or .ply scans, "
+                "directly or in velodyne/)");
   }
   const BagFileHead head = ReadBagFileHead(path);
   if (head.is_bag) return OpenRosbag(path, options);

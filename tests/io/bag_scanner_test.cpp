@@ -1,0 +1,224 @@
+#include "forestinv/io/bag_scanner.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Imu.h>
+
+#include <cstring>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "forestinv/core/error.hpp"
+#include "support/bag_writer.hpp"
+#include "support/test_support.hpp"
+
+namespace forestinv::io {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::BagCompression;
+using testing::ScratchDir;
+
+// (receive time, topic, size, FNV-1a of the bytes): a message's identity.
+using MessageKey = std::tuple<int64_t, std::string, uint32_t, uint64_t>;
+
+uint64_t Fnv(const uint8_t* p, uint32_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (uint32_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+std::multiset<MessageKey> RosbagMessages(const std::string& path) {
+  rosbag::Bag bag(path);
+  rosbag::View view(bag);
+  std::multiset<MessageKey> keys;
+  std::vector<uint8_t> buffer;
+  for (const rosbag::MessageInstance& m : view) {
+    buffer.resize(m.size());
+    ros::serialization::OStream out(buffer.data(), uint32_t(buffer.size()));
+    m.write(out);
+    keys.emplace(int64_t(m.getTime().toNSec()), m.getTopic(), m.size(), Fnv(buffer.data(), m.size()));
+  }
+  return keys;
+}
+
+std::multiset<MessageKey> ScannedMessages(BagScanner& scanner) {
+  std::multiset<MessageKey> keys;
+  for (const auto& e : scanner.entries()) {
+    const auto bytes = scanner.Read(e);
+    keys.emplace(e.time_ns, scanner.FindConnection(e.connection_id)->topic, bytes.second,
+                 Fnv(bytes.first, bytes.second));
+  }
+  return keys;
+}
+
+std::string Survey(const ScratchDir& dir, BagCompression compression) {
+  testing::SurveySpec spec;
+  spec.compression = compression;
+  spec.duration_s = 3.0;
+  spec.points_per_scan = 800;
+  const std::string path = dir / "survey.bag";
+  WriteSurveyBag(path, spec);
+  return path;
+}
+
+const char* CompressionName(BagCompression c) {
+  return c == BagCompression::kBz2 ? "bz2" : c == BagCompression::kLz4 ? "lz4" : "none";
+}
+
+class BagScannerCompression : public ::testing::TestWithParam<BagCompression> {};
+
+TEST_P(BagScannerCompression, CompleteBagMatchesRosbag) {
+  ScratchDir dir;
+  const std::string path = Survey(dir, GetParam());
+  BagScanner scanner(path);
+  EXPECT_EQ(scanner.stop_reason(), "");
+  EXPECT_EQ(scanner.readable_bytes(), scanner.file_bytes());
+  ASSERT_EQ(scanner.connections().size(), 3u);
+  std::map<std::string, std::string> types;
+  for (const auto& c : scanner.connections()) types[c.topic] = c.type;
+  EXPECT_EQ(types["/points"], "sensor_msgs/PointCloud2");
+  EXPECT_EQ(types["/imu"], "sensor_msgs/Imu");
+  EXPECT_EQ(types["/fix"], "sensor_msgs/NavSatFix");
+  EXPECT_EQ(scanner.connections().front().md5sum.size(), 32u);
+  EXPECT_EQ(scanner.entries().size(), 30u + 600u + 3u);
+  for (size_t i = 1; i < scanner.entries().size(); ++i) {
+    ASSERT_LE(scanner.entries()[i - 1].time_ns, scanner.entries()[i].time_ns);
+  }
+  EXPECT_EQ(ScannedMessages(scanner), RosbagMessages(path));
+
+  const char* name = CompressionName(GetParam());
+  EXPECT_GE(scanner.chunk_compressions().size(), 3u);  // 64 KB chunks
+  EXPECT_EQ(CompressionSummary(scanner.chunk_compressions()), name);
+  const BagFileHead head = ReadBagFileHead(path);
+  EXPECT_TRUE(head.is_bag);
+  EXPECT_TRUE(head.IndexInFile());
+  EXPECT_EQ(head.conn_count, 3u);
+  EXPECT_EQ(head.chunk_count, scanner.chunk_compressions().size());
+  EXPECT_EQ(ReadChunkCompressions(path, head), scanner.chunk_compressions());
+}
+
+TEST_P(BagScannerCompression, TruncatedBagYieldsWholeChunksBeforeTheCut) {
+  ScratchDir dir;
+  const std::string path = Survey(dir, GetParam());
+  BagScanner full(path);
+  const std::multiset<MessageKey> all = ScannedMessages(full);
+  const uint64_t cut = full.file_bytes() * 6 / 10;
+  const std::string cut_path = dir / "cut.bag";
+  testing::CopyTruncated(path, cut_path, cut);
+
+  BagScanner scanner(cut_path);
+  EXPECT_THAT(scanner.stop_reason(), HasSubstr("cut off"));
+  EXPECT_EQ(scanner.file_bytes(), cut);
+  EXPECT_LE(scanner.readable_bytes(), cut);
+  EXPECT_GT(scanner.readable_bytes(), cut / 2);
+  EXPECT_FALSE(ReadBagFileHead(cut_path).IndexInFile());
+  const std::multiset<MessageKey> read = ScannedMessages(scanner);
+  EXPECT_GT(read.size(), all.size() / 3);
+  EXPECT_LT(read.size(), all.size());
+  for (const auto& key : read) EXPECT_EQ(all.count(key), 1u);
+  // What was read is the start of the survey: nothing is missing before the last message read.
+  const int64_t last = scanner.entries().back().time_ns;
+  size_t before = 0;
+  for (const auto& key : all) before += std::get<0>(key) <= last ? 1 : 0;
+  EXPECT_LE(before - read.size(), 40u);  // at most the tail of the chunk being written
+}
+
+INSTANTIATE_TEST_SUITE_P(All, BagScannerCompression,
+                         ::testing::Values(BagCompression::kNone, BagCompression::kBz2, BagCompression::kLz4),
+                         [](const auto& test_info) { return std::string(CompressionName(test_info.param)); });
+
+// A recorder killed mid-chunk leaves index_pos = 0 and the open chunk's header
+// sizes 0, so that chunk's records follow it as if at top level.
+TEST(BagScanner, UnfinishedRecording) {
+  ScratchDir dir;
+  const std::string path = Survey(dir, BagCompression::kNone);
+  const size_t total = BagScanner(path).entries().size();
+  std::string bytes = testing::ReadFile(path);
+  const size_t k = bytes.rfind("compression=none");
+  ASSERT_NE(k, std::string::npos);
+  uint32_t header_len, data_len;
+  std::memcpy(&header_len, &bytes[k - 8], 4);
+  const size_t data_len_pos = k - 4 + header_len;
+  std::memcpy(&data_len, &bytes[data_len_pos], 4);
+  const size_t chunk_end = data_len_pos + 4 + data_len;
+  std::memset(&bytes[data_len_pos], 0, 4);
+  const size_t size_field = bytes.find("size=", k);
+  ASSERT_LT(size_field, data_len_pos);
+  std::memset(&bytes[size_field + 5], 0, 4);
+  const size_t index_pos = bytes.find("index_pos=");
+  std::memset(&bytes[index_pos + 10], 0, 8);
+  testing::WriteFile(dir / "recording.bag", bytes.substr(0, chunk_end));
+
+  EXPECT_EQ(ReadBagFileHead(dir / "recording.bag").index_pos, 0u);
+  BagScanner scanner(dir / "recording.bag");
+  EXPECT_EQ(scanner.stop_reason(), "");
+  EXPECT_EQ(scanner.entries().size(), total);
+  EXPECT_EQ(scanner.connections().size(), 3u);
+}
+
+TEST(BagScanner, RealBz2BagCutInHalf) {
+  std::string real;
+  FORESTINV_REQUIRE_SHARED("rosbag/robot_localization_test1.bag", real);
+  ScratchDir dir;
+  const uint64_t size = std::filesystem::file_size(real);
+  testing::CopyTruncated(real, dir / "half.bag", size / 2);
+  BagScanner scanner(dir / "half.bag");
+  EXPECT_FALSE(scanner.stop_reason().empty());
+  ASSERT_FALSE(scanner.chunk_compressions().empty());
+  EXPECT_EQ(CompressionSummary(scanner.chunk_compressions()), "bz2");
+  const BagConnection* imu = nullptr;
+  for (const auto& c : scanner.connections()) {
+    if (c.topic == "/imu/data") imu = &c;
+  }
+  ASSERT_NE(imu, nullptr);
+  EXPECT_EQ(imu->type, "sensor_msgs/Imu");
+  size_t imu_count = 0;
+  double norm_sum = 0;
+  for (const auto& e : scanner.entries()) {
+    if (e.connection_id != imu->id) continue;
+    const auto bytes = scanner.Read(e);
+    sensor_msgs::Imu msg;
+    ros::serialization::IStream in(const_cast<uint8_t*>(bytes.first), bytes.second);
+    ros::serialization::deserialize(in, msg);
+    norm_sum += Eigen::Vector3d(msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z).norm();
+    ++imu_count;
+  }
+  // About half of the 11,865 IMU messages, each a real sample with gravity in it.
+  EXPECT_GT(imu_count, 11865u * 4 / 10);
+  EXPECT_LT(imu_count, 11865u * 6 / 10);
+  EXPECT_NEAR(norm_sum / double(imu_count), 9.8, 0.3);
+}
+
+TEST(BagScanner, NotABagOrMissing) {
+  ScratchDir dir;
+  testing::WriteFile(dir / "notes.bag", "hello world\n");
+  const BagFileHead head = ReadBagFileHead(dir / "notes.bag");
+  EXPECT_FALSE(head.is_bag);
+  EXPECT_EQ(head.magic, "hello world");
+  try {
+    BagScanner scanner(dir / "notes.bag");
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir / "notes.bag"));
+    EXPECT_THAT(e.what(), HasSubstr("not a ROS1 bag"));
+  }
+  try {
+    ReadBagFileHead(dir / "missing.bag");
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), dir / "missing.bag" + ": no such file");
+  }
+}
+
+TEST(BagScanner, CompressionSummary) {
+  EXPECT_EQ(CompressionSummary({}), "none");
+  EXPECT_EQ(CompressionSummary({"bz2", "bz2"}), "bz2");
+  EXPECT_EQ(CompressionSummary({"none", "bz2", "none"}), "mixed: bz2, none");
+}
+
+}  // namespace
+}  // namespace forestinv::io
