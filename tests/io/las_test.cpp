@@ -311,6 +311,32 @@ TEST(Las, DecodesHandMadeExtraBytes) {
   EXPECT_EQ(c.fields().size(), 5u + 1u + 3u);  // standard (with gps_time), height_cm, normal[0..2]
 }
 
+TEST(Las, ReadsExtraBytesDescribedInAnEvlr) {
+  // LAS 1.4 allows the Extra Bytes descriptors in an extended VLR after the
+  // points: move the writer's VLR there and expect the same fields back.
+  ScratchDir dir;
+  const PointCloud in = SyntheticCloud(false);
+  WriteLas(dir / "vlr.las", in);
+  const std::string b = ReadFile(dir / "vlr.las");
+  const uint32_t point_offset = Get<uint32_t>(b, 96);
+  const std::string vlr = b.substr(375, point_offset - 375);
+  std::string moved = b.substr(0, 375) + b.substr(point_offset);
+  Put<uint32_t>(moved, 96, 375);
+  Put<uint32_t>(moved, 100, 0);
+  Put<uint64_t>(moved, 235, moved.size());
+  Put<uint32_t>(moved, 243, 1);
+  std::string evlr(60, '\0');
+  evlr.replace(0, 20, vlr.substr(0, 20));  // reserved, user id, record id
+  Put<uint64_t>(evlr, 20, vlr.size() - 54);
+  moved += evlr + vlr.substr(54);
+  WriteFile(dir / "evlr.las", moved);
+  const PointCloud out = ReadLas(dir / "evlr.las");
+  ASSERT_EQ(out.size(), in.size());
+  EXPECT_EQ(out.Field("tree_id"), in.Field("tree_id"));
+  EXPECT_EQ(out.Field("height_m"), in.Field("height_m"));
+  EXPECT_EQ(out.FindField("time_offset_ns")->type, FieldType::kInt32);
+}
+
 std::string ErrorOf(const std::string& path) {
   try {
     ReadLas(path);
