@@ -18,8 +18,8 @@
 namespace forestinv::io {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::BagCompression;
+using ::testing::HasSubstr;
 using testing::ScratchDir;
 
 // (receive time, topic, size, FNV-1a of the bytes): a message's identity.
@@ -184,7 +184,9 @@ TEST(BagScanner, RealBz2BagCutInHalf) {
     sensor_msgs::Imu msg;
     ros::serialization::IStream in(const_cast<uint8_t*>(bytes.first), bytes.second);
     ros::serialization::deserialize(in, msg);
-    norm_sum += Eigen::Vector3d(msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z).norm();
+    norm_sum +=
+        Eigen::Vector3d(msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z)
+            .norm();
     ++imu_count;
   }
   // About half of the 11,865 IMU messages, each a real sample with gravity in it.

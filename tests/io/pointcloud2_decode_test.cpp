@@ -86,7 +86,8 @@ TEST(PointCloud2Decode, HesaiFloat64AbsoluteSeconds) {
   const auto r = Decode(cloud);
   ExpectGeometry(r, cloud);
   ExpectOffsets(r, cloud, 500.0);  // a float64 holds 1.7e9 s to 0.24 µs
-  EXPECT_EQ(r.time.description, "hesai: field timestamp float64, absolute seconds on the header stamp's clock");
+  EXPECT_EQ(r.time.description,
+            "hesai: field timestamp float64, absolute seconds on the header stamp's clock");
 }
 
 TEST(PointCloud2Decode, NoPointTime) {
@@ -125,7 +126,8 @@ TEST(PointCloud2Decode, TimestampHoldingRelativeSeconds) {
 // Livox-looking fields (line, tag) but `timestamp` in absolute seconds (~1.7e9).
 TEST(PointCloud2Decode, LivoxFieldsWithAbsoluteSeconds) {
   SyntheticCloud cloud = MakeSweep(PointConvention::kLivox, kStamp, 1000);
-  for (size_t i = 0; i < cloud.size(); ++i) cloud.Values("timestamp")[i] = kStamp * 1e-9 + cloud.sweep_time_s[i];
+  for (size_t i = 0; i < cloud.size(); ++i)
+    cloud.Values("timestamp")[i] = kStamp * 1e-9 + cloud.sweep_time_s[i];
   const auto r = Decode(cloud);
   ExpectOffsets(r, cloud, 500.0);
   EXPECT_DOUBLE_EQ(r.time.seconds_per_unit, 1.0);
@@ -136,7 +138,8 @@ TEST(PointCloud2Decode, LivoxFieldsWithAbsoluteSeconds) {
 // Absolute nanoseconds since the sensor booted, while the header is in Unix time.
 TEST(PointCloud2Decode, SensorClockFallsBackToEarliestPoint) {
   SyntheticCloud cloud = MakeSweep(PointConvention::kLivox, kStamp, 1000);
-  for (size_t i = 0; i < cloud.size(); ++i) cloud.Values("timestamp")[i] = 3.6e12 + cloud.sweep_time_s[i] * 1e9;
+  for (size_t i = 0; i < cloud.size(); ++i)
+    cloud.Values("timestamp")[i] = 3.6e12 + cloud.sweep_time_s[i] * 1e9;
   const auto r = Decode(cloud);
   ExpectOffsets(r, cloud, 0.01);  // 3.6e12 in a float64: 0.5e-3 ns resolution
   EXPECT_EQ(r.time.reference, PointTimeLayout::Reference::kSensorClock);

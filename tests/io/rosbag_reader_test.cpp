@@ -14,12 +14,12 @@ namespace forestinv::io {
 namespace {
 
 using ::testing::AllOf;
+using testing::BagCompression;
 using ::testing::Contains;
 using ::testing::HasSubstr;
-using ::testing::StartsWith;
-using testing::BagCompression;
 using testing::PointConvention;
 using testing::ScratchDir;
+using ::testing::StartsWith;
 using testing::SurveySpec;
 
 struct Drained {
@@ -87,6 +87,7 @@ TEST_P(RosbagReaderConvention, StreamsEverySensorInStampOrder) {
   EXPECT_THAT(s.point_time_convention, StartsWith(std::string(testing::ConventionName(GetParam())) + ": "));
   EXPECT_EQ(s.point_fields.front().name, "x");
   EXPECT_EQ(s.point_fields.front().type, "float32");
+  EXPECT_FALSE(AnyContains(s.warnings, "clocks differ"));
   EXPECT_EQ(AnyContains(s.warnings, "NO PER-POINT TIME"), GetParam() == PointConvention::kNoTime);
 
   const Drained d = Drain(*reader);
@@ -126,11 +127,14 @@ INSTANTIATE_TEST_SUITE_P(All, RosbagReaderConvention,
                          ::testing::Values(PointConvention::kVelodyne, PointConvention::kOuster,
                                            PointConvention::kLivox, PointConvention::kHesai,
                                            PointConvention::kNoTime),
-                         [](const auto& test_info) { return std::string(testing::ConventionName(test_info.param)); });
+                         [](const auto& test_info) {
+                           return std::string(testing::ConventionName(test_info.param));
+                         });
 
 TEST(RosbagReader, EachCompressionAndBigEndian) {
-  for (const auto& [compression, name] : {std::pair{BagCompression::kNone, "none"}, {BagCompression::kBz2, "bz2"},
-                                         {BagCompression::kLz4, "lz4"}}) {
+  for (const auto& [compression, name] : {std::pair{BagCompression::kNone, "none"},
+                                          {BagCompression::kBz2, "bz2"},
+                                          {BagCompression::kLz4, "lz4"}}) {
     ScratchDir dir;
     SurveySpec spec;
     spec.compression = compression;
@@ -173,12 +177,32 @@ TEST(RosbagReader, LidarTimeOffsetShiftsScans) {
   config::InputOptions options;
   options.lidar_time_offset_s = 0.25;
   auto reader = OpenSurvey(dir / "s.bag", options);
+  EXPECT_FALSE(AnyContains(reader->Summary().warnings, "clocks differ"));
   for (const auto& m : Drain(*reader).messages) {
     if (m.kind != LogMessage::Kind::kScan) continue;
     EXPECT_EQ(m.stamp_ns, spec.start_ns + 250'000'000);
     EXPECT_EQ(m.scan.stamp_ns, m.stamp_ns);
     break;
   }
+}
+
+TEST(RosbagReader, WarnsWhenLidarAndImuClocksDiffer) {
+  ScratchDir dir;
+  const std::string path = dir / "clocks.bag";
+  {
+    // An Ouster stamping with time since boot, an IMU on Unix time.
+    testing::BagWriter w(path, BagCompression::kNone);
+    const int64_t unix_ns = 1'700'000'000'000'000'000;
+    for (int k = 0; k < 3; ++k) {
+      const int64_t t = unix_ns + k * 100'000'000;
+      w.WriteImu("/imu", t, t, Eigen::Vector3d(0, 0, 9.81), Eigen::Vector3d::Zero());
+      w.WriteCloud("/points", t,
+                   testing::MakeSweep(PointConvention::kOuster, 3'600'000'000'000 + k * 100'000'000, 100));
+    }
+  }
+  auto reader = OpenSurvey(path, {});
+  EXPECT_TRUE(AnyContains(reader->Summary().warnings,
+                          "the LiDAR and IMU clocks differ; set input.lidar_time_offset_s"));
 }
 
 TEST(RosbagReader, SeveralPointCloudTopicsNeedAChoice) {
@@ -197,9 +221,10 @@ TEST(RosbagReader, SeveralPointCloudTopicsNeedAChoice) {
   auto reader = OpenSurvey(path, options);
   EXPECT_EQ(reader->Summary().lidar_topic, "");
   EXPECT_TRUE(AnyContains(reader->Summary().warnings, "several sensor_msgs/PointCloud2 topics"));
-  EXPECT_THAT(DrainError(path, options),
-              AllOf(StartsWith(path + ": several sensor_msgs/PointCloud2 topics (/front/points, /rear/points)"),
-                    HasSubstr("--lidar-topic"), HasSubstr("input.lidar_topic")));
+  EXPECT_THAT(
+      DrainError(path, options),
+      AllOf(StartsWith(path + ": several sensor_msgs/PointCloud2 topics (/front/points, /rear/points)"),
+            HasSubstr("--lidar-topic"), HasSubstr("input.lidar_topic")));
   options.lidar_topic = "/rear/points";
   auto chosen = OpenSurvey(path, options);
   const Drained d = Drain(*chosen);
@@ -242,8 +267,9 @@ TEST(RosbagReader, NoPointCloud2IsDescribedButCannotRun) {
   EXPECT_TRUE(AnyContains(reader->Summary().warnings, "no sensor_msgs/PointCloud2 topic"));
   LogMessage m;
   EXPECT_EQ(ErrorOf([&] { reader->Next(&m); }),
-            path + ": no sensor_msgs/PointCloud2 topic (topics: /imu [sensor_msgs/Imu], /fix "
-                   "[sensor_msgs/NavSatFix])");
+            path +
+                ": no sensor_msgs/PointCloud2 topic (topics: /imu [sensor_msgs/Imu], /fix "
+                "[sensor_msgs/NavSatFix])");
   config::InputOptions options;
   options.lidar_topic = "none";
   auto imu_only = OpenSurvey(path, options);
@@ -257,9 +283,8 @@ TEST(RosbagReader, BackwardsStampsThrow) {
   SurveySpec spec;
   spec.backwards_scan = 5;
   WriteSurveyBag(dir / "back.bag", spec);
-  EXPECT_THAT(DrainError(dir / "back.bag"),
-              AllOf(StartsWith(dir / "back.bag" + ": /points message 6 at "),
-                    HasSubstr("header stamp goes backwards by 0.05")));
+  EXPECT_THAT(DrainError(dir / "back.bag"), AllOf(StartsWith(dir / "back.bag" + ": /points message 6 at "),
+                                                  HasSubstr("header stamp goes backwards by 0.05")));
 }
 
 TEST(RosbagReader, ImuGapThrowsUnlessTolerated) {
@@ -331,10 +356,10 @@ TEST(RosbagReader, TruncatedBagFailsUnlessAllowed) {
   const std::string path = dir / "cut.bag";
   testing::CopyTruncated(dir / "full.bag", path, size * 7 / 10);
   const std::string error = ErrorOf([&] { OpenSurvey(path, {}); });
-  EXPECT_THAT(error, AllOf(StartsWith(path + ": truncated bag: readable up to byte "),
-                           HasSubstr(" of " + std::to_string(size * 7 / 10) + " ("),
-                           HasSubstr(" messages in 1."),
-                           HasSubstr("s); rerun with --allow-truncated to process the readable part")));
+  EXPECT_THAT(error,
+              AllOf(StartsWith(path + ": truncated bag: readable up to byte "),
+                    HasSubstr(" of " + std::to_string(size * 7 / 10) + " ("), HasSubstr(" messages in 1."),
+                    HasSubstr("s); rerun with --allow-truncated to process the readable part")));
   config::InputOptions options;
   options.allow_truncated = true;
   auto reader = OpenSurvey(path, options);
@@ -347,7 +372,8 @@ TEST(RosbagReader, TruncatedBagFailsUnlessAllowed) {
   EXPECT_GT(d.scans, counts.scans / 2);
   EXPECT_LT(d.scans, counts.scans);
   EXPECT_GT(d.imu, counts.imu / 2);
-  for (size_t i = 1; i < d.messages.size(); ++i) ASSERT_LE(d.messages[i - 1].stamp_ns, d.messages[i].stamp_ns);
+  for (size_t i = 1; i < d.messages.size(); ++i)
+    ASSERT_LE(d.messages[i - 1].stamp_ns, d.messages[i].stamp_ns);
 }
 
 TEST(RosbagReader, NotABagMissingOrEmpty) {
@@ -358,7 +384,8 @@ TEST(RosbagReader, NotABagMissingOrEmpty) {
   testing::WriteFile(dir / "empty.bag", "");
   EXPECT_THAT(ErrorOf([&] { OpenSurvey(dir / "empty.bag", {}); }), HasSubstr(": not a ROS1 bag (empty file"));
   testing::WriteFile(dir / "old.bag", "#ROSBAG V1.2\n....");
-  EXPECT_THAT(ErrorOf([&] { OpenSurvey(dir / "old.bag", {}); }), HasSubstr("only bag format 2.0 is supported"));
+  EXPECT_THAT(ErrorOf([&] { OpenSurvey(dir / "old.bag", {}); }),
+              HasSubstr("only bag format 2.0 is supported"));
   EXPECT_EQ(ErrorOf([&] { OpenSurvey(dir / "missing.bag", {}); }), dir / "missing.bag" + ": no such file");
   EXPECT_FALSE(IsRosbag(dir / "missing.bag"));
   EXPECT_FALSE(IsRosbag(dir / "notes.bag"));
@@ -419,6 +446,9 @@ TEST(RosbagReaderReal, RobotLocalizationTest1) {
   EXPECT_LT(lat_max - lat_min, 0.02);
   EXPECT_LT(lon_max - lon_min, 0.02);
   EXPECT_GT(lat_max - lat_min, 1e-6);  // it moved
+  // The Husky drove near Boston (42.376 N, 71.147 W).
+  EXPECT_NEAR(lat_min, 42.376, 0.05);
+  EXPECT_NEAR(lon_min, -71.147, 0.05);
 }
 
 TEST(RosbagReaderReal, RobotLocalizationTest2) {

@@ -35,14 +35,30 @@ void Store(double value, bool big_endian, uint8_t* out) {
 
 void StoreValue(uint8_t datatype, double value, bool big_endian, uint8_t* out) {
   switch (datatype) {
-    case io::kPfInt8: Store<int8_t>(value, big_endian, out); break;
-    case io::kPfUInt8: Store<uint8_t>(value, big_endian, out); break;
-    case io::kPfInt16: Store<int16_t>(value, big_endian, out); break;
-    case io::kPfUInt16: Store<uint16_t>(value, big_endian, out); break;
-    case io::kPfInt32: Store<int32_t>(value, big_endian, out); break;
-    case io::kPfUInt32: Store<uint32_t>(value, big_endian, out); break;
-    case io::kPfFloat32: Store<float>(value, big_endian, out); break;
-    case io::kPfFloat64: Store<double>(value, big_endian, out); break;
+    case io::kPfInt8:
+      Store<int8_t>(value, big_endian, out);
+      break;
+    case io::kPfUInt8:
+      Store<uint8_t>(value, big_endian, out);
+      break;
+    case io::kPfInt16:
+      Store<int16_t>(value, big_endian, out);
+      break;
+    case io::kPfUInt16:
+      Store<uint16_t>(value, big_endian, out);
+      break;
+    case io::kPfInt32:
+      Store<int32_t>(value, big_endian, out);
+      break;
+    case io::kPfUInt32:
+      Store<uint32_t>(value, big_endian, out);
+      break;
+    case io::kPfFloat32:
+      Store<float>(value, big_endian, out);
+      break;
+    case io::kPfFloat64:
+      Store<double>(value, big_endian, out);
+      break;
   }
 }
 
@@ -56,11 +72,16 @@ ros::Time RosTime(int64_t ns) {
 
 const char* ConventionName(PointConvention convention) {
   switch (convention) {
-    case PointConvention::kVelodyne: return "velodyne";
-    case PointConvention::kOuster: return "ouster";
-    case PointConvention::kLivox: return "livox";
-    case PointConvention::kHesai: return "hesai";
-    case PointConvention::kNoTime: return "none";
+    case PointConvention::kVelodyne:
+      return "velodyne";
+    case PointConvention::kOuster:
+      return "ouster";
+    case PointConvention::kLivox:
+      return "livox";
+    case PointConvention::kHesai:
+      return "hesai";
+    case PointConvention::kNoTime:
+      return "none";
   }
   return "?";
 }

@@ -27,8 +27,8 @@ struct SyntheticCloud {
   std::vector<uint8_t> datatypes;           // io::PointFieldCode per field
   std::vector<std::vector<double>> values;  // values[field][point]
   bool big_endian = false;
-  uint32_t height = 1;                      // rows; width = size() / height
-  uint32_t row_padding_bytes = 0;           // added to row_step after each row
+  uint32_t height = 1;             // rows; width = size() / height
+  uint32_t row_padding_bytes = 0;  // added to row_step after each row
   // Truth: each point's time after the header stamp (s), whatever the storage.
   std::vector<double> sweep_time_s;
 
@@ -57,8 +57,8 @@ class BagWriter {
 
   // receive_ns: the time the bag records (rosbag's message time).
   void WriteCloud(const std::string& topic, int64_t receive_ns, const SyntheticCloud& cloud);
-  void WriteImu(const std::string& topic, int64_t receive_ns, int64_t stamp_ns,
-                const Eigen::Vector3d& accel, const Eigen::Vector3d& gyro_rad_s);
+  void WriteImu(const std::string& topic, int64_t receive_ns, int64_t stamp_ns, const Eigen::Vector3d& accel,
+                const Eigen::Vector3d& gyro_rad_s);
   void WriteFix(const std::string& topic, int64_t receive_ns, int64_t stamp_ns, double latitude_deg,
                 double longitude_deg, double altitude_m, int status = 0);
   void Close();
@@ -75,19 +75,19 @@ struct SurveySpec {
   int64_t start_ns = 1'700'000'000'000'000'000;
   double duration_s = 2.0;
   std::string lidar_topic = "/points", imu_topic = "/imu", gnss_topic = "/fix";
-  double lidar_rate_hz = 10;       // 0: no scans
+  double lidar_rate_hz = 10;  // 0: no scans
   size_t points_per_scan = 500;
-  double imu_rate_hz = 200;        // 0: no IMU
-  bool imu_in_g = false;           // acceleration written in g instead of m/s²
-  double gnss_rate_hz = 1;         // 0: no GNSS
+  double imu_rate_hz = 200;  // 0: no IMU
+  bool imu_in_g = false;     // acceleration written in g instead of m/s²
+  double gnss_rate_hz = 1;   // 0: no GNSS
   // Faults.
-  double imu_gap_start_s = -1;     // IMU samples in [start, start + length) are left out
+  double imu_gap_start_s = -1;  // IMU samples in [start, start + length) are left out
   double imu_gap_length_s = 0;
-  int backwards_scan = -1;         // this scan's stamp is half a period before the previous one
-  int empty_scan = -1;             // this scan has only NaN points
-  size_t nan_points_per_scan = 0;  // the first points of every scan are NaN
-  size_t near_points_per_scan = 0; // the next ones are 0.1 m from the sensor
-  bool no_xyz = false;             // scans carry fields a, b, c instead of x, y, z
+  int backwards_scan = -1;          // this scan's stamp is half a period before the previous one
+  int empty_scan = -1;              // this scan has only NaN points
+  size_t nan_points_per_scan = 0;   // the first points of every scan are NaN
+  size_t near_points_per_scan = 0;  // the next ones are 0.1 m from the sensor
+  bool no_xyz = false;              // scans carry fields a, b, c instead of x, y, z
   bool big_endian = false;
 };
 

@@ -117,8 +117,7 @@ BagConnection ParseConnection(const Fields& header, const uint8_t* data, uint32_
   return c;
 }
 
-std::string Decompress(const std::string& compression, std::vector<uint8_t>& in,
-                       std::vector<uint8_t>* out) {
+std::string Decompress(const std::string& compression, std::vector<uint8_t>& in, std::vector<uint8_t>* out) {
   if (compression == "none") {
     if (in.size() != out->size()) return "uncompressed chunk size mismatch";
     *out = in;

@@ -22,8 +22,8 @@ struct BagConnection {
 
 // The magic line and the file header record.
 struct BagFileHead {
-  bool is_bag = false;     // starts with "#ROSBAG V2.0"
-  std::string magic;       // what the file starts with, printable, for messages
+  bool is_bag = false;  // starts with "#ROSBAG V2.0"
+  std::string magic;    // what the file starts with, printable, for messages
   uint64_t file_size = 0;
   uint64_t index_pos = 0;  // 0 until the recorder closed the bag
   uint32_t conn_count = 0, chunk_count = 0;
@@ -46,10 +46,10 @@ class BagScanner {
  public:
   struct Entry {
     uint32_t connection_id = 0;
-    int64_t time_ns = 0;      // receive time recorded in the bag
-    uint32_t chunk = 0;       // index into the chunks read, or kNoChunk
-    uint64_t offset = 0;      // of the message data, in the chunk (or the file)
-    uint32_t size = 0;        // serialized message bytes
+    int64_t time_ns = 0;  // receive time recorded in the bag
+    uint32_t chunk = 0;   // index into the chunks read, or kNoChunk
+    uint64_t offset = 0;  // of the message data, in the chunk (or the file)
+    uint32_t size = 0;    // serialized message bytes
   };
   static constexpr uint32_t kNoChunk = 0xffffffffu;
 

@@ -28,17 +28,13 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
-const char* AccelUnitName(AccelUnit unit) {
-  return unit == AccelUnit::kG ? "g" : "m/s2";
-}
+const char* AccelUnitName(AccelUnit unit) { return unit == AccelUnit::kG ? "g" : "m/s2"; }
 
-double AccelUnitToMs2(AccelUnit unit) {
-  return unit == AccelUnit::kG ? kStandardGravityMs2 : 1.0;
-}
+double AccelUnitToMs2(AccelUnit unit) { return unit == AccelUnit::kG ? kStandardGravityMs2 : 1.0; }
 
 AccelUnitResult DetectAccelUnit(const std::vector<Eigen::Vector3d>& accel_raw,
-                                const std::vector<Eigen::Vector3d>& gyro_rad_s,
-                                const std::string& forced, const std::string& where) {
+                                const std::vector<Eigen::Vector3d>& gyro_rad_s, const std::string& forced,
+                                const std::string& where) {
   if (forced != "auto" && forced != "g" && forced != "m/s2") {
     throw Error(where + ": input.imu_accel_unit must be auto, g or m/s2 (got \"" + forced + "\")");
   }
@@ -56,7 +52,8 @@ AccelUnitResult DetectAccelUnit(const std::vector<Eigen::Vector3d>& accel_raw,
   const std::vector<double>& norms = still.size() >= kMinStillSamples ? still : all;
   if (norms.empty()) {
     if (result.forced) return result;
-    throw Error(where + ": no IMU samples to tell the acceleration unit from; set "
+    throw Error(where +
+                ": no IMU samples to tell the acceleration unit from; set "
                 "input.imu_accel_unit to g or m/s2");
   }
   const double median = Median(norms);
@@ -77,8 +74,8 @@ AccelUnitResult DetectAccelUnit(const std::vector<Eigen::Vector3d>& accel_raw,
     result.unit = AccelUnit::kMetersPerSecond2;
   } else {
     std::ostringstream s;
-    s << where << ": cannot tell the IMU acceleration unit: the mean |accel| over "
-      << result.samples_used << (&norms == &still ? " still" : "") << " samples is " << g
+    s << where << ": cannot tell the IMU acceleration unit: the mean |accel| over " << result.samples_used
+      << (&norms == &still ? " still" : "") << " samples is " << g
       << ", neither ~1 (g) nor ~9.81 (m/s2); set input.imu_accel_unit to g or m/s2";
     throw Error(s.str());
   }

@@ -30,7 +30,7 @@ struct AccelUnitResult {
 // detects). Throws Error naming `where` and input.imu_accel_unit when the
 // gravity magnitude fits neither unit or there are no samples to judge by.
 AccelUnitResult DetectAccelUnit(const std::vector<Eigen::Vector3d>& accel_raw,
-                                const std::vector<Eigen::Vector3d>& gyro_rad_s,
-                                const std::string& forced, const std::string& where);
+                                const std::vector<Eigen::Vector3d>& gyro_rad_s, const std::string& forced,
+                                const std::string& where);
 
 }  // namespace forestinv::io

@@ -15,7 +15,8 @@ std::unique_ptr<SurveyReader> OpenSurvey(const std::string& path, const config::
   if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
   if (std::filesystem::is_directory(path, ec)) {
     if (IsScanFolder(path)) return OpenScanFolder(path, options);
-    throw Error(path + ": not a survey log (a directory without .bin, .pcd or .ply scans, "
+    throw Error(path +
+                ": not a survey log (a directory without .bin, .pcd or .ply scans, "
                 "directly or in velodyne/)");
   }
   const BagFileHead head = ReadBagFileHead(path);

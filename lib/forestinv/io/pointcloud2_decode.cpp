@@ -43,15 +43,24 @@ double Load(const uint8_t* p) {
 template <bool kSwap>
 Loader LoaderFor(uint8_t datatype) {
   switch (datatype) {
-    case kPfInt8: return &Load<int8_t, kSwap>;
-    case kPfUInt8: return &Load<uint8_t, kSwap>;
-    case kPfInt16: return &Load<int16_t, kSwap>;
-    case kPfUInt16: return &Load<uint16_t, kSwap>;
-    case kPfInt32: return &Load<int32_t, kSwap>;
-    case kPfUInt32: return &Load<uint32_t, kSwap>;
-    case kPfFloat32: return &Load<float, kSwap>;
-    case kPfFloat64: return &Load<double, kSwap>;
-    default: return nullptr;
+    case kPfInt8:
+      return &Load<int8_t, kSwap>;
+    case kPfUInt8:
+      return &Load<uint8_t, kSwap>;
+    case kPfInt16:
+      return &Load<int16_t, kSwap>;
+    case kPfUInt16:
+      return &Load<uint16_t, kSwap>;
+    case kPfInt32:
+      return &Load<int32_t, kSwap>;
+    case kPfUInt32:
+      return &Load<uint32_t, kSwap>;
+    case kPfFloat32:
+      return &Load<float, kSwap>;
+    case kPfFloat64:
+      return &Load<double, kSwap>;
+    default:
+      return nullptr;
   }
 }
 
@@ -62,14 +71,22 @@ uint32_t CodeSize(uint8_t datatype) {
 
 FieldType CodeToFieldType(uint8_t datatype) {
   switch (datatype) {
-    case kPfInt8: return FieldType::kInt8;
-    case kPfUInt8: return FieldType::kUInt8;
-    case kPfInt16: return FieldType::kInt16;
-    case kPfUInt16: return FieldType::kUInt16;
-    case kPfInt32: return FieldType::kInt32;
-    case kPfUInt32: return FieldType::kUInt32;
-    case kPfFloat64: return FieldType::kFloat64;
-    default: return FieldType::kFloat32;
+    case kPfInt8:
+      return FieldType::kInt8;
+    case kPfUInt8:
+      return FieldType::kUInt8;
+    case kPfInt16:
+      return FieldType::kInt16;
+    case kPfUInt16:
+      return FieldType::kUInt16;
+    case kPfInt32:
+      return FieldType::kInt32;
+    case kPfUInt32:
+      return FieldType::kUInt32;
+    case kPfFloat64:
+      return FieldType::kFloat64;
+    default:
+      return FieldType::kFloat32;
   }
 }
 
@@ -98,9 +115,8 @@ void CheckLayout(const RawPointCloud2& cloud, const std::string& where) {
                   std::to_string(int(f.datatype)));
     }
     if (uint64_t(f.offset) + size > cloud.point_step) {
-      throw Error(where + ": PointCloud2 field '" + f.name + "' (offset " +
-                  std::to_string(f.offset) + ") lies outside point_step " +
-                  std::to_string(cloud.point_step));
+      throw Error(where + ": PointCloud2 field '" + f.name + "' (offset " + std::to_string(f.offset) +
+                  ") lies outside point_step " + std::to_string(cloud.point_step));
     }
   }
   const uint64_t row_bytes = uint64_t(cloud.width) * cloud.point_step;
@@ -110,9 +126,9 @@ void CheckLayout(const RawPointCloud2& cloud, const std::string& where) {
   }
   const uint64_t needed = uint64_t(cloud.height - 1) * cloud.row_step + row_bytes;
   if (cloud.data_size < needed) {
-    throw Error(where + ": PointCloud2 data has " + std::to_string(cloud.data_size) +
-                " bytes but " + std::to_string(cloud.width) + " x " +
-                std::to_string(cloud.height) + " points need " + std::to_string(needed));
+    throw Error(where + ": PointCloud2 data has " + std::to_string(cloud.data_size) + " bytes but " +
+                std::to_string(cloud.width) + " x " + std::to_string(cloud.height) + " points need " +
+                std::to_string(needed));
   }
 }
 
@@ -161,8 +177,7 @@ struct Interpretation {
 
 // Which unit and reference make the values a plausible sweep. False when no
 // unit does (constant or wildly spread values).
-bool Detect(double lo, double hi, int64_t stamp_ns, const Interpretation& nominal,
-            Interpretation* seen) {
+bool Detect(double lo, double hi, int64_t stamp_ns, const Interpretation& nominal, Interpretation* seen) {
   using Ref = PointTimeLayout::Reference;
   const double stamp_s = stamp_ns * 1e-9;
   std::vector<Interpretation> fits, sensor;
@@ -177,7 +192,8 @@ bool Detect(double lo, double hi, int64_t stamp_ns, const Interpretation& nomina
   }
   const Interpretation* best = nullptr;
   for (const auto& f : fits) {
-    if (!best && f.seconds_per_unit == nominal.seconds_per_unit && f.reference == nominal.reference) best = &f;
+    if (!best && f.seconds_per_unit == nominal.seconds_per_unit && f.reference == nominal.reference)
+      best = &f;
   }
   for (const auto& f : fits) {
     if (!best && f.reference == nominal.reference) best = &f;
@@ -251,18 +267,19 @@ PointTimeLayout ChooseTimeLayout(const RawPointCloud2& cloud, const PointCloud2D
     t.seconds_per_unit = nominal.seconds_per_unit;
     t.reference = nominal.reference;
     t.description = Describe(t, cloud.stamp_ns, lo) + " (forced by input.point_time)";
-    if (detected && (seen.seconds_per_unit != nominal.seconds_per_unit || seen.reference != nominal.reference)) {
+    if (detected &&
+        (seen.seconds_per_unit != nominal.seconds_per_unit || seen.reference != nominal.reference)) {
       PointTimeLayout other = t;
       other.seconds_per_unit = seen.seconds_per_unit;
       other.reference = seen.reference;
-      t.warning = "per-point time forced to " + t.description + ", but its " + values.str() +
-                  " look like " + Describe(other, cloud.stamp_ns, lo);
+      t.warning = "per-point time forced to " + t.description + ", but its " + values.str() + " look like " +
+                  Describe(other, cloud.stamp_ns, lo);
     }
     return t;
   }
   if (!detected) {
-    none.warning = std::string("field ") + f->name + " does not look like per-point time (" +
-                   values.str() + "; a sweep should span " + "1 ms to 0.5 s): ignored";
+    none.warning = std::string("field ") + f->name + " does not look like per-point time (" + values.str() +
+                   "; a sweep should span " + "1 ms to 0.5 s): ignored";
     none.description = "none: field " + t.field + " unusable (" + values.str() + ")";
     return none;
   }
@@ -273,8 +290,10 @@ PointTimeLayout ChooseTimeLayout(const RawPointCloud2& cloud, const PointCloud2D
     t.description += " (from the values, not the name: " + values.str() + ")";
   }
   if (t.reference == PointTimeLayout::Reference::kSensorClock) {
-    t.warning = "per-point time is not on the header stamp's clock; assuming the header stamp "
-                "marks the earliest point: " + t.description;
+    t.warning =
+        "per-point time is not on the header stamp's clock; assuming the header stamp "
+        "marks the earliest point: " +
+        t.description;
   }
   return t;
 }
@@ -282,14 +301,13 @@ PointTimeLayout ChooseTimeLayout(const RawPointCloud2& cloud, const PointCloud2D
 }  // namespace
 
 const char* PointFieldCodeName(uint8_t datatype) {
-  static const char* kNames[] = {"?", "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32",
-                                 "float64"};
+  static const char* kNames[] = {"?",     "int8",   "uint8",   "int16",  "uint16",
+                                 "int32", "uint32", "float32", "float64"};
   return datatype >= 1 && datatype <= 8 ? kNames[datatype] : "?";
 }
 
 PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
-                                          const PointCloud2DecodeOptions& options,
-                                          const std::string& where) {
+                                          const PointCloud2DecodeOptions& options, const std::string& where) {
   CheckLayout(cloud, where);
   const RawPointField* fx = Find(cloud, "x");
   const RawPointField* fy = Find(cloud, "y");
@@ -318,10 +336,10 @@ PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
   // The candidate time field is read for every kept point, then interpreted.
   const RawPointField* time_field = nullptr;
   if (options.point_time != "none") {
-    const Convention* c = options.time_layout && options.time_layout->present
-                              ? ConventionNamed(options.time_layout->convention)
-                              : (options.point_time == "auto" ? GuessConvention(cloud)
-                                                              : ConventionNamed(options.point_time));
+    const Convention* c =
+        options.time_layout && options.time_layout->present
+            ? ConventionNamed(options.time_layout->convention)
+            : (options.point_time == "auto" ? GuessConvention(cloud) : ConventionNamed(options.point_time));
     if (c != nullptr) time_field = Find(cloud, c->field);
   }
   const Loader lx = loader(*fx), ly = loader(*fy), lz = loader(*fz);
@@ -356,7 +374,8 @@ PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
       if (lt) raw_time.push_back(time);
     }
   }
-  for (auto& e : extras) scan.cloud.AddField(e.name, CodeToFieldType(e.source->datatype)) = std::move(e.values);
+  for (auto& e : extras)
+    scan.cloud.AddField(e.name, CodeToFieldType(e.source->datatype)) = std::move(e.values);
 
   result.time = ChooseTimeLayout(cloud, options, raw_time, where);
   const PointTimeLayout& t = result.time;

@@ -15,15 +15,21 @@ namespace forestinv::io {
 
 // sensor_msgs/PointField datatype codes.
 enum PointFieldCode : uint8_t {
-  kPfInt8 = 1, kPfUInt8 = 2, kPfInt16 = 3, kPfUInt16 = 4,
-  kPfInt32 = 5, kPfUInt32 = 6, kPfFloat32 = 7, kPfFloat64 = 8,
+  kPfInt8 = 1,
+  kPfUInt8 = 2,
+  kPfInt16 = 3,
+  kPfUInt16 = 4,
+  kPfInt32 = 5,
+  kPfUInt32 = 6,
+  kPfFloat32 = 7,
+  kPfFloat64 = 8,
 };
 
 struct RawPointField {
   std::string name;
-  uint32_t offset = 0;    // bytes from the start of a point
-  uint8_t datatype = 0;   // PointFieldCode
-  uint32_t count = 1;     // elements; only the first is decoded
+  uint32_t offset = 0;   // bytes from the start of a point
+  uint8_t datatype = 0;  // PointFieldCode
+  uint32_t count = 1;    // elements; only the first is decoded
 };
 
 // The PointCloud2 layout. `data` is not owned: it points into the message buffer.
@@ -79,7 +85,6 @@ const char* PointFieldCodeName(uint8_t datatype);
 // x/y/z are missing, the layout does not fit the data, or a forced point_time
 // field is absent.
 PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
-                                          const PointCloud2DecodeOptions& options,
-                                          const std::string& where);
+                                          const PointCloud2DecodeOptions& options, const std::string& where);
 
 }  // namespace forestinv::io

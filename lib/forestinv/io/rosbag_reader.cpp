@@ -202,11 +202,12 @@ class RosbagReader : public SurveyReader {
     summary_.imu_topic = ChooseTopic(kImu, options.imu_topic, "imu");
     summary_.gnss_topic = ChooseTopic(kNavSatFix, options.gnss_topic, "gnss");
     if (summary_.lidar_topic.empty() && options.lidar_topic != "none" && problem_.empty()) {
-      summary_.warnings.push_back("no sensor_msgs/PointCloud2 topic: nothing to map (topics: " +
-                                  TopicList(summary_.topics) + ")");
+      summary_.warnings.push_back(
+          "no sensor_msgs/PointCloud2 topic: nothing to map (topics: " + TopicList(summary_.topics) + ")");
     }
     if (!summary_.lidar_topic.empty()) InspectFirstScan();
     if (!summary_.imu_topic.empty()) InspectImu();
+    CheckClocks();
     std::vector<std::string> topics;
     for (const auto* t : {&summary_.lidar_topic, &summary_.imu_topic, &summary_.gnss_topic}) {
       if (!t->empty()) topics.push_back(*t);
@@ -220,19 +221,26 @@ class RosbagReader : public SurveyReader {
   bool Next(LogMessage* message) override {
     if (!problem_.empty()) throw Error(problem_);
     if (summary_.lidar_topic.empty() && options_.lidar_topic != "none") {
-      throw Error(summary_.path + ": no sensor_msgs/PointCloud2 topic (topics: " +
-                  TopicList(summary_.topics) + ")");
+      throw Error(summary_.path +
+                  ": no sensor_msgs/PointCloud2 topic (topics: " + TopicList(summary_.topics) + ")");
     }
-    while (!exhausted_ && (pending_.empty() || pending_.begin()->first.first > newest_ns_ - kReorderWindowNs)) {
+    while (!exhausted_ &&
+           (pending_.empty() || pending_.begin()->first.first > newest_ns_ - kReorderWindowNs)) {
       exhausted_ = !Pull();
     }
     if (pending_.empty()) return false;
     auto node = pending_.extract(pending_.begin());
     *message = std::move(node.mapped());
     switch (message->kind) {
-      case LogMessage::Kind::kScan: ++stats_.scans; break;
-      case LogMessage::Kind::kImu: ++stats_.imu_samples; break;
-      case LogMessage::Kind::kGnss: ++stats_.gnss_fixes; break;
+      case LogMessage::Kind::kScan:
+        ++stats_.scans;
+        break;
+      case LogMessage::Kind::kImu:
+        ++stats_.imu_samples;
+        break;
+      case LogMessage::Kind::kGnss:
+        ++stats_.gnss_fixes;
+        break;
     }
     return true;
   }
@@ -290,12 +298,14 @@ class RosbagReader : public SurveyReader {
             {f.name, std::string(PointFieldCodeName(f.datatype)) +
                          (f.count > 1 ? "[" + std::to_string(f.count) + "]" : "")});
       }
+      first_scan_stamp_ns_ = raw.stamp_ns;
       const PointCloud2DecodeResult r = DecodePointCloud2(raw, DecodeOptions(), Where(m, 1, raw.stamp_ns));
       summary_.point_time_convention = r.time.description;
       if (!r.time.warning.empty()) summary_.warnings.push_back(r.time.warning);
       if (!r.time.present && options_.point_time != "none") {
         summary_.warnings.push_back("NO PER-POINT TIME in " + summary_.lidar_topic + " (" +
-                                    r.time.description + "): scans cannot be deskewed, so motion "
+                                    r.time.description +
+                                    "): scans cannot be deskewed, so motion "
                                     "during each sweep will smear the map");
       }
     } catch (const std::exception& e) {
@@ -316,20 +326,38 @@ class RosbagReader : public SurveyReader {
         sensor_msgs::Imu imu;
         ser::IStream s = StreamOf(m);
         ser::deserialize(s, imu);
+        if (accel.empty()) first_imu_stamp_ns_ = int64_t(imu.header.stamp.toNSec());
         accel.emplace_back(imu.linear_acceleration.x, imu.linear_acceleration.y, imu.linear_acceleration.z);
         gyro.emplace_back(imu.angular_velocity.x, imu.angular_velocity.y, imu.angular_velocity.z);
       }
-      const AccelUnitResult r = DetectAccelUnit(accel, gyro, options_.imu_accel_unit,
-                                                summary_.path + ": " + summary_.imu_topic);
+      const AccelUnitResult r =
+          DetectAccelUnit(accel, gyro, options_.imu_accel_unit, summary_.path + ": " + summary_.imu_topic);
       accel_to_ms2_ = AccelUnitToMs2(r.unit);
       summary_.imu_accel_unit = AccelUnitName(r.unit);
       summary_.imu_gravity_norm = r.gravity_norm;
     } catch (const std::exception& e) {
-      const std::string what = dynamic_cast<const Error*>(&e) ? e.what() : summary_.path + ": " +
-                               summary_.imu_topic + ": " + e.what();
+      const std::string what = dynamic_cast<const Error*>(&e)
+                                   ? e.what()
+                                   : summary_.path + ": " + summary_.imu_topic + ": " + e.what();
       summary_.warnings.push_back(what);
       if (problem_.empty()) problem_ = what;
     }
+  }
+
+  // A LiDAR stamping with its own clock (time since boot, or PTP without a
+  // grandmaster) puts its scans far from the IMU samples; odometry then finds
+  // no IMU for any scan. Seconds apart is already wrong; say so up front.
+  void CheckClocks() {
+    if (!first_scan_stamp_ns_ || !first_imu_stamp_ns_) return;
+    const double apart_s =
+        (*first_scan_stamp_ns_ + std::llround(options_.lidar_time_offset_s * 1e9) - *first_imu_stamp_ns_) *
+        1e-9;
+    if (std::abs(apart_s) <= 1.0) return;
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "%.3f s", apart_s);
+    summary_.warnings.push_back("the first scan's header stamp is " + std::string(buf) +
+                                " from the first IMU sample's: the LiDAR and IMU clocks differ; set "
+                                "input.lidar_time_offset_s");
   }
 
   std::string Where(const RawMessage& m, uint64_t index, int64_t stamp_ns) const {
@@ -356,8 +384,8 @@ class RosbagReader : public SurveyReader {
     }
     if (is_imu && index > 1 && (stamp_ns - t.last_stamp_ns) * 1e-9 > options_.max_imu_gap_s) {
       throw Error(Where(m, index, stamp_ns) + ": IMU gap of " +
-                  std::to_string((stamp_ns - t.last_stamp_ns) * 1e-9) + " s exceeds input.max_imu_gap_s = " +
-                  std::to_string(options_.max_imu_gap_s));
+                  std::to_string((stamp_ns - t.last_stamp_ns) * 1e-9) +
+                  " s exceeds input.max_imu_gap_s = " + std::to_string(options_.max_imu_gap_s));
     }
     t.last_stamp_ns = stamp_ns;
     return index;
@@ -383,7 +411,8 @@ class RosbagReader : public SurveyReader {
         out.imu.accel_m_s2 *= accel_to_ms2_;
         // REP 145: orientation_covariance[0] = -1 means no orientation estimate.
         out.imu.has_orientation = imu.orientation_covariance[0] != -1.0;
-        out.imu.orientation_xyzw << imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w;
+        out.imu.orientation_xyzw << imu.orientation.x, imu.orientation.y, imu.orientation.z,
+            imu.orientation.w;
       } else {
         sensor_msgs::NavSatFix fix;
         ser::IStream s = StreamOf(m);
@@ -419,7 +448,8 @@ class RosbagReader : public SurveyReader {
       if (!options_.skip_empty_scans) {
         throw Error(where + ": scan has no valid points (" + std::to_string(raw.width * raw.height) +
                     " points, " + std::to_string(r.scan.dropped_invalid) + " NaN/inf, " +
-                    std::to_string(r.dropped_near) + " closer than input.min_range_m); set "
+                    std::to_string(r.dropped_near) +
+                    " closer than input.min_range_m); set "
                     "input.skip_empty_scans to skip such scans");
       }
       ++stats_.skipped_empty_scans;
@@ -439,6 +469,7 @@ class RosbagReader : public SurveyReader {
   std::string problem_;  // thrown by Next(): the bag cannot be processed as configured
   double accel_to_ms2_ = 1.0;
   std::optional<PointTimeLayout> time_layout_;
+  std::optional<int64_t> first_scan_stamp_ns_, first_imu_stamp_ns_;
   std::map<std::string, TopicState> topic_state_;
   // Decoded messages waiting for release, keyed by (stamp, arrival) so equal
   // stamps keep their bag order.
@@ -461,13 +492,13 @@ std::unique_ptr<SurveyReader> OpenRosbag(const std::string& path, const config::
   const BagFileHead head = ReadBagFileHead(path);
   if (!head.is_bag) {
     throw Error(path + ": not a ROS1 bag (" +
-                (head.file_size == 0 ? std::string("empty file")
-                                     : "starts with \"" + head.magic + "\"") +
+                (head.file_size == 0 ? std::string("empty file") : "starts with \"" + head.magic + "\"") +
                 ", expected \"#ROSBAG V2.0\")");
   }
   if (head.IndexInFile()) {
     try {
-      return std::make_unique<RosbagReader>(path, head.file_size, options, std::make_unique<IndexedBackend>(path, head), "");
+      return std::make_unique<RosbagReader>(path, head.file_size, options,
+                                            std::make_unique<IndexedBackend>(path, head), "");
     } catch (const rosbag::BagException&) {
       // The header points at an index that is not (all) there: cut short.
     }
@@ -481,9 +512,11 @@ std::unique_ptr<SurveyReader> OpenRosbag(const std::string& path, const config::
                 static_cast<unsigned long long>(scanner.file_bytes()), entries.size(),
                 entries.empty() ? 0.0 : (entries.back().time_ns - entries.front().time_ns) * 1e-9);
   if (!options.allow_truncated) {
-    throw Error(path + ": truncated bag: " + buf + "; rerun with --allow-truncated to process the readable part");
+    throw Error(path + ": truncated bag: " + buf +
+                "; rerun with --allow-truncated to process the readable part");
   }
-  return std::make_unique<RosbagReader>(path, head.file_size, options, std::move(backend), std::string("truncated bag: ") + buf);
+  return std::make_unique<RosbagReader>(path, head.file_size, options, std::move(backend),
+                                        std::string("truncated bag: ") + buf);
 }
 
 }  // namespace forestinv::io
