@@ -409,13 +409,14 @@ void WriteLas(const std::string& path, const PointCloud& cloud) {
   }
   if (record_length > 65535) throw Error(path + ": " + std::to_string(extras.size()) + " fields exceed the LAS record size");
 
-  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lo = n > 0 ? cloud.xyz[0] : Eigen::Vector3d::Zero();
+  Eigen::Vector3d hi = lo;
   for (size_t i = 0; i < n; ++i) {
     if (!cloud.xyz[i].allFinite()) {
       throw Error(path + ": point " + std::to_string(i) + " has a non-finite coordinate, which LAS cannot store");
     }
-    lo = i == 0 ? cloud.xyz[i] : lo.cwiseMin(cloud.xyz[i]);
-    hi = i == 0 ? cloud.xyz[i] : hi.cwiseMax(cloud.xyz[i]);
+    lo = lo.cwiseMin(cloud.xyz[i]);
+    hi = hi.cwiseMax(cloud.xyz[i]);
   }
   const double scale = 0.001;
   // Offsetting at the floor of the minimum keeps every integer non-negative and
