@@ -24,6 +24,10 @@ class Terrain {
   void AppendMesh(SceneGeometry* geometry) const;
 
  private:
+  // Height and its gradient (dz/dx, dz/dy) in one pass; HeightAt and NormalAt
+  // share it so the normal is the exact derivative of the height.
+  double HeightAndGradient(double x_m, double y_m, Eigen::Vector2d* gradient) const;
+
   config::SceneOptions options_;
   uint64_t seed_;
   // Undulation: a few sinusoids with seeded directions and phases.
@@ -32,6 +36,9 @@ class Terrain {
   };
   Wave waves_[6];
   double slope_gx_ = 0, slope_gy_ = 0;  // dz/dx, dz/dy of the mean plane
+  // Micro-relief: seeded gradient noise, two octaves.
+  uint64_t noise_seed_ = 0;
+  double micro_gain_m_ = 0;  // scales the noise so its peaks reach about micro_relief_m
 };
 
 }  // namespace forestinv::sim
