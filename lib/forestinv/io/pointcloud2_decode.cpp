@@ -321,18 +321,26 @@ PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
   };
   struct Extra {
     const RawPointField* source;
-    const char* name;
     Loader load;
-    std::vector<double> values;
+    std::vector<double>* out;
   };
   std::vector<Extra> extras;
-  auto add_extra = [&](const char* source, const char* name) {
-    if (const RawPointField* f = Find(cloud, source)) extras.push_back({f, name, loader(*f), {}});
-  };
-  add_extra("intensity", fields::kIntensity);
-  add_extra("reflectivity", "reflectivity");
-  add_extra(Find(cloud, "ring") ? "ring" : "line", fields::kRing);
-  add_extra("tag", fields::kTag);
+  PointCloud2DecodeResult result;
+  Scan& scan = result.scan;
+  scan.stamp_ns = cloud.stamp_ns;
+  scan.frame_id = cloud.frame_id;
+  // Fields are created while the cloud is empty, so no values are allocated
+  // twice; their addresses are taken once all exist.
+  std::vector<std::pair<const RawPointField*, const char*>> wanted;
+  for (const auto& [source, name] : {std::pair{"intensity", fields::kIntensity},
+                                     {"reflectivity", "reflectivity"},
+                                     {Find(cloud, "ring") ? "ring" : "line", fields::kRing},
+                                     {"tag", fields::kTag}}) {
+    if (const RawPointField* f = Find(cloud, source)) {
+      scan.cloud.AddField(name, CodeToFieldType(f->datatype));
+      wanted.emplace_back(f, name);
+    }
+  }
   // The candidate time field is read for every kept point, then interpreted.
   const RawPointField* time_field = nullptr;
   if (options.point_time != "none") {
@@ -342,24 +350,37 @@ PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
             : (options.point_time == "auto" ? GuessConvention(cloud) : ConventionNamed(options.point_time));
     if (c != nullptr) time_field = Find(cloud, c->field);
   }
+  if (time_field) scan.cloud.AddField(fields::kTimeOffsetNs, FieldType::kFloat64);
+  for (const auto& [f, name] : wanted) extras.push_back({f, loader(*f), &scan.cloud.FindField(name)->values});
+  std::vector<double>* time_out = time_field ? &scan.cloud.FindField(fields::kTimeOffsetNs)->values : nullptr;
   const Loader lx = loader(*fx), ly = loader(*fy), lz = loader(*fz);
   const Loader lt = time_field ? loader(*time_field) : nullptr;
+  // The usual layout (float32 x, y, z in host order) is read without indirection.
+  const bool plain_xyz =
+      !swap && fx->datatype == kPfFloat32 && fy->datatype == kPfFloat32 && fz->datatype == kPfFloat32;
 
-  PointCloud2DecodeResult result;
-  Scan& scan = result.scan;
-  scan.stamp_ns = cloud.stamp_ns;
-  scan.frame_id = cloud.frame_id;
+  // Sized for every point, written by index, cut to the kept ones at the end.
   const size_t n = size_t(cloud.width) * cloud.height;
-  scan.cloud.xyz.reserve(n);
-  for (auto& e : extras) e.values.reserve(n);
-  std::vector<double> raw_time;
-  raw_time.reserve(time_field ? n : 0);
+  std::vector<Eigen::Vector3d>& xyz_out = scan.cloud.xyz;
+  xyz_out.resize(n);
+  for (auto& e : extras) e.out->resize(n);
+  if (time_out) time_out->resize(n);
   const double min_range2 = options.min_range_m * options.min_range_m;
+  size_t kept = 0;
   for (uint32_t r = 0; r < cloud.height; ++r) {
     const uint8_t* row = cloud.data + size_t(r) * cloud.row_step;
     for (uint32_t c = 0; c < cloud.width; ++c) {
       const uint8_t* p = row + size_t(c) * cloud.point_step;
-      const Eigen::Vector3d xyz(lx(p + fx->offset), ly(p + fy->offset), lz(p + fz->offset));
+      Eigen::Vector3d xyz;
+      if (plain_xyz) {
+        float v[3];
+        std::memcpy(&v[0], p + fx->offset, 4);
+        std::memcpy(&v[1], p + fy->offset, 4);
+        std::memcpy(&v[2], p + fz->offset, 4);
+        xyz = Eigen::Vector3d(v[0], v[1], v[2]);
+      } else {
+        xyz = Eigen::Vector3d(lx(p + fx->offset), ly(p + fy->offset), lz(p + fz->offset));
+      }
       const double time = lt ? lt(p + time_field->offset) : 0.0;
       if (!xyz.allFinite() || !std::isfinite(time)) {
         ++scan.dropped_invalid;
@@ -369,17 +390,20 @@ PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
         ++result.dropped_near;
         continue;
       }
-      scan.cloud.xyz.push_back(xyz);
-      for (auto& e : extras) e.values.push_back(e.load(p + e.source->offset));
-      if (lt) raw_time.push_back(time);
+      xyz_out[kept] = xyz;
+      for (auto& e : extras) (*e.out)[kept] = e.load(p + e.source->offset);
+      if (time_out) (*time_out)[kept] = time;
+      ++kept;
     }
   }
-  for (auto& e : extras)
-    scan.cloud.AddField(e.name, CodeToFieldType(e.source->datatype)) = std::move(e.values);
+  xyz_out.resize(kept);
+  for (auto& e : extras) e.out->resize(kept);
+  if (time_out) time_out->resize(kept);
 
-  result.time = ChooseTimeLayout(cloud, options, raw_time, where);
+  static const std::vector<double> kNoTimes;
+  result.time = ChooseTimeLayout(cloud, options, time_out ? *time_out : kNoTimes, where);
   const PointTimeLayout& t = result.time;
-  scan.has_point_time = t.present && !raw_time.empty();
+  scan.has_point_time = t.present && time_out && !time_out->empty();
   if (scan.has_point_time) {
     const double to_ns = t.seconds_per_unit * 1e9;
     // Subtract in the field's own unit first: absolute nanoseconds (~1.7e18)
@@ -388,10 +412,11 @@ PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
     if (t.reference == PointTimeLayout::Reference::kAbsolute) {
       origin = double(cloud.stamp_ns) * (1e-9 / t.seconds_per_unit);
     } else if (t.reference == PointTimeLayout::Reference::kSensorClock) {
-      origin = *std::min_element(raw_time.begin(), raw_time.end());
+      origin = *std::min_element(time_out->begin(), time_out->end());
     }
-    for (double& v : raw_time) v = (v - origin) * to_ns;
-    scan.cloud.AddField(fields::kTimeOffsetNs, FieldType::kFloat64) = std::move(raw_time);
+    for (double& v : *time_out) v = (v - origin) * to_ns;
+  } else if (time_out) {
+    scan.cloud.RemoveField(fields::kTimeOffsetNs);
   }
   return result;
 }
