@@ -15,3 +15,6 @@ target_include_directories(forestinv_io SYSTEM PRIVATE
 forestinv_module(sim PUBLIC forestinv_config TBB::tbb)
 
 forestinv_module(pipeline PUBLIC forestinv_io forestinv_sim TBB::tbb)
+# Where `simulate --preset NAME` finds configs/sim/NAME.json when the binary
+# runs from the build tree.
+target_compile_definitions(forestinv_pipeline PRIVATE FORESTINV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")

@@ -1,0 +1,23 @@
+#pragma once
+// The simulator's ground truth files (data/README.md documents them):
+// trees.csv, trajectory.tum, dem.tif and truth_map.pcd.
+#include <string>
+#include <vector>
+
+#include "forestinv/core/point_cloud.hpp"
+#include "forestinv/core/raster.hpp"
+#include "forestinv/io/tum.hpp"
+#include "forestinv/sim/ground_truth.hpp"
+#include "forestinv/sim/terrain.hpp"
+
+namespace forestinv::pipeline {
+
+// trees.csv: one row per inventory tree (saplings excluded), ordered by tree_id.
+void WriteTruthTrees(const std::string& path, const std::vector<sim::TreeTruth>& trees);
+// Reads a trees.csv written by WriteTruthTrees (for evaluation and tests).
+std::vector<sim::TreeTruth> ReadTruthTrees(const std::string& path);
+
+// The true DEM sampled from the terrain's height field at cell centres.
+Raster SampleTruthDem(const sim::Terrain& terrain, double cell_size_m);
+
+}  // namespace forestinv::pipeline
