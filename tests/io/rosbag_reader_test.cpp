@@ -170,6 +170,29 @@ TEST(RosbagReader, ImuInGIsConverted) {
   EXPECT_EQ(forced->Summary().imu_accel_unit, "m/s2");
 }
 
+TEST(RosbagReader, ImuUnitThatFitsNothingFailsTheRun) {
+  ScratchDir dir;
+  const std::string path = dir / "odd_imu.bag";
+  {
+    testing::BagWriter w(path, BagCompression::kNone);
+    for (int j = 0; j < 100; ++j) {
+      const int64_t t = 1'000'000'000'000 + j * 10'000'000;
+      w.WriteImu("/imu", t, t, Eigen::Vector3d(0, 0, 4.2), Eigen::Vector3d::Zero());
+    }
+  }
+  config::InputOptions options;
+  options.lidar_topic = "none";
+  auto reader = OpenSurvey(path, options);
+  EXPECT_EQ(reader->Summary().imu_accel_unit, "");
+  EXPECT_TRUE(AnyContains(reader->Summary().warnings, "cannot tell the IMU acceleration unit"));
+  EXPECT_THAT(DrainError(path, options),
+              AllOf(StartsWith(path + ": /imu: cannot tell the IMU acceleration unit"), HasSubstr("is 4.2"),
+                    HasSubstr("set input.imu_accel_unit to g or m/s2")));
+  options.imu_accel_unit = "m/s2";
+  auto forced = OpenSurvey(path, options);
+  EXPECT_EQ(Drain(*forced).imu, 100u);
+}
+
 TEST(RosbagReader, LidarTimeOffsetShiftsScans) {
   ScratchDir dir;
   SurveySpec spec;
