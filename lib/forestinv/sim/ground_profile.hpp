@@ -16,7 +16,9 @@ struct GroundFootprint {
   double wheelbase_m = 1.0;   // front-to-rear contact distance, for pitch
   double track_m = 0.8;       // left-to-right contact distance, for roll
   double smoothing_sigma_m = 0.25;
-  double sample_spacing_m = 0.1;
+  // Fine enough that relief shorter than the smoothing is not aliased into
+  // longer waves.
+  double sample_spacing_m = 0.05;
 };
 
 class GroundProfile {

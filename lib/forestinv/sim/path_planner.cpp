@@ -29,11 +29,18 @@ struct Corners {
   double radius_m = 0;
 };
 
-// Bowtie: centre → (+a, +b) → (+a, −b) → centre → (−a, +b) → (−a, −b) →
-// centre. The centre is listed once (a straight pass, zero turn); the second
-// pass through it is the diagonal from (+a, −b) to (−a, +b).
+// Figure-eight of two rounded rectangles: from the centre up to the top
+// edge, along it to the +x corner, down the +x side, along the bottom edge
+// and diagonally back through the centre; then the same on the −x side. The
+// turns are 90° at the plot corners and ~60° where the diagonals meet the
+// edges (sharper turns would cut the corners by r·(1/cos(turn/2) − 1)).
+// The centre is listed once (a straight pass, zero turn); the second pass
+// through it is the diagonal from (+a/2, −b) to (−a/2, +b).
 Corners LoopCorners(double a, double b) {
-  return {{{0, 0}, {a, b}, {a, -b}, {-a, b}, {-a, -b}}, true, kLoopTurnRadiusM};
+  const double m = 0.5 * a;
+  return {{{0, 0}, {m, b}, {a, b}, {a, -b}, {m, -b}, {-m, b}, {-a, b}, {-a, -b}, {-m, -b}},
+          true,
+          kLoopTurnRadiusM};
 }
 
 // Lanes along the first coordinate; `swap` maps them to world y.

@@ -3,11 +3,14 @@
 // arc-length parameterised C2 curve (so a constant speed along it gives a
 // continuous velocity and acceleration).
 //
-//   loop       closed figure-eight ("bowtie"), corners `path_inset_m` inside
-//              the plot edge: up the +x side, diagonally through the centre,
-//              up the −x side, diagonally back. Seen from inside and from
-//              every side; crosses itself at the centre, so a loop closure
-//              is possible twice per lap. s = 0 is the centre crossing.
+//   loop       closed figure-eight, `path_inset_m` inside the plot edge: from
+//              the centre up to the +y edge, round the +x half (along the
+//              edges, 3 m turns at the corners), diagonally back through the
+//              centre, round the −x half the other way, back to the centre.
+//              Drives every side and crosses the middle twice per lap (the
+//              two diagonals cross at the centre), so the plot is seen from
+//              inside and revisited: loop closures are possible. s = 0 is the
+//              centre crossing. ~100 m per lap on a 25 m plot (inset 2 m).
 //   lawnmower  open: parallel lanes along the longer plot axis, 5–8 m apart,
 //              joined by U-turns, `path_inset_m` inside the plot edge.
 //   transect   open: a gentle S-curve along the longer axis through the plot
