@@ -1,5 +1,6 @@
 #include "forestinv/sim/beam_return.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -28,6 +29,9 @@ constexpr float kIntensityNoise = 3.0f;  // 1-sigma, in 0..255 counts
 // Incidence tangent cap for the continuous-surface spread: beyond ~89.4° a
 // surface is edge-on and counts as an edge.
 constexpr float kMaxIncidenceTan = 100.0f;
+// The spread above is first order in the footprint angle and falls short at
+// steep incidence; the margin keeps a tilted wall from reading as an edge.
+constexpr float kSpreadMargin = 1.5f;
 
 struct Sample {
   RayHit hit;
@@ -116,8 +120,9 @@ BeamReturn TraceBeam(const RayCaster& caster, const SceneGeometry& geometry,
     const RayHit& h = samples[i].hit;
     if (!h.hit) continue;
     const float behind_m = h.range_m - near_hit.range_m;
-    const bool on_near = behind_m <= kSameSurfaceM ||
-                         (h.tag == near_hit.tag && behind_m <= continuous_spread_m);
+    const float allowance_m =
+        kSameSurfaceM + (h.tag == near_hit.tag ? kSpreadMargin * continuous_spread_m : 0.0f);
+    const bool on_near = behind_m <= allowance_m;
     if (on_near) {
       near_group.Add(samples[i]);
     } else {

@@ -7,11 +7,11 @@
 // centre ray and four rays on its edge, at a per-beam random rotation; each
 // sample carries a fifth of the beam's energy. The nearest hit defines the
 // near surface; a sample belongs to it when its range is within
-// kSameSurfaceM of the nearest, or when it hit the same surface (tag) within
-// the range spread a continuous surface tilted at the nearest sample's
-// incidence angle gives across the footprint (so grazing ground is not taken
-// for an edge). Everything else — hits on other surfaces behind, and misses —
-// is the far part.
+// kSameSurfaceM of the nearest, plus — when it hit the same surface (tag) —
+// 1.5× the range spread a continuous surface tilted at the nearest sample's
+// incidence angle gives across the footprint (so grazing ground and oblique
+// walls are not taken for edges). Everything else — hits on other surfaces
+// behind, and misses — is the far part.
 //
 //  * Whole footprint on the near surface: an ordinary return at the centre
 //    ray's range.

@@ -24,13 +24,15 @@ constexpr double kMaxElevationRad = 52 * kDegToRad;
 constexpr double kGoldenRatio = 1.6180339887498949;
 constexpr double kAzimuthRevPerS = 10.0 / kGoldenRatio;  // ≈ 6.18 rev/s
 const double kFastElevationHz = 80 * kPi;                // ≈ 251.3 Hz
-const double kSlowElevationHz = 23 * std::sqrt(3.0);     // ≈ 39.8 Hz
-// Share of the elevation swing from each term; they sum to 1 so the trace
-// reaches the FoV limits but never leaves them. The slow term moves where the
-// fast one turns round, which spreads the dwell that a single sinusoid would
-// pile up at the FoV edges.
-constexpr double kFastShare = 0.7;
-constexpr double kSlowShare = 0.3;
+const double kSlowWobbleHz = 23 * std::sqrt(3.0);        // ≈ 39.8 Hz
+// The slow term wobbles the fast oscillation's phase (rad), so successive
+// passes are unevenly spaced, like the beat of two rotating prisms.
+constexpr double kWobbleRad = 1.3;
+// Elevation swing shape: asin(k·sin φ) / asin(k) is a triangle wave with
+// rounded turns. Near k = 1 it dwells evenly over the whole field of view
+// (a plain sinusoid would pile points up at −7° and +52°), while k < 1 keeps
+// the mirror motion smooth.
+constexpr double kTurnSharpness = 0.97;
 
 // Fractional part, so phases stay accurate after hours of firing time.
 double Frac(double x) { return x - std::floor(x); }
@@ -49,9 +51,10 @@ Beam Mid360Model::BeamAt(int64_t point_index) const {
   // Lines are a quarter turn apart in azimuth and start their elevation
   // oscillations at unrelated phases.
   const double azimuth_turns = Frac(kAzimuthRevPerS * t + 0.25 * line);
-  const double fast_phase = kTwoPi * Frac(kFastElevationHz * t + 0.381966 * line);
-  const double slow_phase = kTwoPi * Frac(kSlowElevationHz * t + 0.414214 * line);
-  const double swing = kFastShare * std::sin(fast_phase) + kSlowShare * std::sin(slow_phase);
+  const double wobble = kWobbleRad * std::sin(kTwoPi * Frac(kSlowWobbleHz * t + 0.414214 * line));
+  const double fast_phase = kTwoPi * Frac(kFastElevationHz * t + 0.381966 * line) + wobble;
+  const double swing =
+      std::asin(kTurnSharpness * std::sin(fast_phase)) / std::asin(kTurnSharpness);
   const double mid = 0.5 * (kMaxElevationRad + kMinElevationRad);
   const double half = 0.5 * (kMaxElevationRad - kMinElevationRad);
   Beam beam;

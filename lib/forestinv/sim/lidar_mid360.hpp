@@ -5,8 +5,9 @@
 // in a rational ratio, so the pattern never closes: one frame samples a
 // sparse set of wavy traces and successive frames fill the gaps. This model
 // reproduces that behaviour, not Livox's exact trace: each line sweeps in
-// azimuth at a steady rate and oscillates in elevation as the sum of two
-// sinusoids (the way two rotating prisms add, cf. Risley prism scanners),
+// azimuth at a steady rate and swings in elevation as a rounded triangle
+// wave (even dwell over the whole FoV) whose phase a slower term wobbles
+// (the beat of two rotating prisms, cf. Risley prism scanners),
 // with all rates mutually irrational. The pattern is a function of absolute
 // firing time, so frame k continues exactly where frame k − 1 stopped.
 #include "forestinv/sim/lidar_model.hpp"

@@ -1,5 +1,6 @@
 #include "forestinv/sim/ray_caster.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>

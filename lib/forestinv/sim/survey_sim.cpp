@@ -158,8 +158,10 @@ int64_t NumSurveyFrames(const Trajectory& trajectory, const LidarModel& model) {
   const double period_s = 1.0 / model.FrameRateHz();
   const double duration_s = trajectory.DurationS();
   if (!(duration_s > 0)) return 0;
-  auto n = static_cast<int64_t>(std::floor(duration_s / period_s));
-  while (n > 0 && static_cast<double>(n) * period_s > duration_s) --n;
+  // 0.3 s / 0.1 s is 2.9999999999999996 in doubles: a frame ending within
+  // a nanosecond of the end still counts (its beams fire strictly before).
+  auto n = static_cast<int64_t>(std::floor(duration_s / period_s + 1e-9));
+  while (n > 0 && static_cast<double>(n) * period_s > duration_s + 1e-9) --n;
   return n;
 }
 
