@@ -55,8 +55,7 @@ TEST(SimPlatformOptionsTest, PlatformRejectsBadValuesNamingTheKey) {
   ExpectRejected<PlatformOptions>(F([](auto& o) { o.bump_amplitude_deg = -1; }),
                                   "bump_amplitude_deg");
   ExpectRejected<PlatformOptions>(F([](auto& o) { o.bob_amplitude_m = 2; }), "bob_amplitude_m");
-  ExpectRejected<PlatformOptions>(F([](auto& o) { o.step_frequency_hz = 0; }),
-                                  "step_frequency_hz");
+  ExpectRejected<PlatformOptions>(F([](auto& o) { o.step_frequency_hz = 0; }), "step_frequency_hz");
   ExpectRejected<PlatformOptions>(F([](auto& o) { o.path_inset_m = -0.5; }), "path_inset_m");
 }
 

@@ -54,7 +54,7 @@ double Std(const std::vector<double>& x) {
 
 TEST(ImuSynthTest, AtRestTheAccelerometerReadsGravityUp) {
   const StaticTrajectory still(2.0);
-  const auto samples = SynthesizeImu(still, NoiseFree(), kStandardGravity_m_s2, 1, 1000);
+  const auto samples = SynthesizeImu(still, NoiseFree(), kStandardGravityMs2, 1, 1000);
   ASSERT_EQ(samples.size(), 401u);  // 0, 5 ms, …, 2 s at 200 Hz
   EXPECT_EQ(samples[0].stamp_ns, 1000);
   EXPECT_EQ(samples[400].stamp_ns, 1000 + 2'000'000'000);
@@ -73,10 +73,10 @@ TEST(ImuSynthTest, WhiteNoiseHasTheDiscreteSigmaOfItsDensity) {
   config::ImuSimOptions o = NoiseFree();
   o.gyro_noise_rad_s_sqrt_hz = 1.7e-4;
   o.accel_noise_m_s2_sqrt_hz = 2.0e-3;
-  const auto samples = SynthesizeImu(StaticTrajectory(100.0), o, kStandardGravity_m_s2, 9, 0);
+  const auto samples = SynthesizeImu(StaticTrajectory(100.0), o, kStandardGravityMs2, 9, 0);
   const Eigen::Vector3d gravity_body =
       StaticTrajectory(1).StateAt(0).world_from_body.linear().transpose() *
-      Eigen::Vector3d(0, 0, kStandardGravity_m_s2);
+      Eigen::Vector3d(0, 0, kStandardGravityMs2);
   for (int axis = 0; axis < 3; ++axis) {
     std::vector<double> gyro, accel;
     for (const ImuSample& s : samples) {
@@ -97,7 +97,7 @@ TEST(ImuSynthTest, BiasesStartSpreadAndRandomWalk) {
   std::vector<double> gyro0, accel0;
   for (uint64_t seed = 0; seed < 400; ++seed) {
     std::vector<ImuBiasSample> truth;
-    SynthesizeImu(StaticTrajectory(0.01), o, kStandardGravity_m_s2, seed, 0, &truth);
+    SynthesizeImu(StaticTrajectory(0.01), o, kStandardGravityMs2, seed, 0, &truth);
     for (int axis = 0; axis < 3; ++axis) {
       gyro0.push_back(truth[0].gyro_bias_rad_s(axis));
       accel0.push_back(truth[0].accel_bias_m_s2(axis));
@@ -112,10 +112,10 @@ TEST(ImuSynthTest, BiasesStartSpreadAndRandomWalk) {
   o.accel_bias_walk_m_s3_sqrt_hz = 3e-4;
   std::vector<ImuBiasSample> truth;
   const StaticTrajectory still(50.0);
-  const auto samples = SynthesizeImu(still, o, kStandardGravity_m_s2, 4, 0, &truth);
+  const auto samples = SynthesizeImu(still, o, kStandardGravityMs2, 4, 0, &truth);
   ASSERT_EQ(truth.size(), samples.size());
   const Eigen::Vector3d gravity_body = still.StateAt(0).world_from_body.linear().transpose() *
-                                       Eigen::Vector3d(0, 0, kStandardGravity_m_s2);
+                                       Eigen::Vector3d(0, 0, kStandardGravityMs2);
   std::vector<double> gyro_steps, accel_steps;
   for (size_t k = 0; k < samples.size(); ++k) {
     EXPECT_NEAR((samples[k].gyro_rad_s - truth[k].gyro_bias_rad_s).norm(), 0, 1e-15);
@@ -134,9 +134,9 @@ TEST(ImuSynthTest, BiasesStartSpreadAndRandomWalk) {
 TEST(ImuSynthTest, DeterministicPerSeed) {
   const config::ImuSimOptions o;  // default noise and biases
   const StaticTrajectory still(1.0);
-  const auto a = SynthesizeImu(still, o, kStandardGravity_m_s2, 5, 0);
-  const auto b = SynthesizeImu(still, o, kStandardGravity_m_s2, 5, 0);
-  const auto c = SynthesizeImu(still, o, kStandardGravity_m_s2, 6, 0);
+  const auto a = SynthesizeImu(still, o, kStandardGravityMs2, 5, 0);
+  const auto b = SynthesizeImu(still, o, kStandardGravityMs2, 5, 0);
+  const auto c = SynthesizeImu(still, o, kStandardGravityMs2, 6, 0);
   ASSERT_EQ(a.size(), b.size());
   for (size_t k = 0; k < a.size(); ++k) {
     EXPECT_EQ(a[k].gyro_rad_s, b[k].gyro_rad_s);
@@ -145,7 +145,7 @@ TEST(ImuSynthTest, DeterministicPerSeed) {
   EXPECT_NE(a[0].gyro_rad_s, c[0].gyro_rad_s);
   config::ImuSimOptions bad;
   bad.rate_hz = -1;
-  EXPECT_THROW(SynthesizeImu(still, bad, kStandardGravity_m_s2, 5, 0), Error);
+  EXPECT_THROW(SynthesizeImu(still, bad, kStandardGravityMs2, 5, 0), Error);
 }
 
 // Strapdown integration of the noise-free IMU (RK4 on attitude quaternion,
@@ -180,7 +180,7 @@ struct IntegrationError {
 IntegrationError IntegrateBack(const Trajectory& traj, double rate_hz) {
   config::ImuSimOptions o = NoiseFree();
   o.rate_hz = rate_hz;
-  const double g = kStandardGravity_m_s2;
+  const double g = kStandardGravityMs2;
   const auto samples = SynthesizeImu(traj, o, g, 1, 0);
   const BodyState start = traj.StateAt(0);
   Strapdown x{Eigen::Quaterniond(start.world_from_body.linear()), start.velocity_world_m_s,

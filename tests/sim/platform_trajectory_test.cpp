@@ -54,12 +54,12 @@ void ExpectConsistentDerivatives(const PlatformTrajectory& traj, const std::stri
     const BodyState s = traj.StateAt(t);
     const Eigen::Vector3d v_fd = Derivative(position, t, h);
     const Eigen::Vector3d a_fd = Derivative(velocity, t, h);
-    const Eigen::Vector3d w_fd = Vee(s.world_from_body.linear().transpose() *
-                                     Derivative(rotation, t, h));
-    worst_v = std::max(worst_v, (v_fd - s.velocity_world_m_s).norm() /
-                                    (s.velocity_world_m_s.norm() + 1e-3));
-    worst_a = std::max(worst_a, (a_fd - s.accel_world_m_s2).norm() /
-                                    (s.accel_world_m_s2.norm() + 1e-3));
+    const Eigen::Vector3d w_fd =
+        Vee(s.world_from_body.linear().transpose() * Derivative(rotation, t, h));
+    worst_v = std::max(worst_v,
+                       (v_fd - s.velocity_world_m_s).norm() / (s.velocity_world_m_s.norm() + 1e-3));
+    worst_a =
+        std::max(worst_a, (a_fd - s.accel_world_m_s2).norm() / (s.accel_world_m_s2.norm() + 1e-3));
     worst_w = std::max(worst_w, (w_fd - s.angular_velocity_body_rad_s).norm() /
                                     (s.angular_velocity_body_rad_s.norm() + 1e-3));
   }
@@ -134,7 +134,8 @@ TEST(PlatformTrajectoryTest, LoopClosesAndRepeatsTransectDoesNot) {
   EXPECT_DOUBLE_EQ(laps.DurationS(), o.duration_s);
   for (double t = 10; t < 40; t += 3.1) {
     const BodyState a = laps.StateAt(t), b = laps.StateAt(t + lap_m / o.speed_m_s);
-    EXPECT_NEAR((a.world_from_body.translation() - b.world_from_body.translation()).norm(), 0, 1e-9);
+    EXPECT_NEAR((a.world_from_body.translation() - b.world_from_body.translation()).norm(), 0,
+                1e-9);
     EXPECT_NEAR((a.velocity_world_m_s - b.velocity_world_m_s).norm(), 0, 1e-9);
   }
 
@@ -245,12 +246,14 @@ TEST(PlatformTrajectoryTest, BackpackIsCarriedUprightAndBobsAtTheStepFrequency) 
 
 TEST(PlatformTrajectoryTest, SameSeedSameMotionOtherSeedOtherBumps) {
   const auto o = Options("vehicle", "loop", 40);
-  const PlatformTrajectory a(o, 25, 25, Hills, 42), b(o, 25, 25, Hills, 42), c(o, 25, 25, Hills, 43);
+  const PlatformTrajectory a(o, 25, 25, Hills, 42), b(o, 25, 25, Hills, 42),
+      c(o, 25, 25, Hills, 43);
   double difference = 0;
   for (double t = 0; t < 40; t += 0.77) {
     EXPECT_EQ(a.StateAt(t).world_from_body.matrix(), b.StateAt(t).world_from_body.matrix());
     EXPECT_EQ(a.StateAt(t).angular_velocity_body_rad_s, b.StateAt(t).angular_velocity_body_rad_s);
-    difference += (a.StateAt(t).world_from_body.linear() - c.StateAt(t).world_from_body.linear()).norm();
+    difference +=
+        (a.StateAt(t).world_from_body.linear() - c.StateAt(t).world_from_body.linear()).norm();
   }
   EXPECT_GT(difference, 1e-3);
 }

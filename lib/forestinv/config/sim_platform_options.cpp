@@ -40,8 +40,8 @@ bool PlatformOptions::Check(std::string* why) const {
   }
   if (!NonNegative(still_start_s)) return Fail(why, "still_start_s", ">= 0", still_start_s);
   if (!Positive(duration_s) || !(duration_s > still_start_s)) {
-    return Fail(why, "duration_s", "> 0 and longer than still_start_s (" +
-                                       std::to_string(still_start_s) + " s)",
+    return Fail(why, "duration_s",
+                "> 0 and longer than still_start_s (" + std::to_string(still_start_s) + " s)",
                 duration_s);
   }
   if (!Positive(sensor_height_m)) return Fail(why, "sensor_height_m", "> 0", sensor_height_m);

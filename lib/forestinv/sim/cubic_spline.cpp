@@ -78,9 +78,8 @@ UniformCubicSpline<D>::UniformCubicSpline(std::vector<Vec> values, double spacin
     : values_(std::move(values)), spacing_(spacing), closed_(closed) {
   const size_t min_values = closed_ ? 3 : 2;
   if (!(spacing_ > 0) || values_.size() < min_values) {
-    throw Error("UniformCubicSpline: need spacing > 0 and at least " +
-                std::to_string(min_values) + " values (got " + std::to_string(values_.size()) +
-                ")");
+    throw Error("UniformCubicSpline: need spacing > 0 and at least " + std::to_string(min_values) +
+                " values (got " + std::to_string(values_.size()) + ")");
   }
   const size_t n = values_.size();
   length_ = spacing_ * static_cast<double>(closed_ ? n : n - 1);
@@ -111,8 +110,7 @@ typename UniformCubicSpline<D>::Sample UniformCubicSpline<D>::Evaluate(double u)
 }
 
 template <int D>
-typename UniformCubicSpline<D>::Sample UniformCubicSpline<D>::OnInterval(size_t i,
-                                                                         double t) const {
+typename UniformCubicSpline<D>::Sample UniformCubicSpline<D>::OnInterval(size_t i, double t) const {
   const size_t j = (i + 1) % values_.size();
   const double h = spacing_;
   const double s = 1.0 - t;

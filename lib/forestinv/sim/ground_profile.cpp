@@ -17,7 +17,8 @@ GroundProfile::GroundProfile(const PlannedPath& path,
   // Open paths are sampled 4σ past both ends (along the end tangents, where
   // the path spline continues straight), so the smoothing window is whole
   // everywhere on [0, length].
-  const long pad = path.closed ? 0 : static_cast<long>(std::ceil(4 * footprint.smoothing_sigma_m / step)) + 1;
+  const long pad =
+      path.closed ? 0 : static_cast<long>(std::ceil(4 * footprint.smoothing_sigma_m / step)) + 1;
   const long first = -pad, last = path.closed ? n - 1 : n + pad;
   std::vector<Eigen::Vector3d> samples;
   samples.reserve(static_cast<size_t>(last - first + 1));
@@ -28,8 +29,8 @@ GroundProfile::GroundProfile(const PlannedPath& path,
     auto height = [&](const Eigen::Vector2d& xy) { return ground_height_m(xy.x(), xy.y()); };
     const Eigen::Vector2d half_base = 0.5 * footprint.wheelbase_m * along;
     const Eigen::Vector2d half_track = 0.5 * footprint.track_m * left;
-    const double pitch =
-        std::atan2(height(p.value + half_base) - height(p.value - half_base), footprint.wheelbase_m);
+    const double pitch = std::atan2(height(p.value + half_base) - height(p.value - half_base),
+                                    footprint.wheelbase_m);
     // The cross slope measured horizontally, tan(φ) = g_left, would tilt the
     // pitched body's y axis out of the ground plane; for a plane z = g·xy the
     // body y axis lies in it when tan(φ) = g_left·cos(pitch).

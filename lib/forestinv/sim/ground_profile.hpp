@@ -13,8 +13,8 @@
 namespace forestinv::sim {
 
 struct GroundFootprint {
-  double wheelbase_m = 1.0;   // front-to-rear contact distance, for pitch
-  double track_m = 0.8;       // left-to-right contact distance, for roll
+  double wheelbase_m = 1.0;  // front-to-rear contact distance, for pitch
+  double track_m = 0.8;      // left-to-right contact distance, for roll
   double smoothing_sigma_m = 0.25;
   // Fine enough that relief shorter than the smoothing is not aliased into
   // longer waves.
@@ -30,7 +30,8 @@ class GroundProfile {
 
   GroundProfile() = default;
   // Calls ground_height_m only here; nothing of it is kept.
-  GroundProfile(const PlannedPath& path, const std::function<double(double, double)>& ground_height_m,
+  GroundProfile(const PlannedPath& path,
+                const std::function<double(double, double)>& ground_height_m,
                 const GroundFootprint& footprint);
 
   // s wraps for a closed path; an open one continues along its end tangents.

@@ -43,8 +43,8 @@ class NormalSource {
 }  // namespace
 
 std::vector<ImuSample> SynthesizeImu(const Trajectory& trajectory,
-                                     const config::ImuSimOptions& options,
-                                     double gravity_m_s2, uint64_t seed, int64_t start_stamp_ns,
+                                     const config::ImuSimOptions& options, double gravity_m_s2,
+                                     uint64_t seed, int64_t start_stamp_ns,
                                      std::vector<ImuBiasSample>* true_biases) {
   std::string why;
   if (!options.Check(&why)) throw Error("imu." + why);
@@ -94,7 +94,7 @@ std::vector<ImuSample> SynthesizeImu(const Trajectory& trajectory,
 
 double AccelUnitScale(const std::string& accel_unit) {
   if (accel_unit == "m/s2") return 1.0;
-  if (accel_unit == "g") return 1.0 / kStandardGravity_m_s2;
+  if (accel_unit == "g") return 1.0 / kStandardGravityMs2;
   throw Error("imu.accel_unit: must be m/s2 or g (got \"" + accel_unit + "\")");
 }
 

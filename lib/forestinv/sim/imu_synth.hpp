@@ -22,7 +22,7 @@
 
 namespace forestinv::sim {
 
-inline constexpr double kStandardGravity_m_s2 = 9.80665;
+inline constexpr double kStandardGravityMs2 = 9.80665;  // m/s², as io::kStandardGravityMs2
 
 // The true biases in effect for one sample (same index as the samples).
 struct ImuBiasSample {
@@ -37,8 +37,8 @@ struct ImuBiasSample {
 // receives the biases of every sample. Throws Error naming imu.<key> for bad
 // options.
 std::vector<ImuSample> SynthesizeImu(const Trajectory& trajectory,
-                                     const config::ImuSimOptions& options,
-                                     double gravity_m_s2, uint64_t seed, int64_t start_stamp_ns,
+                                     const config::ImuSimOptions& options, double gravity_m_s2,
+                                     uint64_t seed, int64_t start_stamp_ns,
                                      std::vector<ImuBiasSample>* true_biases = nullptr);
 
 // Factor from m/s² to the unit written for the accelerometer: 1 for "m/s2",

@@ -13,8 +13,8 @@ namespace {
 using Eigen::Vector2d;
 
 constexpr double kLoopTurnRadiusM = 3.0;
-constexpr double kLaneSpacingTargetM = 6.5;   // lanes end up 5–8 m apart
-constexpr double kTransectOvershootM = 5.0;   // beyond each plot edge
+constexpr double kLaneSpacingTargetM = 6.5;  // lanes end up 5–8 m apart
+constexpr double kTransectOvershootM = 5.0;  // beyond each plot edge
 constexpr double kTransectTurnRadiusM = 20.0;
 constexpr double kTransectSwayFraction = 0.1;  // of the half width, for the S-curve
 constexpr double kMinTurnRadiusM = 0.5;
@@ -45,7 +45,8 @@ Corners LoopCorners(double a, double b) {
 
 // Lanes along the first coordinate; `swap` maps them to world y.
 Corners LawnmowerCorners(double a_long, double b_short, bool swap) {
-  const int lanes = std::max(2, static_cast<int>(std::lround(2 * b_short / kLaneSpacingTargetM)) + 1);
+  const int lanes =
+      std::max(2, static_cast<int>(std::lround(2 * b_short / kLaneSpacingTargetM)) + 1);
   const double spacing = 2 * b_short / (lanes - 1);
   Corners c;
   for (int j = 0; j < lanes; ++j) {
@@ -76,9 +77,9 @@ Corners TransectCorners(double half_long, double b_short, bool swap) {
 // One line or circular arc of the filleted polyline.
 struct Piece {
   Vector2d start = Vector2d::Zero();
-  Vector2d end = Vector2d::Zero();      // lines
-  Vector2d centre = Vector2d::Zero();   // arcs
-  double radius_m = 0;                  // 0 for a line
+  Vector2d end = Vector2d::Zero();     // lines
+  Vector2d centre = Vector2d::Zero();  // arcs
+  double radius_m = 0;                 // 0 for a line
   double start_angle_rad = 0, sweep_rad = 0;
   double LengthM() const {
     return radius_m > 0 ? radius_m * std::abs(sweep_rad) : (end - start).norm();
@@ -114,7 +115,8 @@ std::vector<Piece> Fillet(const Corners& corners) {
     if (factors > 0) radius = std::min(radius, 0.98 * (c[j] - c[i]).norm() / factors);
   }
   if (radius < kMinTurnRadiusM) {
-    throw Error("platform.path_inset_m: the plot minus the inset is too small for the path's turns");
+    throw Error(
+        "platform.path_inset_m: the plot minus the inset is too small for the path's turns");
   }
   std::vector<Vector2d> tangent_in(c), tangent_out(c);
   for (size_t i = 0; i < m; ++i) {
@@ -178,7 +180,8 @@ double ArcLength(const UniformCubicSpline<2>& spline, double u0, double u1) {
                                      0.4786286704993665, 0.2369268850561891};
   const double mid = 0.5 * (u0 + u1), half = 0.5 * (u1 - u0);
   double sum = 0;
-  for (int k = 0; k < 5; ++k) sum += kWeights[k] * spline.Evaluate(mid + half * kNodes[k]).d1.norm();
+  for (int k = 0; k < 5; ++k)
+    sum += kWeights[k] * spline.Evaluate(mid + half * kNodes[k]).d1.norm();
   return sum * half;
 }
 

@@ -110,7 +110,8 @@ BodyState PlatformTrajectory::StateAt(double t_s) const {
   const WaveSum bob = Sum(bob_waves_, s);
 
   BodyState state;
-  const Eigen::Vector3d p(xy.value.x(), xy.value.y(), ground.value(0) + sensor_height_m_ + bob.value);
+  const Eigen::Vector3d p(xy.value.x(), xy.value.y(),
+                          ground.value(0) + sensor_height_m_ + bob.value);
   const Eigen::Vector3d dp_ds(xy.d1.x(), xy.d1.y(), ground.d1(0) + bob.d1);
   const Eigen::Vector3d d2p_ds2(xy.d2.x(), xy.d2.y(), ground.d2(0) + bob.d2);
   state.velocity_world_m_s = dp_ds * s_dot;
@@ -124,8 +125,7 @@ BodyState PlatformTrajectory::StateAt(double t_s) const {
   const double tangent_sq = xy.d1.squaredNorm();
   const double psi = std::atan2(xy.d1.y(), xy.d1.x()) + yaw_sway.value;
   // dψ/ds of the tangent angle is the signed curvature (x'y'' − y'x'')/|p'|².
-  const double dpsi_ds =
-      (xy.d1.x() * xy.d2.y() - xy.d1.y() * xy.d2.x()) / tangent_sq + yaw_sway.d1;
+  const double dpsi_ds = (xy.d1.x() * xy.d2.y() - xy.d1.y() * xy.d2.x()) / tangent_sq + yaw_sway.d1;
   const double terrain_pitch = vehicle_ ? ground.value(1) : 0.0;
   const double terrain_pitch_ds = vehicle_ ? ground.d1(1) : 0.0;
   const double terrain_roll = vehicle_ ? ground.value(2) : 0.0;

@@ -53,6 +53,7 @@ class PlatformTrajectory final : public Trajectory {
                      const std::function<double(double, double)>& ground_height_m, uint64_t seed);
 
   double DurationS() const override { return duration_s_; }
+  // Pure function of t (no caches), so safe to call from several threads.
   BodyState StateAt(double t_s) const override;
 
   const PlannedPath& Path() const { return path_; }

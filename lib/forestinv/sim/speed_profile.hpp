@@ -6,9 +6,9 @@
 namespace forestinv::sim {
 
 struct PathMotion {
-  double s_m = 0;          // distance along the path
-  double speed_m_s = 0;    // ds/dt
-  double accel_m_s2 = 0;   // d²s/dt²
+  double s_m = 0;         // distance along the path
+  double speed_m_s = 0;   // ds/dt
+  double accel_m_s2 = 0;  // d²s/dt²
 };
 
 class SpeedProfile {
