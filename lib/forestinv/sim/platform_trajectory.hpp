@@ -5,7 +5,9 @@
 //
 // Timeline: at rest for still_start_s (exactly zero velocity and rotation
 // rate, so an IMU sees only gravity, bias and noise), a smooth ramp up to
-// speed_m_s (speed_profile.hpp), cruise, and a smooth stop.
+// speed_m_s (speed_profile.hpp; ≥ 3 s, peak acceleration ≤ 0.3 m/s²), cruise,
+// and a mirrored smooth stop. speed_m_s is the horizontal speed along the
+// path (on a slope the 3-D speed is larger by 1/cos(slope)).
 //   - loop: keeps going round for the whole duration_s (laps repeat) and
 //     stops exactly at duration_s, wherever that is on the loop. It ends at
 //     its start when duration_s = still_start_s + RampS() + n·length/speed.
