@@ -201,14 +201,15 @@ struct Source {
 };
 
 template <typename T>
-void CheckLength(const std::vector<T>& v, bool optional, const char* name, size_t n, const std::string& where) {
+void CheckLength(const std::vector<T>& v, bool optional, const char* name, size_t n,
+                 const std::string& where) {
   if ((optional && v.empty()) || v.size() == n) return;
   throw Error(where + ": " + name + " has " + std::to_string(v.size()) + " values for " + std::to_string(n) +
               " points");
 }
 
-EncodedCloud Encode(const Source& source, const LayoutSpec& spec, int64_t stamp_ns, const std::string& frame_id,
-                    const std::string& where) {
+EncodedCloud Encode(const Source& source, const LayoutSpec& spec, int64_t stamp_ns,
+                    const std::string& frame_id, const std::string& where) {
   const size_t n = source.xyz_m->size();
   // PointCloud2 serialises width, row_step and the data length as uint32.
   if (n > std::numeric_limits<uint32_t>::max() / spec.point_step) {
@@ -258,8 +259,8 @@ const char* DriverLayoutName(DriverLayout layout) {
 }
 
 DriverLayout ParseDriverLayout(const std::string& name) {
-  for (const DriverLayout l :
-       {DriverLayout::kLivoxRos2Driver, DriverLayout::kVelodyne, DriverLayout::kOuster, DriverLayout::kHesai}) {
+  for (const DriverLayout l : {DriverLayout::kLivoxRos2Driver, DriverLayout::kVelodyne, DriverLayout::kOuster,
+                               DriverLayout::kHesai}) {
     if (name == DriverLayoutName(l)) return l;
   }
   throw Error("unknown LiDAR driver layout \"" + name + "\" (expected livox, velodyne, ouster or hesai)");
@@ -282,9 +283,8 @@ EncodedCloud EncodeScan(const ScanPoints& scan, DriverLayout layout) {
   // Offsets follow the stamp (it marks the start of the sweep). A sweep lasts
   // well under a second, so beyond 10 s an absolute time was passed by
   // mistake; Ouster's uint32 nanoseconds end sooner, 4.29 s after the stamp.
-  const int64_t max_offset_ns = layout == DriverLayout::kOuster
-                                    ? int64_t(std::numeric_limits<uint32_t>::max())
-                                    : kMaxOffsetS * kNsPerS;
+  const int64_t max_offset_ns =
+      layout == DriverLayout::kOuster ? int64_t(std::numeric_limits<uint32_t>::max()) : kMaxOffsetS * kNsPerS;
   for (size_t i = 0; i < scan.time_offset_ns.size(); ++i) {
     const int64_t t = scan.time_offset_ns[i];
     if (t < 0 || t > max_offset_ns) {

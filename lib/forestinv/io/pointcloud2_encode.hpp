@@ -56,8 +56,8 @@ struct LabelPoints {
   int64_t stamp_ns = 0;
   std::string frame_id;
   std::vector<Eigen::Vector3f> xyz_m;
-  std::vector<uint8_t> label;     // SemanticClass, one per point
-  std::vector<int32_t> tree_id;   // one per point; -1 for no tree
+  std::vector<uint8_t> label;    // SemanticClass, one per point
+  std::vector<int32_t> tree_id;  // one per point; -1 for no tree
 };
 
 // A PointCloud2 body that owns its bytes.

@@ -5,6 +5,7 @@
 #include <sensor_msgs/NavSatFix.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include <boost/make_shared.hpp>
 #include <cmath>
 #include <map>
 
@@ -13,6 +14,8 @@
 namespace forestinv::io {
 namespace {
 
+// The node name a recording would show as the publisher.
+constexpr const char* kCallerId = "/forestinv";
 // ros::Time keeps unsigned 32-bit seconds: stamps from 1970 to 2106.
 constexpr int64_t kMaxRosTimeNs = int64_t(0xFFFFFFFFLL) * 1'000'000'000 + 999'999'999;
 
@@ -54,15 +57,18 @@ struct RosbagWriter::Impl {
   rosbag::Bag bag;
   bool open = false;
   uint64_t messages = 0;
-  // rosbag would give a topic written with two types two connections, which
-  // readers (ours included) take for one: refuse it instead.
-  std::map<std::string, std::string> topic_types;
+  // One connection header per topic, as `rosbag record` stores it (rosbag's
+  // own default lacks topic, callerid and latching). rosbag would give a topic
+  // written with two types two connections, which readers (ours included)
+  // take for one: a second type is refused instead.
+  std::map<std::string, boost::shared_ptr<ros::M_string>> connection_headers;
 
   std::string Where(const std::string& topic) const { return path + ": " + topic; }
 
   ros::Time RosTime(int64_t ns, const std::string& topic, const char* what) const {
     if (ns < 0 || ns > kMaxRosTimeNs) {
-      throw Error(Where(topic) + ": " + what + " " + std::to_string(ns) + " ns is outside ROS time (0 to 2106)");
+      throw Error(Where(topic) + ": " + what + " " + std::to_string(ns) +
+                  " ns is outside ROS time (0 to 2106)");
     }
     ros::Time t;
     t.fromNSec(uint64_t(ns));
@@ -78,13 +84,22 @@ struct RosbagWriter::Impl {
       throw Error(Where(topic) + ": receive time " + std::to_string(receive_ns) + " ns must be positive");
     }
     const std::string type = ros::message_traits::DataType<Message>::value();
-    const auto known = topic_types.emplace(topic, type).first;
-    if (known->second != type) {
-      throw Error(Where(topic) + ": topic already holds " + known->second + ", cannot also write " + type);
+    auto& header = connection_headers[topic];
+    if (!header) {
+      header = boost::make_shared<ros::M_string>();
+      (*header)["topic"] = topic;
+      (*header)["type"] = type;
+      (*header)["md5sum"] = ros::message_traits::MD5Sum<Message>::value();
+      (*header)["message_definition"] = ros::message_traits::Definition<Message>::value();
+      (*header)["callerid"] = kCallerId;
+      (*header)["latching"] = "0";
+    } else if (header->at("type") != type) {
+      throw Error(Where(topic) + ": topic already holds " + header->at("type") + ", cannot also write " +
+                  type);
     }
     const ros::Time receive = RosTime(receive_ns, topic, "receive time");
     try {
-      bag.write(topic, receive, message);
+      bag.write(topic, receive, message, header);
     } catch (const std::exception& e) {
       throw Error(Where(topic) + ": writing a " + type + " failed: " + e.what());
     }
@@ -157,7 +172,8 @@ void RosbagWriter::WritePointCloud2(const std::string& topic, int64_t receive_ns
 void RosbagWriter::WriteImu(const std::string& topic, int64_t receive_ns, const ImuSample& sample,
                             double accel_scale, const std::string& frame_id) {
   if (!(std::isfinite(accel_scale) && accel_scale > 0)) {
-    throw Error(impl_->Where(topic) + ": accel_scale must be positive (got " + std::to_string(accel_scale) + ")");
+    throw Error(impl_->Where(topic) + ": accel_scale must be positive (got " + std::to_string(accel_scale) +
+                ")");
   }
   sensor_msgs::Imu msg;
   msg.header.stamp = impl_->RosTime(sample.stamp_ns, topic, "header stamp");
