@@ -87,9 +87,9 @@ bool SceneOptions::Check(std::string* why) const {
     // Random sequential packing of hard discs jams near 55 % coverage; stay
     // clear of it so placement always reaches the requested density.
     const double coverage = density_stems_per_ha / 1e4 * kPi * 0.25 * min_spacing_m * min_spacing_m;
-    r.Require(coverage <= 0.45,
-              "density_stems_per_ha: too dense for min_spacing_m (discs would cover " +
-                  std::to_string(static_cast<int>(coverage * 100)) + " % of the plot, max 45 %)");
+    r.Require(coverage <= 0.45, "density_stems_per_ha: too dense for min_spacing_m (discs would cover " +
+                                    std::to_string(static_cast<int>(coverage * 100)) +
+                                    " % of the plot, max 45 %)");
   }
   r.InRange("hd_naslund_a", hd_naslund_a, 0.0, 100.0);
   r.Positive("hd_naslund_b", hd_naslund_b, 10.0);

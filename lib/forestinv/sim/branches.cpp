@@ -20,9 +20,9 @@ constexpr int kBranchSides = 8;
 
 // A tapering circular tube through `centres`, tagged by thickness, closed by
 // a cone at its tip.
-void AppendTaperedTube(const std::vector<Eigen::Vector3d>& centres,
-                       const std::vector<double>& radii, int sides, const Eigen::Vector3d& tip,
-                       uint32_t trunk_tag, uint32_t twig_tag, SceneGeometry* geometry) {
+void AppendTaperedTube(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
+                       int sides, const Eigen::Vector3d& tip, uint32_t trunk_tag, uint32_t twig_tag,
+                       SceneGeometry* geometry) {
   if (centres.size() < 2) return;
   Tube tube;
   tube.rings = CircularRings(centres, radii, sides);
@@ -37,9 +37,9 @@ void AppendTaperedTube(const std::vector<Eigen::Vector3d>& centres,
 
 }  // namespace
 
-void AppendForkLeaders(const StemAxis& axis, const StemSurface& surface, double fork_arc_m,
-                       double stem_top_m, int stem_sides, uint32_t trunk_tag, uint32_t twig_tag,
-                       SceneRng* rng, SceneGeometry* geometry) {
+void AppendForkLeaders(const StemAxis& axis, const StemSurface& surface, double fork_arc_m, double stem_top_m,
+                       int stem_sides, uint32_t trunk_tag, uint32_t twig_tag, SceneRng* rng,
+                       SceneGeometry* geometry) {
   const double t_fork = axis.ParamAtArcLength(fork_arc_m);
   const Eigen::Vector3d tangent = axis.TangentAt(t_fork);
   const double r_fork = surface.NominalRadiusAt(fork_arc_m);
@@ -80,7 +80,7 @@ void AppendBigBranches(const StemAxis& axis, const StemSurface& surface, const C
   for (int j = 0; j < count; ++j) {
     // Draw everything first so a skipped branch does not shift later draws.
     const double s = crown_base_arc + rng->Uniform(0, 0.35) * (stem_arc - crown_base_arc);
-    const double radius_share = rng->Uniform(0.3, 0.45);
+    const double radius_share = rng->Uniform(0.35, 0.5);
     const double azimuth = azimuth0 + 2 * kPi * j / count + rng->Uniform(-0.4, 0.4);
     const double elevation = (birch ? rng->Uniform(30, 55) : rng->Uniform(-10, 15)) * kDeg;
     const double reach_share = rng->Uniform(0.6, 0.95);
@@ -91,8 +91,7 @@ void AppendBigBranches(const StemAxis& axis, const StemSurface& surface, const C
     const Eigen::Vector3d dir(std::cos(elevation) * std::cos(azimuth),
                               std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
     const double height = start.z() - axis.Base().z();
-    const double length =
-        std::max(0.5, reach_share * crown.RadiusAt(height)) / std::cos(elevation);
+    const double length = std::max(0.5, reach_share * crown.RadiusAt(height)) / std::cos(elevation);
     // Birch branches bend up towards the light; conifer branches droop.
     const double bend = birch ? 0.15 : -0.10;
     std::vector<Eigen::Vector3d> centres;
@@ -100,9 +99,10 @@ void AppendBigBranches(const StemAxis& axis, const StemSurface& surface, const C
     for (int i = 0; i <= kBranchSegments; ++i) {
       const double f = static_cast<double>(i) / kBranchSegments;
       centres.push_back(start + f * length * dir + bend * length * f * f * Eigen::Vector3d::UnitZ());
-      radii.push_back(r0 * (1.0 - 0.75 * f));
+      radii.push_back(r0 * (1.0 - 0.65 * f));
     }
-    const Eigen::Vector3d tip = centres.back() + 2 * radii.back() * (centres.back() - centres[kBranchSegments - 1]).normalized();
+    const Eigen::Vector3d tip =
+        centres.back() + 2 * radii.back() * (centres.back() - centres[kBranchSegments - 1]).normalized();
     AppendTaperedTube(centres, radii, kBranchSides, tip, trunk_tag, twig_tag, geometry);
   }
 }

@@ -15,12 +15,12 @@ namespace forestinv::sim {
 // diverging 10–25° each side of the axis, each with ~75 % of the stem radius
 // there (their cross-sections add up to the stem's), tapering to a point near
 // stem_top_m above the ground point.
-void AppendForkLeaders(const StemAxis& axis, const StemSurface& surface, double fork_arc_m,
-                       double stem_top_m, int stem_sides, uint32_t trunk_tag, uint32_t twig_tag,
-                       SceneRng* rng, SceneGeometry* geometry);
+void AppendForkLeaders(const StemAxis& axis, const StemSurface& surface, double fork_arc_m, double stem_top_m,
+                       int stem_sides, uint32_t trunk_tag, uint32_t twig_tag, SceneRng* rng,
+                       SceneGeometry* geometry);
 
 // 3–6 (birch, ascending) or 2–4 (conifer, level) big branches from the lower
-// third of the crown, each 30–45 % of the stem radius where it leaves; only
+// third of the crown, each 35–50 % of the stem radius where it leaves; only
 // branches thicker than 5 cm at the stem are made (thinner ones are part of
 // the foliage clutter). Their thin outer parts are tagged twig_tag.
 void AppendBigBranches(const StemAxis& axis, const StemSurface& surface, const CrownShape& crown,

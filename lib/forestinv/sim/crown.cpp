@@ -79,15 +79,15 @@ CrownStats AppendCrown(const CrownShape& crown, const StemAxis& axis, uint32_t t
   if (!(crown.top_height_m > crown.base_height_m) || !(crown.radius_m > 0)) return stats;
   SceneRng rng(seed, SceneStream::kTree, 0xc40f);
   const bool birch = crown.species == Species::kBirch;
-  stats.clumps = std::clamp(static_cast<int>(std::lround(kClumpsPerM3 * crown.VolumeM3())),
-                            kMinClumps, kMaxClumps);
+  stats.clumps =
+      std::clamp(static_cast<int>(std::lround(kClumpsPerM3 * crown.VolumeM3())), kMinClumps, kMaxClumps);
   for (int i = 0; i < stats.clumps; ++i) {
     const double h = DrawHeight(crown, &rng);
     // Area-uniform in the annulus 0.5ρ..ρ: the crown interior is mostly
     // shaded branches, the foliage is in the outer shell.
     const double q = std::sqrt(rng.Uniform(0.25, 1.0));
-    const double r = birch ? 0.03 + 0.09 * std::pow(rng.Uniform(), 2.0)
-                           : 0.03 + 0.07 * std::pow(rng.Uniform(), 2.0);
+    const double r =
+        birch ? 0.03 + 0.09 * std::pow(rng.Uniform(), 2.0) : 0.03 + 0.07 * std::pow(rng.Uniform(), 2.0);
     Eigen::Vector3d c = AroundAxis(axis, h, q * crown.RadiusAt(h), rng.Uniform(0, 2 * kPi));
     // Keep the crown top at top_height_m.
     c.z() = std::min(c.z(), axis.Base().z() + crown.top_height_m - r);

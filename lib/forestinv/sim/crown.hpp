@@ -16,9 +16,9 @@ Species ParseSpecies(const std::string& name);
 
 struct CrownShape {
   Species species = Species::kBirch;
-  double base_height_m = 8;   // crown base above the stem's ground point
-  double top_height_m = 18;   // crown top above the stem's ground point
-  double radius_m = 2;        // widest horizontal radius of the envelope
+  double base_height_m = 8;  // crown base above the stem's ground point
+  double top_height_m = 18;  // crown top above the stem's ground point
+  double radius_m = 2;       // widest horizontal radius of the envelope
 
   // Envelope radius (m) at height_m above the ground point; 0 outside the crown.
   // Birch: an ovoid, widest a little below mid-crown. Conifer: a cone, widest
@@ -36,7 +36,7 @@ struct CrownStats {
 // axis.Base()). Clumps (3–12 cm) fill the outer shell of the envelope, where
 // real foliage sits, at a count proportional to the crown volume; twigs are
 // chains of 1–2 cm spheres from near the stem outwards. All spheres get `tag`.
-CrownStats AppendCrown(const CrownShape& crown, const StemAxis& axis, uint32_t tag,
-                       uint64_t seed, SceneGeometry* geometry);
+CrownStats AppendCrown(const CrownShape& crown, const StemAxis& axis, uint32_t tag, uint64_t seed,
+                       SceneGeometry* geometry);
 
 }  // namespace forestinv::sim

@@ -38,8 +38,8 @@ double GroundEmbedM(const Terrain& terrain, const TreeParams& p) {
   double lowest = p.base_m.z();
   for (int k = 0; k < 16; ++k) {
     const double a = 2 * kPi * k / 16;
-    lowest = std::min(lowest, terrain.HeightAt(p.base_m.x() + r * std::cos(a),
-                                               p.base_m.y() + r * std::sin(a)));
+    lowest =
+        std::min(lowest, terrain.HeightAt(p.base_m.x() + r * std::cos(a), p.base_m.y() + r * std::sin(a)));
   }
   // A leaning ring is tilted by the lean: its low side drops by r·sin(lean).
   return (p.base_m.z() - lowest) + r * std::sin(p.lean_deg * kDeg) + 0.1;
@@ -84,8 +84,8 @@ void ResolveStemCollisions(std::vector<TreeParams>* trees) {
 }  // namespace
 
 ForestScene GenerateForest(const config::SceneOptions& options, const Terrain& terrain,
-                           const std::vector<Eigen::Vector2d>& keep_out_path_xy_m,
-                           double keep_out_radius_m, uint64_t seed) {
+                           const std::vector<Eigen::Vector2d>& keep_out_path_xy_m, double keep_out_radius_m,
+                           uint64_t seed) {
   std::string why;
   if (!options.Check(&why)) throw Error("scene." + why);
   const KeepOutCorridor corridor(keep_out_path_xy_m, keep_out_radius_m);
@@ -108,9 +108,8 @@ ForestScene GenerateForest(const config::SceneOptions& options, const Terrain& t
   ResolveStemCollisions(&params);
 
   std::vector<TreeModel> models(params.size());
-  tbb::parallel_for(size_t{0}, params.size(), [&](size_t i) {
-    models[i] = BuildTree(params[i], static_cast<int32_t>(i + 1));
-  });
+  tbb::parallel_for(size_t{0}, params.size(),
+                    [&](size_t i) { models[i] = BuildTree(params[i], static_cast<int32_t>(i + 1)); });
   for (TreeModel& m : models) {
     scene.geometry.Append(m.geometry);
     scene.trees.push_back(m.truth);

@@ -31,7 +31,7 @@ struct ForestScene {
 // order, so equal inputs give identical geometry with any thread count.
 // Throws Error naming the key for invalid options or a negative radius.
 ForestScene GenerateForest(const config::SceneOptions& options, const Terrain& terrain,
-                           const std::vector<Eigen::Vector2d>& keep_out_path_xy_m,
-                           double keep_out_radius_m, uint64_t seed);
+                           const std::vector<Eigen::Vector2d>& keep_out_path_xy_m, double keep_out_radius_m,
+                           uint64_t seed);
 
 }  // namespace forestinv::sim

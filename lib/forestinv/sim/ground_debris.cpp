@@ -27,14 +27,13 @@ struct Blob {
 Blob MakeIcosphere() {
   const double phi = (1 + std::sqrt(5.0)) / 2;
   Blob b;
-  const double v[12][3] = {{-1, phi, 0}, {1, phi, 0},  {-1, -phi, 0}, {1, -phi, 0},
-                           {0, -1, phi}, {0, 1, phi},  {0, -1, -phi}, {0, 1, -phi},
-                           {phi, 0, -1}, {phi, 0, 1},  {-phi, 0, -1}, {-phi, 0, 1}};
+  const double v[12][3] = {{-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0},
+                           {0, -1, phi}, {0, 1, phi}, {0, -1, -phi}, {0, 1, -phi},
+                           {phi, 0, -1}, {phi, 0, 1}, {-phi, 0, -1}, {-phi, 0, 1}};
   for (const auto& p : v) b.directions.push_back(Eigen::Vector3d(p[0], p[1], p[2]).normalized());
-  const int f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                        {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                        {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                        {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  const int f[20][3] = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                        {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                        {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   std::map<std::pair<int, int>, int> midpoints;
   const auto midpoint = [&](int a, int c) {
     const auto key = std::make_pair(std::min(a, c), std::max(a, c));
@@ -127,7 +126,8 @@ void AppendRocks(const UnderstoryContext& c, SceneGeometry* g) {
     }
     if (!ok) continue;
     const double flatten = rng.Uniform(0.5, 0.8);
-    const Eigen::Matrix3d spin = Eigen::AngleAxisd(rng.Uniform(0, 2 * kPi), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d spin =
+        Eigen::AngleAxisd(rng.Uniform(0, 2 * kPi), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     // Irregularity: three random low-order bumps over the sphere.
     std::array<Eigen::Vector3d, 3> bump_dirs;
     std::array<double, 3> bump_freq, bump_phase;

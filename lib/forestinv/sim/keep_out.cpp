@@ -13,12 +13,9 @@ namespace {
 constexpr size_t kChunkSegments = 32;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                            const Eigen::Vector2d& b) {
+double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double len_sq = ab.squaredNorm();
   const double t = len_sq > 0 ? std::clamp((p - a).dot(ab) / len_sq, 0.0, 1.0) : 0.0;
@@ -29,14 +26,13 @@ bool SegmentsCross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eig
                    const Eigen::Vector2d& d) {
   const double d1 = Cross(b - a, c - a), d2 = Cross(b - a, d - a);
   const double d3 = Cross(d - c, a - c), d4 = Cross(d - c, b - c);
-  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
-         d4 != 0;
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
 }
 
 // Distance between segments a–b and c–d: zero when they cross, otherwise the
 // closest endpoint-to-segment distance.
-double SegmentSegmentDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                              const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
+double SegmentSegmentDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                              const Eigen::Vector2d& d) {
   if (SegmentsCross(a, b, c, d)) return 0.0;
   return std::min({PointSegmentDistance(a, c, d), PointSegmentDistance(b, c, d),
                    PointSegmentDistance(c, a, b), PointSegmentDistance(d, a, b)});
@@ -74,8 +70,7 @@ KeepOutCorridor::KeepOutCorridor(std::vector<Eigen::Vector2d> path_xy_m, double 
   }
 }
 
-double KeepOutCorridor::Distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                                 double give_up_m) const {
+double KeepOutCorridor::Distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double give_up_m) const {
   double best = kInfinity;
   for (const Chunk& c : chunks_) {
     if (BoxGap(c.lo, c.hi, a, b) >= std::min(best, give_up_m)) continue;
@@ -87,9 +82,7 @@ double KeepOutCorridor::Distance(const Eigen::Vector2d& a, const Eigen::Vector2d
   return best;
 }
 
-double KeepOutCorridor::DistanceToPath(const Eigen::Vector2d& p) const {
-  return Distance(p, p, kInfinity);
-}
+double KeepOutCorridor::DistanceToPath(const Eigen::Vector2d& p) const { return Distance(p, p, kInfinity); }
 
 double KeepOutCorridor::DistanceToPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
   return Distance(a, b, kInfinity);

@@ -21,8 +21,7 @@ class KeepOutCorridor {
   // True when a disc of radius object_radius_m at p (or swept along a–b)
   // reaches into the corridor.
   bool Blocks(const Eigen::Vector2d& p, double object_radius_m) const;
-  bool BlocksSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                     double object_radius_m) const;
+  bool BlocksSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double object_radius_m) const;
   double RadiusM() const { return radius_m_; }
   bool Empty() const { return path_.empty(); }
 

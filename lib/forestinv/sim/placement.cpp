@@ -46,9 +46,7 @@ class SpacingGrid {
 
 struct Plot {
   double hx, hy;  // half sizes (m)
-  bool Contains(const Eigen::Vector2d& p) const {
-    return std::abs(p.x()) <= hx && std::abs(p.y()) <= hy;
-  }
+  bool Contains(const Eigen::Vector2d& p) const { return std::abs(p.x()) <= hx && std::abs(p.y()) <= hy; }
   double AreaHa() const { return 4 * hx * hy / 1e4; }
 };
 
@@ -71,8 +69,7 @@ class Acceptor {
   SpacingGrid grid_;
 };
 
-std::vector<Eigen::Vector2d> PlaceRandom(const Plot& plot, int64_t count, Acceptor* acceptor,
-                                         SceneRng* rng) {
+std::vector<Eigen::Vector2d> PlaceRandom(const Plot& plot, int64_t count, Acceptor* acceptor, SceneRng* rng) {
   std::vector<Eigen::Vector2d> out;
   for (int64_t attempt = 0; attempt < count * kAttemptsPerStem && static_cast<int64_t>(out.size()) < count;
        ++attempt) {
@@ -81,8 +78,8 @@ std::vector<Eigen::Vector2d> PlaceRandom(const Plot& plot, int64_t count, Accept
   return out;
 }
 
-std::vector<Eigen::Vector2d> PlaceRegular(const Plot& plot, double density_per_ha,
-                                          Acceptor* acceptor, SceneRng* rng) {
+std::vector<Eigen::Vector2d> PlaceRegular(const Plot& plot, double density_per_ha, Acceptor* acceptor,
+                                          SceneRng* rng) {
   std::vector<Eigen::Vector2d> out;
   const double spacing = std::sqrt(1e4 / density_per_ha);
   // A seeded offset so the plot edge does not always cut the grid the same way.
@@ -98,7 +95,8 @@ std::vector<Eigen::Vector2d> PlaceRegular(const Plot& plot, double density_per_h
       bool placed = false;
       for (int k = 0; k < 8 && !placed; ++k) {
         const Eigen::Vector2d jitter(rng->Normal(), rng->Normal());
-        const Eigen::Vector2d d = (kRegularJitter * spacing * jitter).cwiseMax(-0.3 * spacing).cwiseMin(0.3 * spacing);
+        const Eigen::Vector2d d =
+            (kRegularJitter * spacing * jitter).cwiseMax(-0.3 * spacing).cwiseMin(0.3 * spacing);
         placed = acceptor->TryAdd(node + d, &out);
       }
       if (!placed) acceptor->TryAdd(node, &out);
@@ -131,9 +129,8 @@ std::vector<Eigen::Vector2d> PlaceClustered(const Plot& plot, double density_per
 
 }  // namespace
 
-std::vector<Eigen::Vector2d> PlaceStems(const config::SceneOptions& options,
-                                        const KeepOutCorridor& corridor, double stem_clearance_m,
-                                        uint64_t seed) {
+std::vector<Eigen::Vector2d> PlaceStems(const config::SceneOptions& options, const KeepOutCorridor& corridor,
+                                        double stem_clearance_m, uint64_t seed) {
   if (options.density_stems_per_ha <= 0) return {};
   SceneRng rng(seed, SceneStream::kPlacement, 0);
   const Plot plot{options.plot_size_x_m / 2, options.plot_size_y_m / 2};

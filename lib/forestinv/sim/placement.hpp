@@ -28,8 +28,7 @@ namespace forestinv::sim {
 // the plot cannot hold the requested count (corridor too wide, spacing too
 // large) the process stops after a bounded number of attempts and returns
 // fewer stems.
-std::vector<Eigen::Vector2d> PlaceStems(const config::SceneOptions& options,
-                                        const KeepOutCorridor& corridor, double stem_clearance_m,
-                                        uint64_t seed);
+std::vector<Eigen::Vector2d> PlaceStems(const config::SceneOptions& options, const KeepOutCorridor& corridor,
+                                        double stem_clearance_m, uint64_t seed);
 
 }  // namespace forestinv::sim

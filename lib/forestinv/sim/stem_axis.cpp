@@ -1,5 +1,6 @@
 #include "forestinv/sim/stem_axis.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -11,8 +12,8 @@ constexpr double kStep = 0.01;  // arc-length table step (m); trapezoid error ~1
 
 }  // namespace
 
-StemAxis::StemAxis(const Eigen::Vector3d& base_m, const Eigen::Vector3d& direction,
-                   double length_m, double sweep_m, const Eigen::Vector3d& sweep_direction)
+StemAxis::StemAxis(const Eigen::Vector3d& base_m, const Eigen::Vector3d& direction, double length_m,
+                   double sweep_m, const Eigen::Vector3d& sweep_direction)
     : base_m_(base_m), direction_(direction.normalized()), length_m_(length_m), sweep_m_(sweep_m) {
   Eigen::Vector3d side = sweep_direction - sweep_direction.dot(direction_) * direction_;
   if (side.norm() < 1e-9) side = direction_.unitOrthogonal();

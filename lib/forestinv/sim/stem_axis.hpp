@@ -14,8 +14,8 @@ class StemAxis {
   // length_m: extent along `direction` to the top. sweep_m: largest lateral
   // offset (at mid-length) towards sweep_direction, which is made
   // perpendicular to `direction`.
-  StemAxis(const Eigen::Vector3d& base_m, const Eigen::Vector3d& direction, double length_m,
-           double sweep_m, const Eigen::Vector3d& sweep_direction);
+  StemAxis(const Eigen::Vector3d& base_m, const Eigen::Vector3d& direction, double length_m, double sweep_m,
+           const Eigen::Vector3d& sweep_direction);
 
   // The axis continues straight below the ground (t < 0) and above the top.
   Eigen::Vector3d PointAt(double t) const;

@@ -1,5 +1,6 @@
 #include "forestinv/sim/stem_mesh.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -15,8 +16,7 @@ constexpr double kMaxSagM = 0.001;
 // Rings stop where the stem is thinner than this; the cone to the apex closes it.
 constexpr double kMinRingRadiusM = 0.004;
 
-std::vector<double> RingStations(const StemSurface& surface, const StemMeshSpec& spec,
-                                 double stop_arc_m) {
+std::vector<double> RingStations(const StemSurface& surface, const StemMeshSpec& spec, double stop_arc_m) {
   std::vector<double> s;
   // Fine grid anchored at breast height, from below the ground to 3 m.
   const int k_lo = static_cast<int>(std::floor((-spec.embed_m - kBreastHeightM) / kFineRingStepM));
@@ -41,8 +41,8 @@ int StemSides(double r_bh_m) {
   return std::clamp(n, 24, 40);
 }
 
-StemMeshRange AppendStemMesh(const StemAxis& axis, const StemSurface& surface,
-                             const StemMeshSpec& spec, SceneGeometry* geometry) {
+StemMeshRange AppendStemMesh(const StemAxis& axis, const StemSurface& surface, const StemMeshSpec& spec,
+                             SceneGeometry* geometry) {
   const double length = surface.Shape().length_m;
   const double stop = spec.stop_arc_m > 0 ? std::min(spec.stop_arc_m, length) : length;
   const double apex_arc = spec.apex_arc_m > 0 ? spec.apex_arc_m : length;
@@ -77,8 +77,8 @@ StemMeshRange AppendStemMesh(const StemAxis& axis, const StemSurface& surface,
   tube.bottom_tag = spec.trunk_tag;
   tube.cap_top = true;
   tube.top_apex = axis.PointAt(axis.ParamAtArcLength(std::max(apex_arc, stations.back() + 0.01)));
-  tube.top_tag = surface.NominalRadiusAt(stations.back()) >= kTrunkMinRadiusM ? spec.trunk_tag
-                                                                             : spec.twig_tag;
+  tube.top_tag =
+      surface.NominalRadiusAt(stations.back()) >= kTrunkMinRadiusM ? spec.trunk_tag : spec.twig_tag;
   StemMeshRange range;
   range.first_triangle = AppendTube(tube, geometry);
   range.end_triangle = geometry->triangles.size();

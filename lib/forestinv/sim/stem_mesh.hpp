@@ -31,15 +31,15 @@ struct StemMeshRange {
 int StemSides(double r_bh_m);
 
 struct StemMeshSpec {
-  double embed_m = 0.3;       // the mesh starts this far (arc length) below the ground point
-  double stop_arc_m = 0;      // last ring at or below this arc length; 0: up to the apex
-  double apex_arc_m = 0;      // the closing cone's tip (arc length); 0: the stem apex
+  double embed_m = 0.3;          // the mesh starts this far (arc length) below the ground point
+  double stop_arc_m = 0;         // last ring at or below this arc length; 0: up to the apex
+  double apex_arc_m = 0;         // the closing cone's tip (arc length); 0: the stem apex
   double major_azimuth_rad = 0;  // horizontal direction of the section's major axis
   uint32_t trunk_tag = 0, twig_tag = 0;
 };
 
 // Appends the stem from −embed_m to its top, capped at both ends.
-StemMeshRange AppendStemMesh(const StemAxis& axis, const StemSurface& surface,
-                             const StemMeshSpec& spec, SceneGeometry* geometry);
+StemMeshRange AppendStemMesh(const StemAxis& axis, const StemSurface& surface, const StemMeshSpec& spec,
+                             SceneGeometry* geometry);
 
 }  // namespace forestinv::sim

@@ -1,5 +1,6 @@
 #include "forestinv/sim/stem_section.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -39,9 +40,9 @@ std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> pts) {
 
 }  // namespace
 
-SectionMeasure MeasureSection(const SceneGeometry& geometry, size_t first_triangle,
-                              size_t end_triangle, const Eigen::Vector3d& plane_point_m,
-                              const Eigen::Vector3d& plane_normal, double max_distance_m) {
+SectionMeasure MeasureSection(const SceneGeometry& geometry, size_t first_triangle, size_t end_triangle,
+                              const Eigen::Vector3d& plane_point_m, const Eigen::Vector3d& plane_normal,
+                              double max_distance_m) {
   const Eigen::Vector3d n = plane_normal.normalized();
   const Eigen::Vector3d u = PerpendicularTo(n), v = n.cross(u);
   std::vector<Eigen::Vector2d> cut;
@@ -60,8 +61,7 @@ SectionMeasure MeasureSection(const SceneGeometry& geometry, size_t first_triang
     for (int i = 0; i < 3; ++i) {
       const int j = (i + 1) % 3;
       if (std::abs(dist[i]) <= kOnPlaneM) keep(p[i]);
-      if ((dist[i] < -kOnPlaneM && dist[j] > kOnPlaneM) ||
-          (dist[i] > kOnPlaneM && dist[j] < -kOnPlaneM)) {
+      if ((dist[i] < -kOnPlaneM && dist[j] > kOnPlaneM) || (dist[i] > kOnPlaneM && dist[j] < -kOnPlaneM)) {
         const double f = dist[i] / (dist[i] - dist[j]);
         keep(p[i] + f * (p[j] - p[i]));
       }

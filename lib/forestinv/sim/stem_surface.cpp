@@ -23,12 +23,21 @@ StemSurface::StemSurface(const StemShape& shape) : shape_(shape) {
   flare_at_bh_ = FlareFactor(kBreastHeightM);
   SceneRng rng(shape.bark_seed, SceneStream::kTree, 0xba4c);
   ridge_norm_ = 0;
-  for (Ridge& r : ridges_) {
-    // 4–11 lobes: coarser relief than real bark furrows (a 24–40-sided mesh
-    // cannot carry those), but with the same effect on a tape: the girth
-    // follows the ridges, not the mean surface.
-    r.lobes = 4 + static_cast<int>(rng.Index(8));
-    r.amplitude = rng.Uniform(0.4, 1.0);
+  for (int i = 0; i < kNumRidges; ++i) {
+    Ridge& r = ridges_[i];
+    // Primary ridges: as narrow as the mesh can carry (3–4 ring points per
+    // ridge; finer ones would alias). Even so they are ~10 cm apart, wider
+    // than real furrows, so a tape bridges little: the tape girth stays within
+    // a millimetre of the mean one (below the range noise of any LiDAR).
+    // Secondary: a broad 3–6-lobed unevenness of the stem.
+    const int n = std::max(12, shape.ring_sides);
+    if (i == 0) {
+      r.lobes = n / 4 + static_cast<int>(rng.Index(static_cast<uint64_t>(n / 3 - n / 4 + 1)));
+      r.amplitude = 1.0;
+    } else {
+      r.lobes = 3 + static_cast<int>(rng.Index(4));
+      r.amplitude = rng.Uniform(0.3, 0.6);
+    }
     r.phase = rng.Uniform(0, 2 * kPi);
     r.spiral_rad_per_m = rng.Uniform(-0.6, 0.6);
     r.fade_rad_per_m = rng.Uniform(2.0, 6.0);
@@ -56,12 +65,17 @@ double StemSurface::NominalRadiusAt(double s_m) const {
 
 double StemSurface::BarkRelief(double s_m, double theta_rad) const {
   if (shape_.bark_roughness_m <= 0) return 0.0;
-  double sum = 0;
+  // Each ridge system is ((1 + cos)/2)²: narrow ridges between wide furrows,
+  // mean 3/8 around the stem. Subtracting the weighted mean keeps the mean
+  // radius nominal; the sum lies in [−3/8, 5/8] of the amplitude.
+  double sum = 0, mean = 0;
   for (const Ridge& r : ridges_) {
-    const double fade = 0.6 + 0.4 * std::cos(r.fade_rad_per_m * s_m + r.fade_phase);
-    sum += r.amplitude * fade * std::cos(r.lobes * theta_rad + r.phase + r.spiral_rad_per_m * s_m);
+    const double fade = 0.8 + 0.2 * std::cos(r.fade_rad_per_m * s_m + r.fade_phase);
+    const double c = 0.5 * (1 + std::cos(r.lobes * theta_rad + r.phase + r.spiral_rad_per_m * s_m));
+    sum += r.amplitude * fade * c * c;
+    mean += r.amplitude * fade * 0.375;
   }
-  return shape_.bark_roughness_m * sum / ridge_norm_;
+  return shape_.bark_roughness_m * (sum - mean) / (0.625 * ridge_norm_);
 }
 
 double StemSurface::RadiusAt(double s_m, double theta_rad) const {

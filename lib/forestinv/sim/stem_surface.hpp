@@ -7,12 +7,13 @@
 namespace forestinv::sim {
 
 struct StemShape {
-  double r_bh_m = 0.125;       // nominal radius at breast height (before ellipse and relief)
-  double length_m = 18.0;      // arc length from the ground to the apex
-  double taper_exponent = 0.7; // r ∝ (L − s)^p above breast height
-  double buttress_flare = 0.3; // extra radius fraction at the ground
-  double ellipticity = 0.0;    // 1 − minor/major of the section
+  double r_bh_m = 0.125;          // nominal radius at breast height (before ellipse and relief)
+  double length_m = 18.0;         // arc length from the ground to the apex
+  double taper_exponent = 0.7;    // r ∝ (L − s)^p above breast height
+  double buttress_flare = 0.3;    // extra radius fraction at the ground
+  double ellipticity = 0.0;       // 1 − minor/major of the section
   double bark_roughness_m = 0.0;  // largest radial relief (m)
+  int ring_sides = 32;            // points per mesh ring: sets how narrow bark ridges can be
   uint64_t bark_seed = 0;
 };
 
@@ -41,13 +42,13 @@ class StemSurface {
   StemShape shape_;
   double major_scale_ = 1;  // 1/√(1 − e)
   double flare_at_bh_ = 1;
-  // Bark relief: a few ridge systems, each periodic around the stem, slowly
+  // Bark relief: two ridge systems, each periodic around the stem, slowly
   // spiralling and fading in and out along it.
   struct Ridge {
     int lobes;
     double amplitude, phase, spiral_rad_per_m, fade_rad_per_m, fade_phase;
   };
-  static constexpr int kNumRidges = 5;
+  static constexpr int kNumRidges = 2;
   Ridge ridges_[kNumRidges];
   double ridge_norm_ = 1;
 };

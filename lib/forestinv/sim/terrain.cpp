@@ -28,8 +28,8 @@ double FadeDerivative(double t) { return 30 * t * t * (t - 1) * (t - 1); }
 
 // One of 16 unit gradient directions for a lattice corner, from a seeded hash.
 Eigen::Vector2d LatticeGradient(uint64_t seed, int64_t ix, int64_t iy) {
-  const uint64_t h = MixSeed(seed ^ MixSeed(static_cast<uint64_t>(ix) * 0x9e3779b97f4a7c15ULL +
-                                            static_cast<uint64_t>(iy)));
+  const uint64_t h =
+      MixSeed(seed ^ MixSeed(static_cast<uint64_t>(ix) * 0x9e3779b97f4a7c15ULL + static_cast<uint64_t>(iy)));
   // Offset by half a step so no gradient is axis-aligned (avoids grid streaks).
   const double a = (static_cast<double>(h & 15u) + 0.5) * (2 * kPi / 16);
   return {std::cos(a), std::sin(a)};
@@ -60,8 +60,7 @@ double GradientNoise(uint64_t seed, double x, double y, Eigen::Vector2d* grad) {
 
 }  // namespace
 
-Terrain::Terrain(const config::SceneOptions& options, uint64_t seed)
-    : options_(options), seed_(seed) {
+Terrain::Terrain(const config::SceneOptions& options, uint64_t seed) : options_(options), seed_(seed) {
   std::string why;
   if (!options.Check(&why)) throw Error("scene." + why);
   // The plane descends towards the azimuth: its gradient points the other way.
@@ -104,8 +103,7 @@ double Terrain::HeightAndGradient(double x_m, double y_m, Eigen::Vector2d* gradi
   if (micro_gain_m_ > 0) {
     Eigen::Vector2d g1, g2;
     const double n1 = GradientNoise(noise_seed_, x_m / kMicroCell1M, y_m / kMicroCell1M, &g1);
-    const double n2 =
-        GradientNoise(noise_seed_ ^ 0x5bd1e995ULL, x_m / kMicroCell2M, y_m / kMicroCell2M, &g2);
+    const double n2 = GradientNoise(noise_seed_ ^ 0x5bd1e995ULL, x_m / kMicroCell2M, y_m / kMicroCell2M, &g2);
     z += micro_gain_m_ * (n1 + kMicroOctave2Weight * n2);
     g += micro_gain_m_ * (g1 / kMicroCell1M + kMicroOctave2Weight * g2 / kMicroCell2M);
   }
@@ -113,9 +111,7 @@ double Terrain::HeightAndGradient(double x_m, double y_m, Eigen::Vector2d* gradi
   return z;
 }
 
-double Terrain::HeightAt(double x_m, double y_m) const {
-  return HeightAndGradient(x_m, y_m, nullptr);
-}
+double Terrain::HeightAt(double x_m, double y_m) const { return HeightAndGradient(x_m, y_m, nullptr); }
 
 Eigen::Vector3d Terrain::NormalAt(double x_m, double y_m) const {
   Eigen::Vector2d g;

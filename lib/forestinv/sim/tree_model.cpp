@@ -17,9 +17,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180;
 constexpr double kBreastHeightM = 1.3;
 
-Eigen::Vector3d Horizontal(double azimuth_rad) {
-  return {std::cos(azimuth_rad), std::sin(azimuth_rad), 0.0};
-}
+Eigen::Vector3d Horizontal(double azimuth_rad) { return {std::cos(azimuth_rad), std::sin(azimuth_rad), 0.0}; }
 
 Eigen::Vector3d LeanDirection(const TreeParams& p) {
   const double lean = p.lean_deg * kDeg, az = p.lean_azimuth_deg * kDeg;
@@ -36,8 +34,7 @@ double TopZ(const SceneGeometry& g) {
 
 }  // namespace
 
-TreeParams DrawTreeParams(const config::SceneOptions& options, const Eigen::Vector3d& base_m,
-                          SceneRng* rng) {
+TreeParams DrawTreeParams(const config::SceneOptions& options, const Eigen::Vector3d& base_m, SceneRng* rng) {
   TreeParams p;
   p.species = ParseSpecies(options.species);
   const bool birch = p.species == Species::kBirch;
@@ -92,6 +89,7 @@ TreeModel BuildTree(const TreeParams& params, int32_t tree_id) {
   shape.ellipticity = params.ellipticity;
   shape.bark_roughness_m = params.bark_roughness_mm / 1000.0;
   shape.bark_seed = rng.Bits();
+  shape.ring_sides = StemSides(shape.r_bh_m);
   const StemSurface surface(shape);
 
   StemMeshSpec spec;
@@ -131,9 +129,8 @@ TreeModel BuildTree(const TreeParams& params, int32_t tree_id) {
   truth.forked = params.forked;
   const double t_bh = axis.ParamAtArcLength(kBreastHeightM);
   const Eigen::Vector3d bh_point = axis.PointAt(t_bh);
-  const SectionMeasure section =
-      MeasureSection(g, stem.first_triangle, stem.end_triangle, bh_point, axis.TangentAt(t_bh),
-                     4 * shape.r_bh_m + 0.1);
+  const SectionMeasure section = MeasureSection(g, stem.first_triangle, stem.end_triangle, bh_point,
+                                                axis.TangentAt(t_bh), 4 * shape.r_bh_m + 0.1);
   if (section.valid) {
     truth.dbh_cm = section.girth_m / kPi * 100.0;
     truth.breast_height_centre_m = section.centroid_m;

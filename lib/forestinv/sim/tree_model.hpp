@@ -16,14 +16,14 @@ namespace forestinv::sim {
 struct TreeParams {
   Species species = Species::kBirch;
   Eigen::Vector3d base_m = Eigen::Vector3d::Zero();  // stem axis at the ground (terrain height)
-  double dbh_nominal_cm = 25;   // drawn diameter; the truth is measured from the mesh
-  double height_m = 18;         // crown top above base_m
-  double stem_height_fraction = 0.95;  // stem apex height / height_m
+  double dbh_nominal_cm = 25;                        // drawn diameter; the truth is measured from the mesh
+  double height_m = 18;                              // crown top above base_m
+  double stem_height_fraction = 0.95;                // stem apex height / height_m
   double lean_deg = 0;
   double lean_azimuth_deg = 0;  // direction the stem leans towards (deg from +x)
   double sweep_m = 0;           // lateral bow at mid-length
   double sweep_azimuth_deg = 0;
-  double ellipticity = 0;       // 1 − minor/major of the section
+  double ellipticity = 0;          // 1 − minor/major of the section
   double ellipse_azimuth_deg = 0;  // horizontal direction of the major axis
   double bark_roughness_mm = 0;
   double buttress_flare = 0;
@@ -37,7 +37,7 @@ struct TreeParams {
   double ground_embed_m = 0.3;
   float bark_reflectivity = 0.45f;
   float foliage_reflectivity = 0.45f;
-  uint64_t detail_seed = 0;     // bark relief, fork, branches and foliage layout
+  uint64_t detail_seed = 0;  // bark relief, fork, branches and foliage layout
   bool with_branches = true;
   bool with_crown = true;
 };
@@ -45,8 +45,7 @@ struct TreeParams {
 // Draws a tree standing at base_m (z = terrain height) from the scene options:
 // DBH and height (tree_size.hpp), lean, sweep, ellipticity, flare, fork,
 // crown size and reflectivities.
-TreeParams DrawTreeParams(const config::SceneOptions& options, const Eigen::Vector3d& base_m,
-                          SceneRng* rng);
+TreeParams DrawTreeParams(const config::SceneOptions& options, const Eigen::Vector3d& base_m, SceneRng* rng);
 
 struct TreeModel {
   SceneGeometry geometry;

@@ -39,9 +39,9 @@ double MaxStemReachM(const config::SceneOptions& options, double height_m) {
   const double r_bh = options.dbh_max_cm / 200.0;
   // Taper makes the base a few percent wider than breast height; the flare
   // adds buttress_flare; the elliptical section's major axis is r/√(1−e).
-  const double r_base = r_bh * 1.12 * (1.0 + options.buttress_flare) /
-                            std::sqrt(1.0 - options.ellipticity_max) +
-                        options.bark_roughness_mm / 1000.0;
+  const double r_base =
+      r_bh * 1.12 * (1.0 + options.buttress_flare) / std::sqrt(1.0 - options.ellipticity_max) +
+      options.bark_roughness_mm / 1000.0;
   const double lean = height_m * std::tan(options.lean_max_deg * kPi / 180.0);
   return r_base + lean + options.sweep_max_m;
 }

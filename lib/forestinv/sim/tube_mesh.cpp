@@ -1,5 +1,6 @@
 #include "forestinv/sim/tube_mesh.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace forestinv::sim {
@@ -42,22 +43,20 @@ size_t AppendTube(const Tube& tube, SceneGeometry* geometry) {
   if (tube.cap_bottom) {
     const int apex = geometry->AddVertex(tube.bottom_apex.cast<float>());
     for (int k = 0; k < n; ++k) {
-      geometry->AddIndexedTriangle(starts.front() + (k + 1) % n, starts.front() + k, apex,
-                                   tube.bottom_tag);
+      geometry->AddIndexedTriangle(starts.front() + (k + 1) % n, starts.front() + k, apex, tube.bottom_tag);
     }
   }
   if (tube.cap_top) {
     const int apex = geometry->AddVertex(tube.top_apex.cast<float>());
     for (int k = 0; k < n; ++k) {
-      geometry->AddIndexedTriangle(starts.back() + k, starts.back() + (k + 1) % n, apex,
-                                   tube.top_tag);
+      geometry->AddIndexedTriangle(starts.back() + k, starts.back() + (k + 1) % n, apex, tube.top_tag);
     }
   }
   return first_triangle;
 }
 
-std::vector<Ring> CircularRings(const std::vector<Eigen::Vector3d>& centres,
-                                const std::vector<double>& radii, int sides) {
+std::vector<Ring> CircularRings(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
+                                int sides) {
   std::vector<Ring> rings;
   const size_t m = centres.size();
   if (m < 2) return rings;

@@ -28,8 +28,8 @@ size_t AppendTube(const Tube& tube, SceneGeometry* geometry);
 // Rings of a circular tube around the polyline `centres` with radii[i], using
 // parallel-transported frames (no twist between rings). Points on a ring of
 // radius r sit at r·(π/n)/sin(π/n), so the polygon has the circle's girth.
-std::vector<Ring> CircularRings(const std::vector<Eigen::Vector3d>& centres,
-                                const std::vector<double>& radii, int sides);
+std::vector<Ring> CircularRings(const std::vector<Eigen::Vector3d>& centres, const std::vector<double>& radii,
+                                int sides);
 
 // (π/n)/sin(π/n): scale that gives a regular n-gon the perimeter of its circle.
 double PolygonGirthScale(int sides);

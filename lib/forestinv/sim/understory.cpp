@@ -15,20 +15,17 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180;
 constexpr int kPlacementTries = 20;
-constexpr int kGrassChunk = 256;  // tufts per random engine (engine seeding is not free)
+constexpr int kGrassChunk = 256;       // tufts per random engine (engine seeding is not free)
 constexpr double kShortGrassM = 0.10;  // below this grass counts as ground
 
-double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                            const Eigen::Vector2d& b) {
+double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double len_sq = ab.squaredNorm();
   const double t = len_sq > 0 ? std::clamp((p - a).dot(ab) / len_sq, 0.0, 1.0) : 0.0;
   return (a + t * ab - p).norm();
 }
 
-double PlotAreaM2(const UnderstoryContext& c) {
-  return c.options->plot_size_x_m * c.options->plot_size_y_m;
-}
+double PlotAreaM2(const UnderstoryContext& c) { return c.options->plot_size_x_m * c.options->plot_size_y_m; }
 
 Eigen::Vector2d UniformInPlot(const UnderstoryContext& c, SceneRng* rng) {
   const Eigen::Vector2d h = c.PlotHalfSize();
@@ -36,8 +33,8 @@ Eigen::Vector2d UniformInPlot(const UnderstoryContext& c, SceneRng* rng) {
 }
 
 // One sapling at xy: returns false when nothing was built.
-bool BuildSapling(const UnderstoryContext& c, const Eigen::Vector2d& xy, SceneRng* rng,
-                  uint32_t stem_tag, uint32_t leaf_tag, SceneGeometry* g, TreeTruth* truth) {
+bool BuildSapling(const UnderstoryContext& c, const Eigen::Vector2d& xy, SceneRng* rng, uint32_t stem_tag,
+                  uint32_t leaf_tag, SceneGeometry* g, TreeTruth* truth) {
   const double dbh_cm = rng->Uniform(1.0, 5.0);
   const double height = std::clamp(2.0 + 0.75 * (dbh_cm - 1.0) + rng->Uniform(-0.5, 0.5), 2.0, 5.0);
   const double lean = rng->Uniform(0, 8) * kDeg, lean_az = rng->Uniform(0, 2 * kPi);
@@ -70,12 +67,10 @@ bool BuildSapling(const UnderstoryContext& c, const Eigen::Vector2d& xy, SceneRn
   const size_t first = AppendTube(tube, g);
   const size_t end = g->triangles.size();
   const Species species = ParseSpecies(c.options->species);
-  const CrownShape crown{species, rng->Uniform(0.35, 0.55) * height, height,
-                         rng->Uniform(0.25, 0.6)};
+  const CrownShape crown{species, rng->Uniform(0.35, 0.55) * height, height, rng->Uniform(0.25, 0.6)};
   AppendCrown(crown, axis, leaf_tag, rng->Bits(), g);
 
-  const SectionMeasure section =
-      MeasureSection(*g, first, end, axis.PointAt(1.3), axis.TangentAt(1.3), 0.2);
+  const SectionMeasure section = MeasureSection(*g, first, end, axis.PointAt(1.3), axis.TangentAt(1.3), 0.2);
   truth->tree_id = -1;
   truth->sapling = true;
   truth->x_m = xy.x();
@@ -94,8 +89,8 @@ bool UnderstoryContext::HitsStem(const Eigen::Vector2d& xy, double radius_m, dou
   return HitsStem(xy, xy, radius_m, gap_m);
 }
 
-bool UnderstoryContext::HitsStem(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                                 double radius_m, double gap_m) const {
+bool UnderstoryContext::HitsStem(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius_m,
+                                 double gap_m) const {
   for (const StemFootprint& s : stems) {
     if (PointSegmentDistance(s.xy_m, a, b) < s.radius_m + radius_m + gap_m) return true;
   }

@@ -29,8 +29,7 @@ struct UnderstoryContext {
 
   // True when a disc (or a capsule a–b) of radius r comes within gap_m of a stem.
   bool HitsStem(const Eigen::Vector2d& xy, double radius_m, double gap_m) const;
-  bool HitsStem(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius_m,
-                double gap_m) const;
+  bool HitsStem(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius_m, double gap_m) const;
   // Half sizes of the plot (m); clutter is placed in [-half, half].
   Eigen::Vector2d PlotHalfSize() const;
 };
