@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   forestinv::app::AddInfoCommand(&app, &exit_code);
   forestinv::app::AddPipelineCommands(&app, &exit_code);
+  forestinv::app::AddSimulateCommand(&app, &exit_code);
 
   try {
     app.parse(argc, argv);

@@ -61,3 +61,18 @@ TEST(PointCloudTest, FieldTypeSizes) {
 
 }  // namespace
 }  // namespace forestinv
+
+namespace forestinv {
+namespace {
+
+TEST(PointCloudTest, FieldReferencesSurviveAddingMoreFields) {
+  PointCloud c;
+  c.xyz = {{0, 0, 0}};
+  auto& first = c.AddField("a", FieldType::kFloat32);
+  for (int i = 0; i < 40; ++i) c.AddField("f" + std::to_string(i), FieldType::kUInt8);
+  first[0] = 5.0;  // would write into freed memory if fields could move
+  EXPECT_EQ(c.Field("a")[0], 5.0);
+}
+
+}  // namespace
+}  // namespace forestinv

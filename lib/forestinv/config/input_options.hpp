@@ -7,7 +7,8 @@
 namespace forestinv::config {
 
 struct InputOptions {
-  // PointCloud2 topic; empty picks the only one (an error when there are several).
+  // PointCloud2 topic; empty picks the only one (an error when there are several);
+  // "none" reads only IMU and GNSS.
   std::string lidar_topic;
   // sensor_msgs/Imu topic; empty picks the only one; "none" runs LiDAR-only.
   std::string imu_topic;
@@ -34,7 +35,7 @@ struct InputOptions {
 
   template <class V>
   void Visit(V& v) {
-    v("lidar_topic", lidar_topic, "PointCloud2 topic; empty picks the only one");
+    v("lidar_topic", lidar_topic, "PointCloud2 topic; empty picks the only one; \"none\" reads IMU/GNSS only");
     v("imu_topic", imu_topic, "Imu topic; empty picks the only one; \"none\" runs LiDAR-only");
     v("gnss_topic", gnss_topic, "NavSatFix topic; empty picks the only one; \"none\" ignores GNSS");
     v("point_time", point_time, "per-point time convention: auto|none|velodyne|ouster|livox|hesai");

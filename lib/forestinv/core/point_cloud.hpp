@@ -6,6 +6,7 @@
 // with, so writers can keep it faithfully.
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -36,10 +37,12 @@ class PointCloud {
   PointField* FindField(const std::string& name);
   // The field's values; throws Error if it does not exist.
   const std::vector<double>& Field(const std::string& name) const;
-  // Returns the field, creating it (filled with `fill`) when missing.
+  // Returns the field, creating it (filled with `fill`) when missing. The
+  // reference stays valid while further fields are added (fields live in a
+  // deque); RemoveField invalidates it.
   std::vector<double>& AddField(const std::string& name, FieldType type, double fill = 0.0);
   void RemoveField(const std::string& name);
-  const std::vector<PointField>& fields() const { return fields_; }
+  const std::deque<PointField>& fields() const { return fields_; }
 
   void Reserve(size_t n);
   void Clear();
@@ -52,7 +55,7 @@ class PointCloud {
   void CheckConsistent() const;
 
  private:
-  std::vector<PointField> fields_;
+  std::deque<PointField> fields_;
 };
 
 }  // namespace forestinv

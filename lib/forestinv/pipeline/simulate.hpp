@@ -1,8 +1,8 @@
 #pragma once
 // `forestinv simulate`: a synthetic survey with complete ground truth, written
 // to a folder (data/README.md documents the files):
-//   survey.bag        PointCloud2 in the sensor's real driver layout + Imu, and
-//                     per-point truth labels on their own topic
+//   survey.bag        PointCloud2 in the sensor's real driver layout + Imu
+//   truth_labels.bag  per-point class and tree_id, aligned with each scan
 //   trees.csv         the inventory truth
 //   trajectory.tum    IMU-rate body poses, absolute stamps
 //   dem.tif           the true terrain
