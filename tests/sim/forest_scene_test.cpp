@@ -2,7 +2,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -12,6 +14,7 @@
 namespace forestinv::sim {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) {
@@ -148,6 +151,52 @@ TEST(ForestSceneTest, SameSeedSameSceneOtherSeedOtherScene) {
   }
   const ForestScene c = GenerateForest(o, terrain, SurveyPath(), 1.0, 5);
   EXPECT_NE(a.trees.front().x_m, c.trees.front().x_m);
+}
+
+TEST(ForestSceneTest, ResultDoesNotDependOnTheThreadCount) {
+  config::SceneOptions o;
+  o.grass_blades_per_m2 = 2;
+  const Terrain terrain(o, 12);
+  ForestScene serial;
+  {
+    const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    serial = GenerateForest(o, terrain, SurveyPath(), 1.0, 12);
+  }
+  const ForestScene parallel = GenerateForest(o, terrain, SurveyPath(), 1.0, 12);
+  EXPECT_TRUE(serial.geometry.vertices == parallel.geometry.vertices);
+  EXPECT_TRUE(serial.geometry.spheres == parallel.geometry.spheres);
+  EXPECT_TRUE(serial.geometry.triangle_tags == parallel.geometry.triangle_tags);
+}
+
+TEST(ForestSceneTest, StemsReachBelowTheGroundAllAroundOnSteepSlopes) {
+  config::SceneOptions o;
+  o.slope_deg = 30;
+  o.micro_relief_m = 0.1;
+  o.buttress_flare = 0.8;
+  o.lean_max_deg = 12;
+  const Terrain terrain(o, 13);
+  const ForestScene s = GenerateForest(o, terrain, {}, 0.0, 13);
+  const std::vector<TreeTruth> trees = InventoryTrees(s);
+  // Per tree and 45° sector around its ground point: the lowest stem vertex
+  // there is under the terrain, so no gap opens between stem and ground.
+  std::vector<std::array<double, 8>> lowest(trees.size());
+  for (auto& l : lowest) l.fill(1e9);
+  for (size_t i = 0; i < s.geometry.triangles.size(); ++i) {
+    const SurfaceTag& tag = s.geometry.tags[s.geometry.triangle_tags[i]];
+    if (tag.semantic_class != SemanticClass::kTrunk || tag.tree_id < 1) continue;
+    const TreeTruth& t = trees[tag.tree_id - 1];
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3f v = s.geometry.vertices[s.geometry.triangles[i][k]];
+      const double dx = v.x() - t.x_m, dy = v.y() - t.y_m;
+      if (std::hypot(dx, dy) > 0.6 || v.z() > t.z_base_m + 1.0) continue;
+      const int sector = static_cast<int>(std::floor((std::atan2(dy, dx) + kPi) / (kPi / 4))) % 8;
+      auto& low = lowest[tag.tree_id - 1][sector];
+      low = std::min(low, v.z() - terrain.HeightAt(v.x(), v.y()));
+    }
+  }
+  for (size_t i = 0; i < trees.size(); ++i) {
+    for (int k = 0; k < 8; ++k) EXPECT_LT(lowest[i][k], 0.0) << "tree " << i + 1 << " sector " << k;
+  }
 }
 
 TEST(ForestSceneTest, StemsDoNotIntersect) {
