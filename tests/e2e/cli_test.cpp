@@ -118,3 +118,36 @@ TEST(CliTest, BadLogLevelIsRejected) {
 
 }  // namespace
 }  // namespace forestinv
+
+namespace forestinv {
+namespace {
+
+TEST(CliSimulateTest, BadPresetAndBadKeyAreOneLineErrorsAndWriteNothing) {
+  ScratchDir dir;
+  const std::string out = dir / "sim";
+  auto r = RunForestinv("simulate --preset paper-brich-25m --out " + Quote(out));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("paper-birch-25m"));  // the list of presets
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  r = RunForestinv("simulate --preset demo-small --set scene.tree_density=3 --out " + Quote(out));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("scene.tree_density: unknown key"));
+  r = RunForestinv("simulate --preset demo-small --set scene.slope_deg=60 --out " + Quote(out));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("scene.slope_deg"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(CliSimulateTest, PrintConfigListsEverySection) {
+  const auto r = RunForestinv("simulate --preset paper-birch-25m --print-config");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["sensor"]["model"], "mid360");
+  EXPECT_EQ(j["scene"]["plot_size_x_m"], 25);
+  EXPECT_EQ(j["imu"]["accel_unit"], "g");
+  EXPECT_TRUE(j.contains("platform"));
+  EXPECT_TRUE(j.contains("run"));
+}
+
+}  // namespace
+}  // namespace forestinv
