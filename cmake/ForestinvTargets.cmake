@@ -7,6 +7,13 @@ function(forestinv_module name)
   file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/lib/forestinv/${name}/*.cpp)
   string(REPLACE "/" "_" _target "forestinv_${name}")
+  if(NOT _srcs)
+    # A module that has only headers so far (or none yet) still links.
+    add_library(${_target} INTERFACE)
+    target_include_directories(${_target} INTERFACE ${PROJECT_SOURCE_DIR}/lib)
+    target_link_libraries(${_target} INTERFACE ${ARG_PUBLIC})
+    return()
+  endif()
   add_library(${_target} STATIC ${_srcs})
   target_include_directories(${_target} PUBLIC ${PROJECT_SOURCE_DIR}/lib)
   target_compile_options(${_target} PRIVATE ${FORESTINV_WARNINGS})

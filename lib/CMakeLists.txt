@@ -14,7 +14,11 @@ target_include_directories(forestinv_io SYSTEM PRIVATE
 # The forest/sensor simulator: pure algorithms, no file access.
 forestinv_module(sim PUBLIC forestinv_config TBB::tbb)
 
-forestinv_module(pipeline PUBLIC forestinv_io forestinv_sim TBB::tbb)
+# Inventory algorithms: DEM and height normalisation; stems, clustering, DBH.
+forestinv_module(dem PUBLIC forestinv_config TBB::tbb)
+forestinv_module(trees PUBLIC forestinv_config TBB::tbb PRIVATE Ceres::ceres)
+
+forestinv_module(pipeline PUBLIC forestinv_io forestinv_sim forestinv_dem forestinv_trees TBB::tbb)
 # Where `simulate --preset NAME` finds configs/sim/NAME.json when the binary
 # runs from the build tree.
 target_compile_definitions(forestinv_pipeline PRIVATE FORESTINV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
