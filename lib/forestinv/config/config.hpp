@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "forestinv/config/fit_dbh_options.hpp"
 #include "forestinv/config/general_options.hpp"
 #include "forestinv/config/input_options.hpp"
 
@@ -14,6 +15,7 @@ namespace forestinv::config {
 struct Config {
   GeneralOptions general;
   InputOptions input;
+  FitDbhOptions fit_dbh;
 
   // Calls v(section_name, options) for every section, in a fixed order. Stage
   // issues add their section here.
@@ -21,6 +23,7 @@ struct Config {
   void VisitSections(V&& v) {
     v("general", general);
     v("input", input);
+    v("fit_dbh", fit_dbh);
   }
   template <class V>
   void VisitSections(V&& v) const {
