@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "forestinv/config/cluster_options.hpp"
 #include "forestinv/config/fit_dbh_options.hpp"
 #include "forestinv/config/general_options.hpp"
 #include "forestinv/config/input_options.hpp"
@@ -15,6 +16,7 @@ namespace forestinv::config {
 struct Config {
   GeneralOptions general;
   InputOptions input;
+  ClusterOptions cluster;
   FitDbhOptions fit_dbh;
 
   // Calls v(section_name, options) for every section, in a fixed order. Stage
@@ -23,6 +25,7 @@ struct Config {
   void VisitSections(V&& v) {
     v("general", general);
     v("input", input);
+    v("cluster", cluster);
     v("fit_dbh", fit_dbh);
   }
   template <class V>
