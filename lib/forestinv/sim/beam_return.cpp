@@ -51,14 +51,19 @@ struct Group {
   float range_sum = 0;
   float intensity_sum = 0;
   uint32_t surface = 0;  // label of the group's first sample (centre ray first)
+  float centre_range = -1;  // the centre ray's range when it is in the group
 
-  void Add(const Sample& s) {
+  void Add(const Sample& s, bool is_centre) {
     if (count == 0) surface = s.hit.tag;
+    if (is_centre) centre_range = s.hit.range_m;
     ++count;
     range_sum += s.hit.range_m;
     intensity_sum += s.intensity;
   }
   float MeanRange() const { return range_sum / static_cast<float>(count); }
+  // Where the part's own echo peaks: on the beam axis when the axis lies on
+  // it (a sloped surface's mean range over a partial footprint is biased).
+  float EchoRange() const { return centre_range >= 0 ? centre_range : MeanRange(); }
   float MeanIntensity() const { return intensity_sum / static_cast<float>(count); }
 };
 
@@ -124,9 +129,9 @@ BeamReturn TraceBeam(const RayCaster& caster, const SceneGeometry& geometry,
         kSameSurfaceM + (h.tag == near_hit.tag ? kSpreadMargin * continuous_spread_m : 0.0f);
     const bool on_near = behind_m <= allowance_m;
     if (on_near) {
-      near_group.Add(samples[i]);
+      near_group.Add(samples[i], i == 0);
     } else {
-      far_group.Add(samples[i]);
+      far_group.Add(samples[i], i == 0);
     }
   }
 
@@ -143,16 +148,16 @@ BeamReturn TraceBeam(const RayCaster& caster, const SceneGeometry& geometry,
     const float w_miss = 1.0f - w_near - w_far;
     const double mix_probability = kMaxMixedProbability * 4.0 * w_near * (1.0 - w_near);
     if (far_group.count > 0 && random.Uniform(kMixStream) < mix_probability) {
-      range_m = (w_near * near_group.MeanRange() + w_far * far_group.MeanRange()) / (w_near + w_far);
+      range_m = (w_near * near_group.EchoRange() + w_far * far_group.EchoRange()) / (w_near + w_far);
       intensity = w_near * near_group.MeanIntensity() + w_far * far_group.MeanIntensity();
       out.surface = w_far > w_near ? far_group.surface : near_group.surface;
       out.tag = kTagMixedEdge;
     } else if (w_near >= w_far && w_near >= w_miss) {
-      range_m = near_group.MeanRange();
+      range_m = near_group.EchoRange();
       intensity = w_near * near_group.MeanIntensity();
       out.surface = near_group.surface;
     } else if (w_far > w_near && w_far >= w_miss) {
-      range_m = far_group.MeanRange();
+      range_m = far_group.EchoRange();
       intensity = w_far * far_group.MeanIntensity();
       out.surface = far_group.surface;
     } else {

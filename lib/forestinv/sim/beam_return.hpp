@@ -22,7 +22,8 @@
 //    two surfaces, tagged kTagMixedEdge and labelled with the surface holding
 //    the larger energy share (the near one on a tie). These are the points
 //    trunk fitting must survive. Otherwise the sensor reports the stronger
-//    echo (larger energy share, near on a tie) at that part's mean range; a
+//    echo (larger energy share, near on a tie) at that part's range — the
+//    centre ray's when the centre is in that part, else the part's mean; a
 //    stronger part made of misses returns nothing.
 //
 // The reported point always lies along the centre ray, as a real sensor

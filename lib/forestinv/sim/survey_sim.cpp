@@ -64,6 +64,7 @@ void TraceFrame(const RayCaster& caster, const SceneGeometry& geometry,
   const auto last_offset_ns = static_cast<int64_t>(std::ceil(frame_period_s * 1e9)) - 1;
   const Eigen::Isometry3d imu_from_lidar = ImuFromLidar(sensor);
   const BeamPhysics physics = PhysicsOf(sensor);
+  const double duration_s = trajectory.DurationS();
   slots->assign(beams.size(), Slot{});
 
   tbb::parallel_for(tbb::blocked_range<size_t>(0, beams.size(), kBeamGrain),
@@ -73,7 +74,8 @@ void TraceFrame(const RayCaster& caster, const SceneGeometry& geometry,
     Eigen::Isometry3d world_from_lidar = Eigen::Isometry3d::Identity();
     for (size_t i = range.begin(); i != range.end(); ++i) {
       const Beam& beam = beams[i];
-      const double t_s = start_s + beam.time_offset_s;
+      // Clamped: the last frame may end a rounding error past the trajectory.
+      const double t_s = std::min(start_s + beam.time_offset_s, duration_s);
       if (t_s != pose_time_s) {
         world_from_lidar = trajectory.StateAt(t_s).world_from_body * imu_from_lidar;
         pose_time_s = t_s;
