@@ -2,15 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <limits>
 
-#include "forestinv/core/error.hpp"
-#include "forestinv/io/pcd.hpp"
 #include "forestinv/io/ply.hpp"
+#include "io/scan_folder_fixtures.hpp"
 #include "support/test_support.hpp"
 
 namespace forestinv::io {
@@ -18,57 +13,16 @@ namespace {
 
 using forestinv::testing::ScratchDir;
 using forestinv::testing::WriteFile;
-using Point4 = std::array<float, 4>;
-
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
-void WriteKitti(const std::string& path, const std::vector<Point4>& points) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(points.data()), std::streamsize(points.size() * sizeof(Point4)));
-}
-
-config::InputOptions Options() {
-  config::InputOptions o;
-  o.min_range_m = 0.3;
-  return o;
-}
-
-std::vector<LogMessage> ReadAll(SurveyReader& reader) {
-  std::vector<LogMessage> all;
-  LogMessage m;
-  while (reader.Next(&m)) all.push_back(m);
-  return all;
-}
-
-std::string OpenError(const std::string& path, const config::InputOptions& options = Options()) {
-  try {
-    OpenScanFolder(path, options);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-std::string ReadError(const std::string& path, const config::InputOptions& options = Options()) {
-  try {
-    auto reader = OpenScanFolder(path, options);
-    ReadAll(*reader);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-// Three KITTI scans written out of name order, stamps in KITTI's own notation.
-void MakeKittiFolder(const ScratchDir& dir) {
-  WriteKitti(dir / "000002.bin", {{3, 0, 0, 0.3f}});
-  WriteKitti(dir / "000000.bin", {{1.5f, -2.25f, 0.5f, 0.75f}, {10, 0, 0, 0.0f}});
-  WriteKitti(dir / "000001.bin", {{0, 2, 0, 0.5f}});
-  WriteFile(dir / "times.txt", "0.000000e+00\n1.000000e-01\n2.000000e-01\n");
-}
+using scan_folder_test::Contains;
+using scan_folder_test::kInf;
+using scan_folder_test::kNaN;
+using scan_folder_test::MakeKittiFolder;
+using scan_folder_test::OpenError;
+using scan_folder_test::Options;
+using scan_folder_test::ReadAll;
+using scan_folder_test::ReadError;
+using scan_folder_test::WriteImu;
+using scan_folder_test::WriteKitti;
 
 TEST(ScanFolder, KittiScansComeInNameOrderWithTheirStamps) {
   ScratchDir dir;
@@ -151,58 +105,6 @@ TEST(ScanFolder, EmptyScanIsAnErrorUnlessSkipped) {
   EXPECT_EQ(reader->Stats().scans, 2u);
 }
 
-TEST(ScanFolder, StampErrorsNameTheFileAndLine) {
-  ScratchDir dir;
-  MakeKittiFolder(dir);
-  WriteFile(dir / "times.txt", "0.0\n\n0.2\n0.1\n");
-  EXPECT_EQ(ReadError(dir.path().string()),
-            dir / "times.txt" + " line 4: scan 000002.bin at 0.100000000 s is before the previous scan at "
-                                "0.200000000 s (timestamps going backwards)");
-  WriteFile(dir / "times.txt", "0.0\n0.1\n");
-  EXPECT_EQ(OpenError(dir.path().string()), dir / "times.txt" + ": 2 stamps for 3 scans");
-  WriteFile(dir / "times.txt", "0.0\n0.1\nabc\n");
-  EXPECT_EQ(OpenError(dir.path().string()), dir / "times.txt" + " line 3: cannot read stamp 'abc'");
-  WriteFile(dir / "times.txt", "0.0\n000001.bin 0.1\n0.2\n");
-  EXPECT_TRUE(Contains(OpenError(dir.path().string()), "times.txt line 2: expected one stamp"));
-}
-
-TEST(ScanFolder, TwoColumnStampsAreMatchedByName) {
-  ScratchDir dir;
-  MakeKittiFolder(dir);
-  std::filesystem::remove(dir / "times.txt");
-  WriteFile(dir / "timestamps.txt",
-            "000002.bin 1650000000300000000\n000000 1650000000.100000001\n000001.bin 1650000000.2\n");
-  auto reader = OpenScanFolder(dir.path().string(), Options());
-  const auto all = ReadAll(*reader);
-  ASSERT_EQ(all.size(), 3u);
-  EXPECT_EQ(all[0].stamp_ns, 1'650'000'000'100'000'001);  // exact: not through a double
-  EXPECT_EQ(all[1].stamp_ns, 1'650'000'000'200'000'000);
-  EXPECT_EQ(all[2].stamp_ns, 1'650'000'000'300'000'000);
-
-  WriteFile(dir / "timestamps.txt", "000000.bin 1\n000001.bin 2\n");
-  EXPECT_EQ(OpenError(dir.path().string()), dir / "timestamps.txt" + ": no stamp for scan 000002.bin");
-  WriteFile(dir / "timestamps.txt", "000000.bin 1\n000001.bin 2\n000002.bin 3\n000003.bin 4\n");
-  EXPECT_EQ(OpenError(dir.path().string()),
-            dir / "timestamps.txt" + " line 4: no scan named '000003.bin' in " + dir.path().string());
-}
-
-TEST(ScanFolder, NamesAreStampsOnlyWhenTheyLookLikeStamps) {
-  ScratchDir dir;
-  WriteKitti(dir / "1650000000.250.bin", {{1, 0, 0, 0}});
-  WriteKitti(dir / "1650000000.350.bin", {{2, 0, 0, 0}});
-  auto reader = OpenScanFolder(dir.path().string(), Options());
-  const auto all = ReadAll(*reader);
-  ASSERT_EQ(all.size(), 2u);
-  EXPECT_EQ(all[1].stamp_ns, 1'650'000'000'350'000'000);
-
-  ScratchDir kitti;
-  WriteKitti(kitti / "000000.bin", {{1, 0, 0, 0}});
-  EXPECT_EQ(OpenError(kitti.path().string()),
-            kitti.path().string() + ": no times.txt or timestamps.txt, and the scan names are not stamps (000000.bin)");
-}
-
-void WriteImu(const ScratchDir& dir, const std::string& text) { WriteFile(dir / "imu.csv", text); }
-
 TEST(ScanFolder, ImuAndScansAreMergedInTimeOrder) {
   ScratchDir dir;
   MakeKittiFolder(dir);
@@ -239,117 +141,6 @@ TEST(ScanFolder, ImuAndScansAreMergedInTimeOrder) {
   config::InputOptions lidar_only = Options();
   lidar_only.imu_topic = "none";
   EXPECT_EQ(ReadAll(*OpenScanFolder(dir.path().string(), lidar_only)).size(), 3u);
-}
-
-TEST(ScanFolder, ImuInGWithSecondStampsAndOrientation) {
-  ScratchDir dir;
-  MakeKittiFolder(dir);
-  WriteImu(dir, "stamp_s,qx,qy,qz,qw,gx,gy,gz,ax,ay,az\n"
-                "0.05,0,0,0.6,0.8,0,0,0,0,0,1.0\n"
-                "0.15,0,0,0,1,0,0,0,0.1,0,0.99\n");
-  auto reader = OpenScanFolder(dir.path().string(), Options());
-  EXPECT_EQ(reader->Summary().imu_accel_unit, "g");
-  const auto all = ReadAll(*reader);
-  ASSERT_EQ(all.size(), 5u);
-  ASSERT_EQ(all[1].kind, LogMessage::Kind::kImu);
-  EXPECT_EQ(all[1].stamp_ns, 50'000'000);
-  EXPECT_DOUBLE_EQ(all[1].imu.accel_m_s2.z(), 9.80665);
-  EXPECT_TRUE(all[1].imu.has_orientation);
-  EXPECT_EQ(all[1].imu.orientation_xyzw, Eigen::Vector4d(0, 0, 0.6, 0.8));
-  EXPECT_DOUBLE_EQ(all[3].imu.accel_m_s2.x(), 0.980665);
-}
-
-TEST(ScanFolder, ImuErrorsNameTheLine) {
-  ScratchDir dir;
-  MakeKittiFolder(dir);
-  const std::string header = "stamp_ns,gx,gy,gz,ax,ay,az\n";
-  WriteImu(dir, header + "0,0,0,0,0,0,9.8\n100000000,0,0,0,0,0,9.8\n700000000,0,0,0,0,0,9.8\n");
-  EXPECT_EQ(ReadError(dir.path().string()),
-            dir / "imu.csv" + " line 4: IMU gap of 0.600000000 s exceeds input.max_imu_gap_s = 0.500000");
-  WriteImu(dir, header + "0,0,0,0,0,0,9.8\n100000000,0,0,0,0,0,9.8\n90000000,0,0,0,0,0,9.8\n");
-  EXPECT_EQ(ReadError(dir.path().string()),
-            dir / "imu.csv" + " line 4: IMU stamp goes backwards by 0.010000000 s");
-  WriteImu(dir, "stamp_ns,gx,gy,gz,ax,ay\n");
-  EXPECT_EQ(OpenError(dir.path().string()),
-            dir / "imu.csv" + " line 1: missing column 'az' (expected stamp_ns or stamp_s, gx, gy, gz, ax, ay, az)");
-  WriteImu(dir, header + "0,0,0,0,0,0,9.8\n1,0,0,0,0,9.8\n");
-  EXPECT_EQ(OpenError(dir.path().string()), dir / "imu.csv" + " line 3: expected 7 values, found 6");
-}
-
-// A PCD scan folder whose scans carry per-point time in `field`.
-void MakeTimedPcdFolder(const ScratchDir& dir, const char* field, FieldType type,
-                        const std::vector<double>& times, const std::string& stamps) {
-  for (int s = 0; s < 2; ++s) {
-    PointCloud c;
-    c.xyz = {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 2, 0), Eigen::Vector3d(0, 0, 3)};
-    c.AddField("intensity", FieldType::kFloat32, 10 + s);
-    c.AddField(field, type) = times;
-    WritePcd(dir / ("scan" + std::to_string(s) + ".pcd"), c);
-  }
-  WriteFile(dir / "times.txt", stamps);
-}
-
-struct TimeCase {
-  const char* field;
-  FieldType type;
-  std::vector<double> values;
-  std::string stamps;
-  std::vector<double> expected_ns;  // of the first scan
-  const char* convention_part;
-};
-
-class ScanFolderPointTime : public ::testing::TestWithParam<TimeCase> {};
-
-TEST_P(ScanFolderPointTime, BecomesOffsetsFromTheScanStamp) {
-  const TimeCase& c = GetParam();
-  ScratchDir dir;
-  MakeTimedPcdFolder(dir, c.field, c.type, c.values, c.stamps);
-  auto reader = OpenScanFolder(dir.path().string(), Options());
-  EXPECT_EQ(reader->Summary().format, "scan folder (.pcd)");
-  EXPECT_TRUE(Contains(reader->Summary().point_time_convention, c.convention_part))
-      << reader->Summary().point_time_convention;
-  const auto all = ReadAll(*reader);
-  ASSERT_EQ(all.size(), 2u);
-  const Scan& scan = all[0].scan;
-  EXPECT_TRUE(scan.has_point_time);
-  const auto& offsets = scan.cloud.Field(fields::kTimeOffsetNs);
-  ASSERT_EQ(offsets.size(), 3u);
-  // Absolute stamps in float64 resolve ~240 ns at 1.65e9 s (and 256 ns at 1.6e18 ns).
-  for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(offsets[i], c.expected_ns[i], 500) << i;
-  EXPECT_TRUE(c.field == std::string(fields::kTimeOffsetNs) || !scan.cloud.HasField(c.field));
-  EXPECT_EQ(scan.cloud.Field("intensity")[0], 10);
-  EXPECT_EQ(all[1].scan.cloud.Field("intensity")[0], 11);
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    Conventions, ScanFolderPointTime,
-    ::testing::Values(
-        TimeCase{"time", FieldType::kFloat32, {-0.05, 0.0, 0.025}, "10\n10.1\n",
-                 {double(-0.05f) * 1e9, 0, double(0.025f) * 1e9}, "field time float32, seconds relative"},
-        TimeCase{"t", FieldType::kUInt32, {0, 1000, 99'999'999}, "10\n10.1\n", {0, 1000, 99'999'999},
-                 "field t uint32, nanoseconds relative"},
-        TimeCase{"timestamp", FieldType::kFloat64, {1650000000.0, 1650000000.05, 1650000000.099},
-                 "1650000000\n1650000000.1\n", {0, 5e7, 9.9e7}, "field timestamp float64, seconds (absolute)"},
-        TimeCase{"timestamp", FieldType::kFloat64, {1.6e18 + 1e6, 1.6e18 + 2e6, 1.6e18}, "0\n0.1\n",
-                 {1e6, 2e6, 0}, "on another clock"},
-        TimeCase{"time_offset_ns", FieldType::kFloat64, {-5, 0, 5}, "1\n2\n", {-5, 0, 5},
-                 "field time_offset_ns"}));
-
-TEST(ScanFolder, ForcedPointTimeNeedsItsField) {
-  ScratchDir dir;
-  MakeTimedPcdFolder(dir, "time", FieldType::kFloat32, {0, 0.01, 0.02}, "1\n2\n");
-  config::InputOptions ouster = Options();
-  ouster.point_time = "ouster";
-  const std::string expected = dir / "scan0.pcd" +
-                               ": input.point_time = ouster needs field 't', which the scan lacks "
-                               "(fields: intensity, time)";
-  EXPECT_EQ(ReadError(dir.path().string(), ouster), expected);
-  EXPECT_EQ(OpenScanFolder(dir.path().string(), ouster)->Summary().warnings.at(0), expected);
-  config::InputOptions none = Options();
-  none.point_time = "none";
-  const auto all = ReadAll(*OpenScanFolder(dir.path().string(), none));
-  EXPECT_FALSE(all[0].scan.has_point_time);
-  EXPECT_FALSE(all[0].scan.cloud.HasField(fields::kTimeOffsetNs));
 }
 
 TEST(ScanFolder, PlyScansAndFolderErrors) {

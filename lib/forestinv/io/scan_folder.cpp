@@ -2,19 +2,19 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <sstream>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/io/imu_csv.hpp"
 #include "forestinv/io/imu_units.hpp"
 #include "forestinv/io/pcd.hpp"
 #include "forestinv/io/ply.hpp"
+#include "forestinv/io/point_time_rule.hpp"
+#include "forestinv/io/scan_stamps.hpp"
 
 namespace forestinv::io {
 namespace {
@@ -25,9 +25,6 @@ enum class ScanKind { kKittiBin, kPcd, kPly };
 
 // The first seconds of IMU data decide the acceleration unit, as for bags.
 constexpr int64_t kImuProbeNs = 2'000'000'000;
-// Absolute per-point times further than this from the scan stamp are on
-// another clock than the stamps file: offsets then count from the sweep's first point.
-constexpr int64_t kMaxAbsoluteSkewNs = 1'000'000'000;
 
 bool KindOf(const fs::path& p, ScanKind* kind) {
   std::string ext = p.extension().string();
@@ -65,222 +62,6 @@ fs::path ScanDirOf(const fs::path& root) {
   return {};
 }
 
-bool AllDigits(const std::string& s) {
-  return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
-}
-
-// Seconds as text to nanoseconds. Plain decimals are converted digit by
-// digit, since a double holds 1.7e9 s only to ~0.2 µs; scientific notation
-// (KITTI's "1.037359e-01") goes through strtod.
-bool ParseSecondsNs(const std::string& s, int64_t* ns) {
-  if (s.empty()) return false;
-  if (s.find_first_of("eE") != std::string::npos) {
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (end != s.c_str() + s.size() || !std::isfinite(v) || std::abs(v) > 9e9) return false;
-    *ns = std::llround(v * 1e9);
-    return true;
-  }
-  const bool negative = s[0] == '-';
-  const size_t start = negative || s[0] == '+' ? 1 : 0;
-  const size_t dot = s.find('.', start);
-  const std::string whole = s.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-  const std::string frac = dot == std::string::npos ? "" : s.substr(dot + 1);
-  if ((whole.empty() && frac.empty()) || !AllDigits(whole) || !AllDigits(frac) || whole.size() > 10) return false;
-  int64_t v = (whole.empty() ? 0 : std::stoll(whole)) * 1'000'000'000;
-  if (!frac.empty()) {
-    v += std::stoll((frac + "000000000").substr(0, 9));
-    if (frac.size() > 9 && frac[9] >= '5') ++v;  // round to the nearest nanosecond
-  }
-  *ns = negative ? -v : v;
-  return true;
-}
-
-// A stamp: seconds, or nanoseconds when it is an integer above 1e12 (no
-// survey lasts 1e12 s, and no epoch stamp in seconds is that large).
-bool ParseStampNs(const std::string& s, int64_t* ns) {
-  if (AllDigits(s) && s.size() >= 13 && s.size() <= 19) {
-    *ns = std::stoll(s);
-    return true;
-  }
-  return ParseSecondsNs(s, ns);
-}
-
-struct ScanEntry {
-  fs::path file;
-  int64_t stamp_ns = 0;  // sensor clock, before input.lidar_time_offset_s
-  std::string origin;    // where the stamp came from, for errors: "times.txt line 4"
-};
-
-// Fills the stamps from times.txt/timestamps.txt, or from the scan names.
-void AssignStamps(const fs::path& root, const fs::path& scan_dir, std::vector<ScanEntry>& scans) {
-  fs::path stamps_file;
-  for (const fs::path& dir : {root, scan_dir}) {
-    for (const char* name : {"times.txt", "timestamps.txt"}) {
-      if (stamps_file.empty() && fs::is_regular_file(dir / name)) stamps_file = dir / name;
-    }
-  }
-  if (stamps_file.empty()) {
-    for (ScanEntry& s : scans) {
-      const std::string stem = s.file.stem().string();
-      const bool looks_like_stamp = stem.find('.') != std::string::npos || (AllDigits(stem) && stem.size() >= 16);
-      if (!looks_like_stamp || !ParseStampNs(stem, &s.stamp_ns)) {
-        throw Error(root.string() + ": no times.txt or timestamps.txt, and the scan names are not stamps (" +
-                    s.file.filename().string() + ")");
-      }
-      s.origin = s.file.string();
-    }
-    return;
-  }
-  const std::string where = stamps_file.string();
-  std::ifstream in(stamps_file);
-  struct Row {
-    std::string name;
-    int64_t stamp_ns;
-    int line;
-  };
-  std::vector<Row> rows;
-  size_t columns = 0;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    std::istringstream words(line);
-    std::vector<std::string> tokens;
-    for (std::string w; words >> w;) tokens.push_back(w);
-    if (tokens.empty() || tokens[0][0] == '#') continue;
-    if (columns == 0) columns = tokens.size();
-    if (tokens.size() != columns || columns > 2) {
-      throw Error(where + " line " + std::to_string(number) +
-                  ": expected one stamp, or a scan name and a stamp, per line (as on the first line)");
-    }
-    Row row{columns == 2 ? tokens[0] : "", 0, number};
-    if (!ParseStampNs(tokens.back(), &row.stamp_ns)) {
-      throw Error(where + " line " + std::to_string(number) + ": cannot read stamp '" + tokens.back() + "'");
-    }
-    rows.push_back(row);
-  }
-  if (columns <= 1) {
-    if (rows.size() != scans.size()) {
-      throw Error(where + ": " + std::to_string(rows.size()) + " stamps for " + std::to_string(scans.size()) +
-                  " scans");
-    }
-    for (size_t i = 0; i < scans.size(); ++i) {
-      scans[i].stamp_ns = rows[i].stamp_ns;
-      scans[i].origin = where + " line " + std::to_string(rows[i].line);
-    }
-    return;
-  }
-  std::vector<bool> used(rows.size(), false);
-  for (ScanEntry& s : scans) {
-    const auto it = std::find_if(rows.begin(), rows.end(), [&](const Row& r) {
-      return r.name == s.file.filename().string() || r.name == s.file.stem().string();
-    });
-    if (it == rows.end()) throw Error(where + ": no stamp for scan " + s.file.filename().string());
-    used[size_t(it - rows.begin())] = true;
-    s.stamp_ns = it->stamp_ns;
-    s.origin = where + " line " + std::to_string(it->line);
-  }
-  for (size_t r = 0; r < rows.size(); ++r) {
-    if (!used[r]) {
-      throw Error(where + " line " + std::to_string(rows[r].line) + ": no scan named '" + rows[r].name +
-                  "' in " + scan_dir.string());
-    }
-  }
-}
-
-bool ParseDouble(const std::string& s, double* v) {
-  const char* end = s.data() + s.size();
-  const auto r = std::from_chars(s.data(), end, *v);
-  return r.ec == std::errc() && r.ptr == end;
-}
-
-std::string Trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r");
-  const size_t b = s.find_last_not_of(" \t\r");
-  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(Trim(cell));
-  return cells;
-}
-
-// imu.csv, one sample per line; accelerations as written (unit decided by the caller).
-class ImuCsv {
- public:
-  explicit ImuCsv(const fs::path& path) : path_(path.string()), in_(path) {
-    std::string header;
-    if (!in_ || !std::getline(in_, header)) throw Error(path_ + ": cannot read the header line");
-    line_ = 1;
-    const std::vector<std::string> names = SplitCsv(header);
-    columns_ = names.size();
-    auto find = [&](const char* name) {
-      const auto it = std::find(names.begin(), names.end(), name);
-      return it == names.end() ? -1 : int(it - names.begin());
-    };
-    stamp_in_seconds_ = find("stamp_ns") < 0 && find("stamp_s") >= 0;
-    index_[0] = stamp_in_seconds_ ? find("stamp_s") : find("stamp_ns");
-    const char* kRequired[] = {"gx", "gy", "gz", "ax", "ay", "az"};
-    for (int k = 0; k < 6; ++k) index_[1 + k] = find(kRequired[k]);
-    for (int k = 0; k < 7; ++k) {
-      if (index_[k] < 0) {
-        throw Error(path_ + " line 1: missing column '" + (k == 0 ? "stamp_ns" : kRequired[k - 1]) +
-                    "' (expected stamp_ns or stamp_s, gx, gy, gz, ax, ay, az)");
-      }
-    }
-    const char* kQuaternion[] = {"qx", "qy", "qz", "qw"};
-    for (int k = 0; k < 4; ++k) quaternion_[k] = find(kQuaternion[k]);
-    has_orientation_ = std::all_of(std::begin(quaternion_), std::end(quaternion_), [](int i) { return i >= 0; });
-  }
-
-  bool Read(ImuSample* s) {
-    std::string line;
-    while (std::getline(in_, line)) {
-      ++line_;
-      if (Trim(line).empty()) continue;
-      const std::vector<std::string> cells = SplitCsv(line);
-      if (cells.size() != columns_) {
-        throw Error(Where() + ": expected " + std::to_string(columns_) + " values, found " +
-                    std::to_string(cells.size()));
-      }
-      const std::string& stamp = cells[size_t(index_[0])];
-      const bool stamp_ok = stamp_in_seconds_ ? ParseSecondsNs(stamp, &s->stamp_ns)
-                                              : std::from_chars(stamp.data(), stamp.data() + stamp.size(),
-                                                                s->stamp_ns).ptr == stamp.data() + stamp.size();
-      if (!stamp_ok || stamp.empty()) throw Error(Where() + ": cannot read stamp '" + stamp + "'");
-      double v[6];
-      for (int k = 0; k < 6; ++k) {
-        if (!ParseDouble(cells[size_t(index_[1 + k])], &v[k])) {
-          throw Error(Where() + ": cannot read value '" + cells[size_t(index_[1 + k])] + "'");
-        }
-      }
-      s->gyro_rad_s = Eigen::Vector3d(v[0], v[1], v[2]);
-      s->accel_m_s2 = Eigen::Vector3d(v[3], v[4], v[5]);
-      s->has_orientation = has_orientation_;
-      for (int k = 0; k < 4 && has_orientation_; ++k) {
-        if (!ParseDouble(cells[size_t(quaternion_[k])], &s->orientation_xyzw[k])) {
-          throw Error(Where() + ": cannot read quaternion value '" + cells[size_t(quaternion_[k])] + "'");
-        }
-      }
-      return true;
-    }
-    return false;
-  }
-
-  std::string Where() const { return path_ + " line " + std::to_string(line_); }
-
- private:
-  std::string path_;
-  std::ifstream in_;
-  int line_ = 0;
-  size_t columns_ = 0;
-  bool stamp_in_seconds_ = false;
-  int index_[7] = {};
-  int quaternion_[4] = {};
-  bool has_orientation_ = false;
-};
-
 PointCloud ReadKittiBin(const fs::path& path) {
   std::error_code ec;
   const uintmax_t size = fs::file_size(path, ec);
@@ -302,76 +83,6 @@ PointCloud ReadKittiBin(const fs::path& path) {
     intensity[i] = raw[4 * i + 3];
   }
   return cloud;
-}
-
-// How per-point time is read from the scans: decided on the first scan, kept for all.
-struct PointTimeRule {
-  std::string field;        // source field; empty when there is no per-point time
-  double ns_per_unit = 1;   // 1e9 for seconds
-  bool absolute = false;    // values on a clock rather than offsets from the stamp
-  bool from_first_point = false;  // absolute, but on another clock than the stamps file
-  std::string description;
-};
-
-PointTimeRule ChoosePointTime(const PointCloud& cloud, const std::string& option, int64_t stamp_ns,
-                              const std::string& file) {
-  PointTimeRule rule;
-  if (option == "none") {
-    rule.description = "none (input.point_time = none)";
-    return rule;
-  }
-  struct Candidate {
-    const char* convention;
-    const char* field;
-    double ns_per_unit;  // 0: absolute, unit by magnitude
-    bool absolute;
-  };
-  static const Candidate kCandidates[] = {
-      {"auto", fields::kTimeOffsetNs, 1, false}, {"velodyne", "time", 1e9, false},
-      {"ouster", "t", 1, false},                 {"hesai", "timestamp", 1e9, true},
-      {"livox", "timestamp", 1, true},           {"auto", "timestamp", 0, true}};
-  for (const Candidate& c : kCandidates) {
-    const bool applies = option == "auto" ? std::strcmp(c.field, "timestamp") != 0 || c.ns_per_unit == 0
-                                          : option == c.convention;
-    if (!applies) continue;
-    const PointField* f = cloud.FindField(c.field);
-    if (f == nullptr) {
-      if (option == "auto") continue;
-      std::string names;
-      for (const PointField& g : cloud.fields()) names += (names.empty() ? "" : ", ") + g.name;
-      throw Error(file + ": input.point_time = " + option + " needs field '" + c.field +
-                  "', which the scan lacks (fields: " + (names.empty() ? "none" : names) + ")");
-    }
-    rule.field = c.field;
-    rule.absolute = c.absolute;
-    rule.ns_per_unit = c.ns_per_unit;
-    double lo = f->values.empty() ? 0 : *std::min_element(f->values.begin(), f->values.end());
-    if (c.ns_per_unit == 0) rule.ns_per_unit = std::abs(lo) > 1e12 ? 1 : 1e9;
-    const std::string unit = rule.ns_per_unit == 1 ? "nanoseconds" : "seconds";
-    rule.description = "field " + rule.field + " " + FieldTypeName(f->type) + ", " + unit +
-                       (rule.absolute ? " (absolute)" : " relative to the scan stamp");
-    if (rule.absolute && std::abs(lo * rule.ns_per_unit - double(stamp_ns)) > kMaxAbsoluteSkewNs) {
-      rule.from_first_point = true;
-      rule.description += ", on another clock than the stamps: offsets from each sweep's first point";
-    }
-    return rule;
-  }
-  rule.description = "none (no time_offset_ns, time, t or timestamp field)";
-  return rule;
-}
-
-void ApplyPointTime(const PointTimeRule& rule, int64_t stamp_ns, const std::string& file, PointCloud* cloud) {
-  const PointField* f = cloud->FindField(rule.field);
-  if (f == nullptr) throw Error(file + ": no field '" + rule.field + "', which the first scan had");
-  std::vector<double> offsets = f->values;
-  double origin = 0;
-  if (rule.absolute) {
-    origin = rule.from_first_point && !offsets.empty() ? *std::min_element(offsets.begin(), offsets.end()) * rule.ns_per_unit
-                                                       : double(stamp_ns);
-  }
-  for (double& v : offsets) v = v * rule.ns_per_unit - origin;
-  if (rule.field != fields::kTimeOffsetNs) cloud->RemoveField(rule.field);
-  cloud->AddField(fields::kTimeOffsetNs, FieldType::kFloat64) = std::move(offsets);
 }
 
 class ScanFolderReader : public SurveyReader {
