@@ -1,10 +1,7 @@
 #include "forestinv/io/rosbag_reader.hpp"
 
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-#include <sensor_msgs/Imu.h>
-#include <sensor_msgs/NavSatFix.h>
-#include <sensor_msgs/PointCloud2.h>
+#include <ros/serialization.h>
+#include <rosbag/exceptions.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,12 +9,13 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <set>
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/io/bag_scanner.hpp"
 #include "forestinv/io/imu_units.hpp"
 #include "forestinv/io/pointcloud2_decode.hpp"
+#include "forestinv/io/rosbag_backend.hpp"
+#include "forestinv/io/rosbag_messages.hpp"
 
 namespace forestinv::io {
 namespace {
@@ -34,142 +32,6 @@ constexpr int64_t kImuProbeNs = 2'000'000'000;
 // this long (in header time) and released in header-stamp order.
 constexpr int64_t kReorderWindowNs = 1'000'000'000;
 
-struct RawMessage {
-  const std::string* topic = nullptr;
-  int64_t receive_ns = 0;
-  const uint8_t* data = nullptr;
-  uint32_t size = 0;
-};
-
-// Where serialized messages come from: rosbag's index, or the linear scanner.
-class Backend {
- public:
-  virtual ~Backend() = default;
-  virtual std::vector<TopicSummary> Topics() = 0;
-  virtual std::vector<std::string> Compressions() = 0;
-  // (Re)starts a receive-time ordered stream over `topics`.
-  virtual void Start(const std::vector<std::string>& topics) = 0;
-  virtual bool Next(RawMessage* m) = 0;
-};
-
-class IndexedBackend : public Backend {
- public:
-  IndexedBackend(const std::string& path, const BagFileHead& head) : path_(path), head_(head) {
-    bag_.open(path, rosbag::bagmode::Read);
-  }
-  std::vector<TopicSummary> Topics() override {
-    std::vector<TopicSummary> topics;
-    rosbag::View all(bag_);
-    std::set<std::string> seen;
-    for (const rosbag::ConnectionInfo* c : all.getConnections()) {
-      if (!seen.insert(c->topic).second) continue;
-      rosbag::View view(bag_, rosbag::TopicQuery(c->topic));
-      TopicSummary t{c->topic, c->datatype, view.size(), 0, 0};
-      if (t.message_count > 0) {
-        t.first_stamp_ns = int64_t(view.getBeginTime().toNSec());
-        t.last_stamp_ns = int64_t(view.getEndTime().toNSec());
-      }
-      topics.push_back(t);
-    }
-    return topics;
-  }
-  std::vector<std::string> Compressions() override { return ReadChunkCompressions(path_, head_); }
-  void Start(const std::vector<std::string>& topics) override {
-    view_ = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(topics));
-    it_ = view_->begin();
-  }
-  bool Next(RawMessage* m) override {
-    if (!view_ || it_ == view_->end()) return false;
-    const rosbag::MessageInstance& instance = *it_;
-    buffer_.resize(instance.size());
-    ser::OStream out(buffer_.data(), uint32_t(buffer_.size()));
-    instance.write(out);
-    *m = RawMessage{&instance.getTopic(), int64_t(instance.getTime().toNSec()), buffer_.data(),
-                    uint32_t(buffer_.size())};
-    ++it_;
-    return true;
-  }
-
- private:
-  std::string path_;
-  BagFileHead head_;
-  rosbag::Bag bag_;
-  std::unique_ptr<rosbag::View> view_;
-  rosbag::View::iterator it_;
-  std::vector<uint8_t> buffer_;
-};
-
-class ScannedBackend : public Backend {
- public:
-  explicit ScannedBackend(const std::string& path) : scanner_(path) {}
-  const BagScanner& scanner() const { return scanner_; }
-  std::vector<TopicSummary> Topics() override {
-    std::vector<TopicSummary> topics;
-    std::map<std::string, size_t> index;
-    for (const auto& c : scanner_.connections()) {
-      if (index.emplace(c.topic, topics.size()).second) topics.push_back({c.topic, c.type, 0, 0, 0});
-    }
-    for (const auto& e : scanner_.entries()) {
-      TopicSummary& t = topics[index[scanner_.FindConnection(e.connection_id)->topic]];
-      if (t.message_count++ == 0) t.first_stamp_ns = e.time_ns;
-      t.last_stamp_ns = e.time_ns;
-    }
-    return topics;
-  }
-  std::vector<std::string> Compressions() override { return scanner_.chunk_compressions(); }
-  void Start(const std::vector<std::string>& topics) override {
-    wanted_.clear();
-    for (const auto& c : scanner_.connections()) {
-      for (const auto& t : topics) {
-        if (c.topic == t) wanted_.insert(c.id);
-      }
-    }
-    next_ = 0;
-  }
-  bool Next(RawMessage* m) override {
-    const auto& entries = scanner_.entries();
-    while (next_ < entries.size() && wanted_.count(entries[next_].connection_id) == 0) ++next_;
-    if (next_ >= entries.size()) return false;
-    const BagScanner::Entry& e = entries[next_++];
-    const auto bytes = scanner_.Read(e);
-    *m = RawMessage{&scanner_.FindConnection(e.connection_id)->topic, e.time_ns, bytes.first, bytes.second};
-    return true;
-  }
-
- private:
-  BagScanner scanner_;
-  std::set<uint32_t> wanted_;
-  size_t next_ = 0;
-};
-
-// IStream only reads, but its constructor takes a mutable pointer.
-ser::IStream StreamOf(const RawMessage& m) { return ser::IStream(const_cast<uint8_t*>(m.data), m.size); }
-
-RawPointCloud2 ParsePointCloud2(const RawMessage& m) {
-  ser::IStream s = StreamOf(m);
-  std_msgs::Header header;
-  std::vector<sensor_msgs::PointField> fields;
-  uint8_t is_bigendian = 0;
-  uint32_t data_size = 0;
-  RawPointCloud2 c;
-  s.next(header);
-  s.next(c.height);
-  s.next(c.width);
-  s.next(fields);
-  s.next(is_bigendian);
-  s.next(c.point_step);
-  s.next(c.row_step);
-  s.next(data_size);
-  // The point data is used in place, not copied.
-  c.data = s.advance(data_size);
-  c.data_size = data_size;
-  c.stamp_ns = int64_t(header.stamp.toNSec());
-  c.frame_id = header.frame_id;
-  c.is_bigendian = is_bigendian != 0;
-  for (const auto& f : fields) c.fields.push_back({f.name, f.offset, f.datatype, f.count});
-  return c;
-}
-
 std::string TopicList(const std::vector<TopicSummary>& topics) {
   std::string s;
   for (const auto& t : topics) s += (s.empty() ? "" : ", ") + t.name + " [" + t.type + "]";
@@ -179,7 +41,7 @@ std::string TopicList(const std::vector<TopicSummary>& topics) {
 class RosbagReader : public SurveyReader {
  public:
   RosbagReader(const std::string& path, uint64_t size_bytes, const config::InputOptions& options,
-               std::unique_ptr<Backend> backend, const std::string& truncation)
+               std::unique_ptr<BagBackend> backend, const std::string& truncation)
       : options_(options), backend_(std::move(backend)) {
     summary_.path = path;
     summary_.format = "ROS1 bag v2.0";
@@ -289,7 +151,7 @@ class RosbagReader : public SurveyReader {
 
   void InspectFirstScan() {
     backend_->Start({summary_.lidar_topic});
-    RawMessage m;
+    RawBagMessage m;
     if (!backend_->Next(&m)) return;
     try {
       const RawPointCloud2 raw = ParsePointCloud2(m);
@@ -317,18 +179,16 @@ class RosbagReader : public SurveyReader {
   void InspectImu() {
     backend_->Start({summary_.imu_topic});
     std::vector<Eigen::Vector3d> accel, gyro;
-    RawMessage m;
+    RawBagMessage m;
     int64_t first_ns = 0;
     try {
       while (backend_->Next(&m)) {
         if (accel.empty()) first_ns = m.receive_ns;
         if (m.receive_ns - first_ns > kImuProbeNs) break;
-        sensor_msgs::Imu imu;
-        ser::IStream s = StreamOf(m);
-        ser::deserialize(s, imu);
-        if (accel.empty()) first_imu_stamp_ns_ = int64_t(imu.header.stamp.toNSec());
-        accel.emplace_back(imu.linear_acceleration.x, imu.linear_acceleration.y, imu.linear_acceleration.z);
-        gyro.emplace_back(imu.angular_velocity.x, imu.angular_velocity.y, imu.angular_velocity.z);
+        const ImuSample imu = ParseImu(m);
+        if (accel.empty()) first_imu_stamp_ns_ = imu.stamp_ns;
+        accel.push_back(imu.accel_m_s2);
+        gyro.push_back(imu.gyro_rad_s);
       }
       const AccelUnitResult r =
           DetectAccelUnit(accel, gyro, options_.imu_accel_unit, summary_.path + ": " + summary_.imu_topic);
@@ -360,7 +220,7 @@ class RosbagReader : public SurveyReader {
                                 "input.lidar_time_offset_s");
   }
 
-  std::string Where(const RawMessage& m, uint64_t index, int64_t stamp_ns) const {
+  std::string Where(const RawBagMessage& m, uint64_t index, int64_t stamp_ns) const {
     char buf[160];
     std::snprintf(buf, sizeof(buf), " message %llu at %.3f s into the bag (header stamp %.9f s)",
                   static_cast<unsigned long long>(index), (m.receive_ns - summary_.start_ns) * 1e-9,
@@ -375,7 +235,7 @@ class RosbagReader : public SurveyReader {
   };
 
   // Checks the order of header stamps on one topic; returns the message index.
-  uint64_t CheckOrder(const RawMessage& m, int64_t stamp_ns, bool is_imu) {
+  uint64_t CheckOrder(const RawBagMessage& m, int64_t stamp_ns, bool is_imu) {
     TopicState& t = topic_state_[*m.topic];
     const uint64_t index = ++t.count;
     if (index > 1 && stamp_ns < t.last_stamp_ns) {
@@ -393,39 +253,23 @@ class RosbagReader : public SurveyReader {
 
   // Decodes and checks one message into pending_; false at the end of the bag.
   bool Pull() {
-    RawMessage m;
+    RawBagMessage m;
     if (!backend_->Next(&m)) return false;
     LogMessage out;
     try {
       if (*m.topic == summary_.lidar_topic) {
         if (!PullScan(m, &out)) return true;
       } else if (*m.topic == summary_.imu_topic) {
-        sensor_msgs::Imu imu;
-        ser::IStream s = StreamOf(m);
-        ser::deserialize(s, imu);
         out.kind = LogMessage::Kind::kImu;
-        out.stamp_ns = out.imu.stamp_ns = int64_t(imu.header.stamp.toNSec());
+        out.imu = ParseImu(m);
+        out.stamp_ns = out.imu.stamp_ns;
         CheckOrder(m, out.stamp_ns, true);
-        out.imu.gyro_rad_s << imu.angular_velocity.x, imu.angular_velocity.y, imu.angular_velocity.z;
-        out.imu.accel_m_s2 << imu.linear_acceleration.x, imu.linear_acceleration.y, imu.linear_acceleration.z;
         out.imu.accel_m_s2 *= accel_to_ms2_;
-        // REP 145: orientation_covariance[0] = -1 means no orientation estimate.
-        out.imu.has_orientation = imu.orientation_covariance[0] != -1.0;
-        out.imu.orientation_xyzw << imu.orientation.x, imu.orientation.y, imu.orientation.z,
-            imu.orientation.w;
       } else {
-        sensor_msgs::NavSatFix fix;
-        ser::IStream s = StreamOf(m);
-        ser::deserialize(s, fix);
         out.kind = LogMessage::Kind::kGnss;
-        out.stamp_ns = out.gnss.stamp_ns = int64_t(fix.header.stamp.toNSec());
+        out.gnss = ParseNavSatFix(m);
+        out.stamp_ns = out.gnss.stamp_ns;
         CheckOrder(m, out.stamp_ns, false);
-        out.gnss.latitude_deg = fix.latitude;
-        out.gnss.longitude_deg = fix.longitude;
-        out.gnss.altitude_m = fix.altitude;
-        out.gnss.status = fix.status.status;
-        out.gnss.position_variance_m2 << fix.position_covariance[0], fix.position_covariance[4],
-            fix.position_covariance[8];
       }
     } catch (const ser::StreamOverrunException& e) {
       throw Error(Where(m, topic_state_[*m.topic].count + 1, 0) + ": message cut short (" + e.what() + ")");
@@ -436,7 +280,7 @@ class RosbagReader : public SurveyReader {
   }
 
   // False when the scan is skipped (empty and skip_empty_scans).
-  bool PullScan(const RawMessage& m, LogMessage* out) {
+  bool PullScan(const RawBagMessage& m, LogMessage* out) {
     const RawPointCloud2 raw = ParsePointCloud2(m);
     const uint64_t index = CheckOrder(m, raw.stamp_ns, false);
     const std::string where = Where(m, index, raw.stamp_ns);
@@ -463,7 +307,7 @@ class RosbagReader : public SurveyReader {
   }
 
   config::InputOptions options_;
-  std::unique_ptr<Backend> backend_;
+  std::unique_ptr<BagBackend> backend_;
   LogSummary summary_;
   ReadStats stats_;
   std::string problem_;  // thrown by Next(): the bag cannot be processed as configured
@@ -498,12 +342,12 @@ std::unique_ptr<SurveyReader> OpenRosbag(const std::string& path, const config::
   if (head.IndexInFile()) {
     try {
       return std::make_unique<RosbagReader>(path, head.file_size, options,
-                                            std::make_unique<IndexedBackend>(path, head), "");
+                                            OpenIndexedBagBackend(path, head), "");
     } catch (const rosbag::BagException&) {
       // The header points at an index that is not (all) there: cut short.
     }
   }
-  auto backend = std::make_unique<ScannedBackend>(path);
+  auto backend = std::make_unique<ScannedBagBackend>(path);
   const BagScanner& scanner = backend->scanner();
   const auto& entries = scanner.entries();
   char buf[200];

@@ -1,0 +1,101 @@
+#include "forestinv/io/rosbag_backend.hpp"
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+
+#include <map>
+#include <set>
+
+namespace forestinv::io {
+namespace {
+
+namespace ser = ros::serialization;
+
+class IndexedBagBackend : public BagBackend {
+ public:
+  IndexedBagBackend(const std::string& path, const BagFileHead& head) : path_(path), head_(head) {
+    bag_.open(path, rosbag::bagmode::Read);
+  }
+  std::vector<TopicSummary> Topics() override {
+    std::vector<TopicSummary> topics;
+    rosbag::View all(bag_);
+    std::set<std::string> seen;
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+      if (!seen.insert(c->topic).second) continue;
+      rosbag::View view(bag_, rosbag::TopicQuery(c->topic));
+      TopicSummary t{c->topic, c->datatype, view.size(), 0, 0};
+      if (t.message_count > 0) {
+        t.first_stamp_ns = int64_t(view.getBeginTime().toNSec());
+        t.last_stamp_ns = int64_t(view.getEndTime().toNSec());
+      }
+      topics.push_back(t);
+    }
+    return topics;
+  }
+  std::vector<std::string> Compressions() override { return ReadChunkCompressions(path_, head_); }
+  void Start(const std::vector<std::string>& topics) override {
+    view_ = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(topics));
+    it_ = view_->begin();
+  }
+  bool Next(RawBagMessage* m) override {
+    if (!view_ || it_ == view_->end()) return false;
+    const rosbag::MessageInstance& instance = *it_;
+    buffer_.resize(instance.size());
+    ser::OStream out(buffer_.data(), uint32_t(buffer_.size()));
+    instance.write(out);
+    *m = RawBagMessage{&instance.getTopic(), int64_t(instance.getTime().toNSec()), buffer_.data(),
+                       uint32_t(buffer_.size())};
+    ++it_;
+    return true;
+  }
+
+ private:
+  std::string path_;
+  BagFileHead head_;
+  rosbag::Bag bag_;
+  std::unique_ptr<rosbag::View> view_;
+  rosbag::View::iterator it_;
+  std::vector<uint8_t> buffer_;
+};
+
+}  // namespace
+
+std::unique_ptr<BagBackend> OpenIndexedBagBackend(const std::string& path, const BagFileHead& head) {
+  return std::make_unique<IndexedBagBackend>(path, head);
+}
+
+std::vector<TopicSummary> ScannedBagBackend::Topics() {
+  std::vector<TopicSummary> topics;
+  std::map<std::string, size_t> index;
+  for (const auto& c : scanner_.connections()) {
+    if (index.emplace(c.topic, topics.size()).second) topics.push_back({c.topic, c.type, 0, 0, 0});
+  }
+  for (const auto& e : scanner_.entries()) {
+    TopicSummary& t = topics[index[scanner_.FindConnection(e.connection_id)->topic]];
+    if (t.message_count++ == 0) t.first_stamp_ns = e.time_ns;
+    t.last_stamp_ns = e.time_ns;
+  }
+  return topics;
+}
+
+void ScannedBagBackend::Start(const std::vector<std::string>& topics) {
+  wanted_.clear();
+  for (const auto& c : scanner_.connections()) {
+    for (const auto& t : topics) {
+      if (c.topic == t) wanted_.insert(c.id);
+    }
+  }
+  next_ = 0;
+}
+
+bool ScannedBagBackend::Next(RawBagMessage* m) {
+  const auto& entries = scanner_.entries();
+  while (next_ < entries.size() && wanted_.count(entries[next_].connection_id) == 0) ++next_;
+  if (next_ >= entries.size()) return false;
+  const BagScanner::Entry& e = entries[next_++];
+  const auto bytes = scanner_.Read(e);
+  *m = RawBagMessage{&scanner_.FindConnection(e.connection_id)->topic, e.time_ns, bytes.first, bytes.second};
+  return true;
+}
+
+}  // namespace forestinv::io
