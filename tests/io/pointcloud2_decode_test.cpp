@@ -7,34 +7,20 @@
 #include <limits>
 
 #include "forestinv/core/error.hpp"
+#include "io/pointcloud2_fixtures.hpp"
 #include "support/bag_writer.hpp"
 
 namespace forestinv::io {
 namespace {
 
 using ::testing::HasSubstr;
+using pointcloud2_test::Decode;
+using pointcloud2_test::ExpectOffsets;
+using pointcloud2_test::kStamp;
+using pointcloud2_test::kWhere;
 using testing::MakeSweep;
 using testing::PointConvention;
 using testing::SyntheticCloud;
-
-constexpr int64_t kStamp = 1'700'000'000'123'456'789;
-const char* kWhere = "survey.bag: /points message 3";
-
-PointCloud2DecodeResult Decode(const SyntheticCloud& cloud, const PointCloud2DecodeOptions& options = {}) {
-  std::vector<uint8_t> storage;
-  return DecodePointCloud2(cloud.Pack(&storage), options, kWhere);
-}
-
-// Every decoded offset equals the truth within `tolerance_ns`.
-void ExpectOffsets(const PointCloud2DecodeResult& r, const SyntheticCloud& truth, double tolerance_ns) {
-  ASSERT_TRUE(r.scan.has_point_time);
-  const auto& offsets = r.scan.cloud.Field(fields::kTimeOffsetNs);
-  ASSERT_EQ(offsets.size(), truth.size());
-  for (size_t i = 0; i < offsets.size(); ++i) {
-    ASSERT_NEAR(offsets[i], truth.sweep_time_s[i] * 1e9, tolerance_ns) << "point " << i;
-  }
-  EXPECT_GT(offsets.back(), 0.09e9);  // the sweep really spans ~0.1 s
-}
 
 void ExpectGeometry(const PointCloud2DecodeResult& r, const SyntheticCloud& truth) {
   ASSERT_EQ(r.scan.cloud.size(), truth.size());
@@ -88,114 +74,6 @@ TEST(PointCloud2Decode, HesaiFloat64AbsoluteSeconds) {
   ExpectOffsets(r, cloud, 500.0);  // a float64 holds 1.7e9 s to 0.24 µs
   EXPECT_EQ(r.time.description,
             "hesai: field timestamp float64, absolute seconds on the header stamp's clock");
-}
-
-TEST(PointCloud2Decode, NoPointTime) {
-  const SyntheticCloud cloud = MakeSweep(PointConvention::kNoTime, kStamp, 100);
-  const auto r = Decode(cloud);
-  EXPECT_FALSE(r.scan.has_point_time);
-  EXPECT_FALSE(r.time.present);
-  EXPECT_FALSE(r.scan.cloud.HasField(fields::kTimeOffsetNs));
-  EXPECT_EQ(r.time.description, "none: no per-point time field (fields: x, y, z, intensity)");
-  EXPECT_EQ(r.scan.cloud.size(), 100u);
-}
-
-// The name says seconds (Velodyne), the values span 1e8: nanoseconds.
-TEST(PointCloud2Decode, VelodyneNamedTimeHoldingNanoseconds) {
-  SyntheticCloud cloud = MakeSweep(PointConvention::kVelodyne, kStamp, 1000);
-  cloud.datatypes.back() = kPfFloat64;
-  for (double& t : cloud.Values("time")) t *= 1e9;
-  const auto r = Decode(cloud);
-  ExpectOffsets(r, cloud, 1e-3);
-  EXPECT_DOUBLE_EQ(r.time.seconds_per_unit, 1e-9);
-  EXPECT_EQ(r.time.reference, PointTimeLayout::Reference::kRelative);
-  EXPECT_THAT(r.time.description, HasSubstr("nanoseconds relative to the header stamp"));
-  EXPECT_THAT(r.time.description, HasSubstr("from the values, not the name"));
-}
-
-// `timestamp` without line/tag suggests Hesai absolute seconds; small values are relative.
-TEST(PointCloud2Decode, TimestampHoldingRelativeSeconds) {
-  SyntheticCloud cloud = MakeSweep(PointConvention::kHesai, kStamp, 1000);
-  cloud.Values("timestamp") = cloud.sweep_time_s;
-  const auto r = Decode(cloud);
-  ExpectOffsets(r, cloud, 1e-3);
-  EXPECT_DOUBLE_EQ(r.time.seconds_per_unit, 1.0);
-  EXPECT_EQ(r.time.reference, PointTimeLayout::Reference::kRelative);
-}
-
-// Livox-looking fields (line, tag) but `timestamp` in absolute seconds (~1.7e9).
-TEST(PointCloud2Decode, LivoxFieldsWithAbsoluteSeconds) {
-  SyntheticCloud cloud = MakeSweep(PointConvention::kLivox, kStamp, 1000);
-  for (size_t i = 0; i < cloud.size(); ++i)
-    cloud.Values("timestamp")[i] = kStamp * 1e-9 + cloud.sweep_time_s[i];
-  const auto r = Decode(cloud);
-  ExpectOffsets(r, cloud, 500.0);
-  EXPECT_DOUBLE_EQ(r.time.seconds_per_unit, 1.0);
-  EXPECT_EQ(r.time.reference, PointTimeLayout::Reference::kAbsolute);
-  EXPECT_THAT(r.time.description, HasSubstr("livox: field timestamp float64, absolute seconds"));
-}
-
-// Absolute nanoseconds since the sensor booted, while the header is in Unix time.
-TEST(PointCloud2Decode, SensorClockFallsBackToEarliestPoint) {
-  SyntheticCloud cloud = MakeSweep(PointConvention::kLivox, kStamp, 1000);
-  for (size_t i = 0; i < cloud.size(); ++i)
-    cloud.Values("timestamp")[i] = 3.6e12 + cloud.sweep_time_s[i] * 1e9;
-  const auto r = Decode(cloud);
-  ExpectOffsets(r, cloud, 0.01);  // 3.6e12 in a float64: 0.5e-3 ns resolution
-  EXPECT_EQ(r.time.reference, PointTimeLayout::Reference::kSensorClock);
-  EXPECT_THAT(r.time.warning, HasSubstr("not on the header stamp's clock"));
-}
-
-TEST(PointCloud2Decode, ConstantTimeFieldIsIgnoredWithWarning) {
-  SyntheticCloud cloud = MakeSweep(PointConvention::kOuster, kStamp, 100);
-  for (double& t : cloud.Values("t")) t = 0;
-  const auto r = Decode(cloud);
-  EXPECT_FALSE(r.scan.has_point_time);
-  EXPECT_THAT(r.time.warning, HasSubstr("field t does not look like per-point time"));
-}
-
-TEST(PointCloud2Decode, EarlierLayoutIsReused) {
-  const SyntheticCloud first = MakeSweep(PointConvention::kOuster, kStamp, 100);
-  PointCloud2DecodeOptions options;
-  options.time_layout = Decode(first).time;
-  SyntheticCloud second = MakeSweep(PointConvention::kOuster, kStamp, 100);
-  for (double& t : second.Values("t")) t = 5;  // would not be detectable on its own
-  const auto r = Decode(second, options);
-  ASSERT_TRUE(r.scan.has_point_time);
-  EXPECT_EQ(r.scan.cloud.Field(fields::kTimeOffsetNs)[50], 5.0);
-}
-
-TEST(PointCloud2Decode, ForcedConventionWins) {
-  SyntheticCloud cloud = MakeSweep(PointConvention::kVelodyne, kStamp, 1000);
-  for (double& t : cloud.Values("time")) t *= 1e9;  // stored in ns, unlike Velodyne
-  PointCloud2DecodeOptions options;
-  options.point_time = "velodyne";
-  const auto r = Decode(cloud, options);
-  EXPECT_DOUBLE_EQ(r.time.seconds_per_unit, 1.0);
-  EXPECT_THAT(r.time.description, HasSubstr("forced by input.point_time"));
-  EXPECT_THAT(r.time.warning, HasSubstr("look like velodyne: field time float32, nanoseconds"));
-}
-
-TEST(PointCloud2Decode, ForcedConventionMissingFieldThrows) {
-  const SyntheticCloud cloud = MakeSweep(PointConvention::kOuster, kStamp, 10);
-  PointCloud2DecodeOptions options;
-  options.point_time = "velodyne";
-  try {
-    Decode(cloud, options);
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(kWhere));
-    EXPECT_THAT(e.what(), HasSubstr("no field 'time'"));
-  }
-}
-
-TEST(PointCloud2Decode, PointTimeNoneIgnoresTime) {
-  PointCloud2DecodeOptions options;
-  options.point_time = "none";
-  const auto r = Decode(MakeSweep(PointConvention::kOuster, kStamp, 10), options);
-  EXPECT_FALSE(r.scan.has_point_time);
-  EXPECT_FALSE(r.scan.cloud.HasField(fields::kTimeOffsetNs));
-  EXPECT_TRUE(r.time.warning.empty());
 }
 
 TEST(PointCloud2Decode, BigEndianMatchesLittleEndian) {
