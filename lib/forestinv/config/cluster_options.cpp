@@ -41,6 +41,8 @@ bool ClusterOptions::Check(std::string* why) const {
     return Reject(why, "split_max_radius_m", "> split_min_radius_m");
   }
   if (split_min_votes < 1) return Reject(why, "split_min_votes", ">= 1");
+  // Votes are matched across slices by trying every pairing of circles: k! of them.
+  if (split_max_stems < 1 || split_max_stems > 4) return Reject(why, "split_max_stems", "in [1, 4]");
   if (!(merge_max_gap_m >= 0)) return Reject(why, "merge_max_gap_m", ">= 0");
   if (!(merge_max_overlap_m >= 0)) return Reject(why, "merge_max_overlap_m", ">= 0");
   if (!(merge_max_offset_m >= 0)) return Reject(why, "merge_max_offset_m", ">= 0");

@@ -36,17 +36,20 @@ struct ClusterOptions {
   double split_slice_thickness_m = 0.15;
   // A slice with fewer points is not tested.
   int split_min_slice_points = 30;
-  // A slice votes "two stems" when one circle fits it worse than this RMS (m)...
+  // A slice votes "two or more stems" when one circle fits it worse than this RMS (m)...
   double split_min_rms_m = 0.02;
-  // ...and two circles fit it with RMS below this fraction of the one-circle RMS.
+  // ...and k ≥ 2 circles fit it with RMS below this fraction of the one-circle RMS.
   double split_max_rms_ratio = 0.4;
   // Smallest radius of either circle of a two-stem slice (m): smaller ones fit noise.
   double split_min_radius_m = 0.03;
   // Largest radius of either circle of a two-stem slice (m): larger ones fit a flat arc.
   double split_max_radius_m = 0.6;
-  // Slices that must vote "two stems" (and at least half of the tested ones) for a
-  // split: one slice can be fooled by a branch stub.
+  // Slices that must vote "two or more stems" (and at least half of the tested
+  // ones) for a split: one slice can be fooled by a branch stub.
   int split_min_votes = 2;
+  // Most stems one cluster splits into at a time (multi-stemmed birches have 2–4);
+  // 1 turns splitting off.
+  int split_max_stems = 3;
 
   // Merging pieces of one stem broken along its axis by occlusion: the vertical gap
   // between them may be at most merge_max_gap_m (m)...
@@ -71,12 +74,13 @@ struct ClusterOptions {
     v("split_slice_step_m", split_slice_step_m, "spacing of the slices tested for two stems (m)");
     v("split_slice_thickness_m", split_slice_thickness_m, "thickness of a tested slice (m)");
     v("split_min_slice_points", split_min_slice_points, "a slice with fewer points is not tested");
-    v("split_min_rms_m", split_min_rms_m, "a slice votes two stems when one circle fits worse than this (m)");
+    v("split_min_rms_m", split_min_rms_m, "a slice votes several stems when one circle fits worse than this (m)");
     v("split_max_rms_ratio", split_max_rms_ratio,
-      "... and two circles fit with RMS below this fraction of the one-circle RMS");
+      "... and k >= 2 circles fit with RMS below this fraction of the one-circle RMS");
     v("split_min_radius_m", split_min_radius_m, "smallest radius of a split stem's circle (m)");
     v("split_max_radius_m", split_max_radius_m, "largest radius of a split stem's circle (m)");
-    v("split_min_votes", split_min_votes, "slices that must vote two stems for a split");
+    v("split_min_votes", split_min_votes, "slices that must vote two or more stems for a split");
+    v("split_max_stems", split_max_stems, "most stems one cluster splits into (1 = no splitting)");
     v("merge_max_gap_m", merge_max_gap_m, "largest vertical gap between merged pieces of a stem (m)");
     v("merge_max_overlap_m", merge_max_overlap_m, "largest vertical overlap of merged pieces (m)");
     v("merge_max_offset_m", merge_max_offset_m, "largest distance of a piece's centroid from the other's axis (m)");

@@ -1,0 +1,64 @@
+#include "forestinv/trees/stem_merge.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <utility>
+
+namespace forestinv::trees {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+uint32_t Root(std::vector<uint32_t>& parent, uint32_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+}  // namespace
+
+bool SameStem(const AxisLine& a, const AxisLine& b, const config::ClusterOptions& o) {
+  const double gap = std::max(b.min_z_m - a.max_z_m, a.min_z_m - b.max_z_m);
+  if (gap > o.merge_max_gap_m || gap < -o.merge_max_overlap_m) return false;
+  if (a.line_like && b.line_like) {
+    const double cos_angle = std::min(1.0, std::abs(a.direction.dot(b.direction)));
+    if (std::acos(cos_angle) * 180.0 / kPi > o.merge_max_angle_deg) return false;
+  }
+  return a.DistanceTo(b.centroid_m) <= o.merge_max_offset_m && b.DistanceTo(a.centroid_m) <= o.merge_max_offset_m;
+}
+
+std::vector<uint32_t> MergeStemPieces(const std::vector<AxisLine>& pieces, const config::ClusterOptions& o) {
+  const size_t n = pieces.size();
+  // Pair tests in parallel, each piece listing its partners; unions afterwards in
+  // index order. Components do not depend on that order anyway.
+  std::vector<std::vector<uint32_t>> partners(n);
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      if (SameStem(pieces[i], pieces[j], o)) partners[i].push_back(static_cast<uint32_t>(j));
+    }
+  });
+  std::vector<uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  for (size_t i = 0; i < n; ++i) {
+    for (uint32_t j : partners[i]) {
+      uint32_t ri = Root(parent, static_cast<uint32_t>(i)), rj = Root(parent, j);
+      if (ri == rj) continue;
+      if (ri > rj) std::swap(ri, rj);
+      parent[rj] = ri;  // the smaller index stays root
+    }
+  }
+  std::vector<uint32_t> stem(n);
+  std::vector<uint32_t> stem_of_root(n, UINT32_MAX);
+  uint32_t next = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t r = Root(parent, static_cast<uint32_t>(i));
+    if (stem_of_root[r] == UINT32_MAX) stem_of_root[r] = next++;
+    stem[i] = stem_of_root[r];
+  }
+  return stem;
+}
+
+}  // namespace forestinv::trees

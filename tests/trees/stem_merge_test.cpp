@@ -1,0 +1,66 @@
+#include "forestinv/trees/stem_merge.hpp"
+
+#include <gtest/gtest.h>
+
+namespace forestinv::trees {
+namespace {
+
+// A line-like piece from z0 to z1 along `direction` through `at`.
+AxisLine Piece(const Eigen::Vector3d& at, const Eigen::Vector3d& direction, double z0, double z1,
+               bool line_like = true) {
+  AxisLine a;
+  a.centroid_m = at;
+  a.direction = direction.normalized();
+  a.line_like = line_like;
+  a.min_z_m = z0;
+  a.max_z_m = z1;
+  a.num_points = 100;
+  return a;
+}
+
+const Eigen::Vector3d kUp = Eigen::Vector3d::UnitZ();
+
+TEST(StemMergeTest, StackedCollinearPiecesAreOneStem) {
+  const config::ClusterOptions o;
+  const AxisLine low = Piece({0, 0, 0.75}, kUp, 0.5, 1.0);
+  const AxisLine high = Piece({0.03, 0, 2.3}, kUp, 1.6, 3.0);
+  EXPECT_TRUE(SameStem(low, high, o));
+  EXPECT_TRUE(SameStem(high, low, o));
+  // A leaning stem: the upper piece follows the lean.
+  const Eigen::Vector3d lean(0.2, 0, 1);
+  const AxisLine l1 = Piece(Eigen::Vector3d(0, 0, 0.75), lean, 0.5, 1.0);
+  const AxisLine l2 = Piece(Eigen::Vector3d(0, 0, 0.75) + lean * 1.55, lean, 1.6, 3.0);
+  EXPECT_TRUE(SameStem(l1, l2, o));
+}
+
+TEST(StemMergeTest, EachRuleRejects) {
+  const config::ClusterOptions o;
+  const AxisLine low = Piece({0, 0, 0.75}, kUp, 0.5, 1.0);
+  // Gap too large.
+  EXPECT_FALSE(SameStem(low, Piece({0, 0, 3.0}, kUp, 1.0 + o.merge_max_gap_m + 0.1, 3.5), o));
+  // Side by side (overlapping heights), however close.
+  EXPECT_FALSE(SameStem(low, Piece({0.05, 0, 0.8}, kUp, 0.6, 1.0), o));
+  // Offset: a neighbouring stem's upper piece.
+  EXPECT_FALSE(SameStem(low, Piece({0.3, 0, 2.3}, kUp, 1.6, 3.0), o));
+  // Angle: a branch leaving at 40°.
+  const Eigen::Vector3d branch(std::sin(0.7), 0, std::cos(0.7));
+  EXPECT_FALSE(SameStem(low, Piece(Eigen::Vector3d(0, 0, 1.3) + branch * 0.3, branch, 1.2, 1.8), o));
+  // ...but a blob (no direction of its own) in the same place is judged on offsets only.
+  EXPECT_TRUE(SameStem(low, Piece({0.02, 0.02, 1.3}, kUp, 1.2, 1.4, false), o));
+}
+
+TEST(StemMergeTest, MergeIsTransitiveAndNumbersByFirstPiece) {
+  const config::ClusterOptions o;
+  const std::vector<AxisLine> pieces{
+      Piece({5, 5, 0.75}, kUp, 0.5, 1.0),   // stem 0
+      Piece({0, 0, 2.65}, kUp, 2.3, 3.0),   // stem 1 (top: too far above the bottom alone)
+      Piece({0, 0, 0.75}, kUp, 0.5, 1.0),   // stem 1 (bottom)
+      Piece({0, 0, 1.6}, kUp, 1.3, 1.8),    // stem 1 (middle: joins both)
+      Piece({5, 5.5, 0.75}, kUp, 0.5, 1.0), // stem 2
+  };
+  EXPECT_EQ(MergeStemPieces(pieces, o), (std::vector<uint32_t>{0, 1, 1, 1, 2}));
+  EXPECT_TRUE(MergeStemPieces({}, o).empty());
+}
+
+}  // namespace
+}  // namespace forestinv::trees
