@@ -102,7 +102,9 @@ TEST(ConfigTest, ResolveNamesTheFileOnErrors) {
 
 TEST(ConfigTest, EveryKeyHasHelp) {
   const auto keys = ConfigKeyHelp();
-  EXPECT_EQ(keys.size(), Config().ToJson()["input"].size() + Config().ToJson()["general"].size());
+  size_t total = 0;
+  for (const auto& section : Config().ToJson()) total += section.size();
+  EXPECT_EQ(keys.size(), total);
   for (const auto& [key, help] : keys) EXPECT_FALSE(help.empty()) << key;
 }
 
