@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "forestinv/config/cluster_options.hpp"
+#include "forestinv/config/dem_options.hpp"
 #include "forestinv/config/fit_dbh_options.hpp"
 #include "forestinv/config/general_options.hpp"
 #include "forestinv/config/input_options.hpp"
@@ -16,6 +17,7 @@ namespace forestinv::config {
 struct Config {
   GeneralOptions general;
   InputOptions input;
+  DemOptions dem;
   ClusterOptions cluster;
   FitDbhOptions fit_dbh;
 
@@ -25,6 +27,7 @@ struct Config {
   void VisitSections(V&& v) {
     v("general", general);
     v("input", input);
+    v("dem", dem);
     v("cluster", cluster);
     v("fit_dbh", fit_dbh);
   }
