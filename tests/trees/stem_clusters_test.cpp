@@ -8,18 +8,18 @@
 #include <random>
 
 #include "forestinv/core/error.hpp"
-#include "trees/stem_test_points.hpp"
+#include "trees/cluster_test_points.hpp"
 
 namespace forestinv::trees {
 namespace {
 
-using stem_testing::Cylinder;
+using cluster_testing::Cylinder;
 using ::testing::HasSubstr;
 
 Cylinder Stem(double x, double y, double radius_m, double lean_deg = 0, double azimuth_deg = 0) {
   Cylinder c;
   c.base_m = Eigen::Vector3d(x, y, 0);
-  c.axis = stem_testing::Leaning(lean_deg, azimuth_deg);
+  c.axis = cluster_testing::Leaning(lean_deg, azimuth_deg);
   c.radius_m = radius_m;
   c.height_from_m = 0.0;
   c.height_to_m = 4.0;
@@ -42,15 +42,15 @@ std::pair<int, double> Majority(const PointCloud& map, const StemCluster& s) {
 // clutter over a 10 × 10 m plot, on ground at 120 m.
 PointCloud FiveStemPlot(std::vector<Cylinder>* stems) {
   std::mt19937_64 rng(11);
-  PointCloud map = stem_testing::EmptyMap();
+  PointCloud map = cluster_testing::EmptyMap();
   *stems = {Stem(7.0, 2.0, 0.12), Stem(1.0, 8.0, 0.2, 10, 30), Stem(4.0, 5.0, 0.08), Stem(2.5, 1.5, 0.15, 15, 200),
             Stem(8.5, 8.0, 0.1)};
   const double ground = 120.0;
-  for (size_t k = 0; k < stems->size(); ++k) stem_testing::AddCylinder(&map, (*stems)[k], int(k), &rng, ground);
-  stem_testing::AddClutter(&map, {0, 0, -0.05}, {10, 10, 0.05}, 20000, SemanticClass::kGround, &rng, ground);
-  stem_testing::AddClutter(&map, {0, 0, 0}, {10, 10, 4}, 20000, SemanticClass::kFoliage, &rng, ground);
+  for (size_t k = 0; k < stems->size(); ++k) cluster_testing::AddCylinder(&map, (*stems)[k], int(k), &rng, ground);
+  cluster_testing::AddClutter(&map, {0, 0, -0.05}, {10, 10, 0.05}, 20000, SemanticClass::kGround, &rng, ground);
+  cluster_testing::AddClutter(&map, {0, 0, 0}, {10, 10, 4}, 20000, SemanticClass::kFoliage, &rng, ground);
   // Trunk-labelled clutter: mislabelled returns, too sparse to make a core point.
-  stem_testing::AddClutter(&map, {0, 0, 0}, {10, 10, 4}, 400, SemanticClass::kTrunk, &rng, ground);
+  cluster_testing::AddClutter(&map, {0, 0, 0}, {10, 10, 4}, 400, SemanticClass::kTrunk, &rng, ground);
   return map;
 }
 
@@ -72,7 +72,7 @@ TEST(StemClustersTest, OneClusterPerCylinderWithIdsOrderedByPosition) {
     const Cylinder& c = stems[static_cast<size_t>(truth)];
     // The base is the axis at the ground (120 m), found through the lean.
     EXPECT_LT((s.base_xyz_m - (c.base_m + Eigen::Vector3d(0, 0, 120))).norm(), 0.03) << "tree " << s.tree_id;
-    EXPECT_GT(s.axis_direction.dot(c.axis), std::cos(2 * stem_testing::kPi / 180)) << "tree " << s.tree_id;
+    EXPECT_GT(s.axis_direction.dot(c.axis), std::cos(2 * cluster_testing::kPi / 180)) << "tree " << s.tree_id;
     EXPECT_EQ(s.num_points, s.point_indices.size());
     EXPECT_NEAR(s.min_height_m, 0.5, 0.03);
     EXPECT_NEAR(s.max_height_m, 3.0, 0.03);
@@ -95,9 +95,9 @@ TEST(StemClustersTest, OneClusterPerCylinderWithIdsOrderedByPosition) {
 
 TEST(StemClustersTest, TwoStems25CmApartAreSplit) {
   std::mt19937_64 rng(2);
-  PointCloud map = stem_testing::EmptyMap();
-  stem_testing::AddCylinder(&map, Stem(0, 0, 0.10), 0, &rng);
-  stem_testing::AddCylinder(&map, Stem(0.25, 0.01, 0.11, 3, 0), 1, &rng);
+  PointCloud map = cluster_testing::EmptyMap();
+  cluster_testing::AddCylinder(&map, Stem(0, 0, 0.10), 0, &rng);
+  cluster_testing::AddCylinder(&map, Stem(0.25, 0.01, 0.11, 3, 0), 1, &rng);
   const StemClusterResult r = ClusterStems(map, config::ClusterOptions());
   EXPECT_EQ(r.stats.clusters_found, 1u);  // their point clouds touch
   EXPECT_EQ(r.stats.splits, 1u);
@@ -111,15 +111,15 @@ TEST(StemClustersTest, TwoStems25CmApartAreSplit) {
 
 TEST(StemClustersTest, OcclusionGapIsMerged) {
   std::mt19937_64 rng(3);
-  PointCloud map = stem_testing::EmptyMap();
+  PointCloud map = cluster_testing::EmptyMap();
   // One stem seen from one side with nothing between 1.0 and 1.6 m (a shrub in front).
   Cylinder low = Stem(2, 3, 0.14, 6, 90), high = low;
   low.height_to_m = 1.0;
   high.height_from_m = 1.6;
   low.arc_start_deg = high.arc_start_deg = 200;
   low.arc_span_deg = high.arc_span_deg = 160;
-  stem_testing::AddCylinder(&map, low, 0, &rng);
-  stem_testing::AddCylinder(&map, high, 0, &rng);
+  cluster_testing::AddCylinder(&map, low, 0, &rng);
+  cluster_testing::AddCylinder(&map, high, 0, &rng);
   const StemClusterResult r = ClusterStems(map, config::ClusterOptions());
   EXPECT_EQ(r.stats.clusters_found, 2u);
   EXPECT_EQ(r.stats.merges, 1u);
@@ -139,25 +139,25 @@ TEST(StemClustersTest, OcclusionGapIsMerged) {
 
 TEST(StemClustersTest, FloatingBranchIsDiscarded) {
   std::mt19937_64 rng(4);
-  PointCloud map = stem_testing::EmptyMap();
+  PointCloud map = cluster_testing::EmptyMap();
   Cylinder stem = Stem(0, 0, 0.15);
   stem.height_to_m = 8;
-  stem_testing::AddCylinder(&map, stem, 0, &rng);
+  cluster_testing::AddCylinder(&map, stem, 0, &rng);
   // A thick branch 4–6 m above ground, leaving the stem at 50° but apart from it.
   Cylinder branch;
   branch.base_m = Eigen::Vector3d(0.6, 0, 0);
-  branch.axis = stem_testing::Leaning(50, 0);
+  branch.axis = cluster_testing::Leaning(50, 0);
   branch.radius_m = 0.06;
   branch.height_from_m = 4.0;
   branch.height_to_m = 6.0;
-  stem_testing::AddCylinder(&map, branch, 1, &rng);
+  cluster_testing::AddCylinder(&map, branch, 1, &rng);
   // A low piece of another branch inside the default band, 2–2.8 m: floating too.
   Cylinder low_branch = branch;
   low_branch.base_m = Eigen::Vector3d(-2.0, 1.0, 0);
-  low_branch.axis = stem_testing::Leaning(40, 180);
+  low_branch.axis = cluster_testing::Leaning(40, 180);
   low_branch.height_from_m = 2.0;
   low_branch.height_to_m = 2.8;
-  stem_testing::AddCylinder(&map, low_branch, 2, &rng);
+  cluster_testing::AddCylinder(&map, low_branch, 2, &rng);
 
   config::ClusterOptions tall_band;
   tall_band.band_max_height_m = 7.0;
@@ -179,11 +179,11 @@ TEST(StemClustersTest, FloatingBranchIsDiscarded) {
 
 TEST(StemClustersTest, SmallClustersAreDiscarded) {
   std::mt19937_64 rng(5);
-  PointCloud map = stem_testing::EmptyMap();
-  stem_testing::AddCylinder(&map, Stem(0, 0, 0.15), 0, &rng);
+  PointCloud map = cluster_testing::EmptyMap();
+  cluster_testing::AddCylinder(&map, Stem(0, 0, 0.15), 0, &rng);
   Cylinder sapling = Stem(3, 0, 0.02);
   sapling.density_per_m2 = 1000;  // ~310 points in the band: one cluster, too small
-  stem_testing::AddCylinder(&map, sapling, 1, &rng);
+  cluster_testing::AddCylinder(&map, sapling, 1, &rng);
   config::ClusterOptions o;
   o.min_cluster_points = 400;
   const StemClusterResult r = ClusterStems(map, o);
@@ -196,8 +196,8 @@ TEST(StemClustersTest, IdenticalForAnyThreadCount) {
   std::vector<Cylinder> stems;
   PointCloud map = FiveStemPlot(&stems);
   std::mt19937_64 rng(6);
-  stem_testing::AddCylinder(&map, Stem(5.0, 2.0, 0.10), 5, &rng);
-  stem_testing::AddCylinder(&map, Stem(5.24, 2.0, 0.10), 6, &rng);
+  cluster_testing::AddCylinder(&map, Stem(5.0, 2.0, 0.10), 5, &rng);
+  cluster_testing::AddCylinder(&map, Stem(5.24, 2.0, 0.10), 6, &rng);
   StemClusterResult one, two;
   {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
@@ -218,7 +218,7 @@ TEST(StemClustersTest, IdenticalForAnyThreadCount) {
 }
 
 TEST(StemClustersTest, ErrorsNameTheKeyOrTheField) {
-  PointCloud map = stem_testing::EmptyMap();
+  PointCloud map = cluster_testing::EmptyMap();
   config::ClusterOptions bad;
   bad.eps_m = 0;
   try {
@@ -234,7 +234,7 @@ TEST(StemClustersTest, ErrorsNameTheKeyOrTheField) {
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("height_m"));
   }
-  PointCloud empty = stem_testing::EmptyMap();
+  PointCloud empty = cluster_testing::EmptyMap();
   const StemClusterResult r = ClusterStems(empty, config::ClusterOptions());
   EXPECT_TRUE(r.stems.empty());
   EXPECT_TRUE(r.point_tree_id.empty());

@@ -6,12 +6,12 @@
 #include <numeric>
 #include <random>
 
-#include "trees/stem_test_points.hpp"
+#include "trees/cluster_test_points.hpp"
 
 namespace forestinv::trees {
 namespace {
 
-using stem_testing::Cylinder;
+using cluster_testing::Cylinder;
 
 std::vector<uint32_t> All(const PointCloud& map) {
   std::vector<uint32_t> idx(map.size());
@@ -44,10 +44,10 @@ double WorstPurity(const PointCloud& map, const StemSplit& split) {
 
 TEST(StemSplitTest, TwoTouchingStemsSplitIntoTwo) {
   std::mt19937_64 rng(1);
-  PointCloud map = stem_testing::EmptyMap();
+  PointCloud map = cluster_testing::EmptyMap();
   // Centres 25 cm apart, surfaces 4 cm apart: closer than ε, one DBSCAN cluster.
-  stem_testing::AddCylinder(&map, Stem(0, 0, 0.10), 0, &rng);
-  stem_testing::AddCylinder(&map, Stem(0.25, 0.0, 0.11), 1, &rng);
+  cluster_testing::AddCylinder(&map, Stem(0, 0, 0.10), 0, &rng);
+  cluster_testing::AddCylinder(&map, Stem(0.25, 0.0, 0.11), 1, &rng);
   const StemSplit split = SplitTouchingStems(map.xyz, map.Field("height_m"), All(map), config::ClusterOptions());
   ASSERT_EQ(split.parts.size(), 2u);
   EXPECT_GT(WorstPurity(map, split), 0.98);
@@ -57,15 +57,15 @@ TEST(StemSplitTest, TwoTouchingStemsSplitIntoTwo) {
 
 TEST(StemSplitTest, TwoLeaningStemsSeenFromOneSideSplit) {
   std::mt19937_64 rng(2);
-  PointCloud map = stem_testing::EmptyMap();
+  PointCloud map = cluster_testing::EmptyMap();
   Cylinder a = Stem(0, 0, 0.12), b = Stem(0.27, 0.03, 0.12);
-  a.axis = stem_testing::Leaning(5, 0);
-  b.axis = stem_testing::Leaning(5, 20);
+  a.axis = cluster_testing::Leaning(5, 0);
+  b.axis = cluster_testing::Leaning(5, 20);
   // Seen from the south (−y), the common case from a path beside them.
   a.arc_start_deg = b.arc_start_deg = 180;
   a.arc_span_deg = b.arc_span_deg = 200;
-  stem_testing::AddCylinder(&map, a, 0, &rng);
-  stem_testing::AddCylinder(&map, b, 1, &rng);
+  cluster_testing::AddCylinder(&map, a, 0, &rng);
+  cluster_testing::AddCylinder(&map, b, 1, &rng);
   const StemSplit split = SplitTouchingStems(map.xyz, map.Field("height_m"), All(map), config::ClusterOptions());
   ASSERT_EQ(split.parts.size(), 2u);
   EXPECT_GT(WorstPurity(map, split), 0.95);
@@ -73,10 +73,10 @@ TEST(StemSplitTest, TwoLeaningStemsSeenFromOneSideSplit) {
 
 TEST(StemSplitTest, ThreeStemsInARowSplitIntoThree) {
   std::mt19937_64 rng(3);
-  PointCloud map = stem_testing::EmptyMap();
-  stem_testing::AddCylinder(&map, Stem(0, 0, 0.10), 0, &rng);
-  stem_testing::AddCylinder(&map, Stem(0.24, 0, 0.10), 1, &rng);
-  stem_testing::AddCylinder(&map, Stem(0.48, 0.02, 0.10), 2, &rng);
+  PointCloud map = cluster_testing::EmptyMap();
+  cluster_testing::AddCylinder(&map, Stem(0, 0, 0.10), 0, &rng);
+  cluster_testing::AddCylinder(&map, Stem(0.24, 0, 0.10), 1, &rng);
+  cluster_testing::AddCylinder(&map, Stem(0.48, 0.02, 0.10), 2, &rng);
   const StemSplit split = SplitTouchingStems(map.xyz, map.Field("height_m"), All(map), config::ClusterOptions());
   ASSERT_EQ(split.parts.size(), 3u);
   EXPECT_GT(WorstPurity(map, split), 0.95);
@@ -91,12 +91,12 @@ TEST(StemSplitTest, SingleStemsStayWhole) {
   for (const Case& k : {Case{0.15, 360, 0, 0.005}, Case{0.15, 150, 0, 0.005}, Case{0.05, 360, 0, 0.005},
                         Case{0.35, 120, 0, 0.01}, Case{0.12, 360, 15, 0.005}, Case{0.2, 200, 5, 0.015}}) {
     std::mt19937_64 rng(static_cast<uint64_t>(seed++));
-    PointCloud map = stem_testing::EmptyMap();
+    PointCloud map = cluster_testing::EmptyMap();
     Cylinder c = Stem(3, 4, k.radius_m);
     c.arc_span_deg = k.arc_span_deg;
-    c.axis = stem_testing::Leaning(k.lean_deg, 70);
+    c.axis = cluster_testing::Leaning(k.lean_deg, 70);
     c.noise_m = k.noise_m;
-    stem_testing::AddCylinder(&map, c, 0, &rng);
+    cluster_testing::AddCylinder(&map, c, 0, &rng);
     const StemSplit split = SplitTouchingStems(map.xyz, map.Field("height_m"), All(map), config::ClusterOptions());
     EXPECT_EQ(split.parts.size(), 1u) << "radius " << k.radius_m << " arc " << k.arc_span_deg;
     EXPECT_GT(split.tested_slices, 5);
@@ -105,28 +105,28 @@ TEST(StemSplitTest, SingleStemsStayWhole) {
 
 TEST(StemSplitTest, OneSliceWithABranchStubDoesNotSplit) {
   std::mt19937_64 rng(4);
-  PointCloud map = stem_testing::EmptyMap();
-  stem_testing::AddCylinder(&map, Stem(0, 0, 0.15), 0, &rng);
+  PointCloud map = cluster_testing::EmptyMap();
+  cluster_testing::AddCylinder(&map, Stem(0, 0, 0.15), 0, &rng);
   // A short horizontal stub at 1.3 m: it crosses one slice only.
   Cylinder stub;
   stub.base_m = Eigen::Vector3d(0.15, 0, 1.3);
-  stub.axis = stem_testing::Leaning(80, 0);
+  stub.axis = cluster_testing::Leaning(80, 0);
   stub.radius_m = 0.04;
   stub.height_from_m = 0.0;
   stub.height_to_m = 0.05;
-  stem_testing::AddCylinder(&map, stub, 1, &rng);
+  cluster_testing::AddCylinder(&map, stub, 1, &rng);
   const StemSplit split = SplitTouchingStems(map.xyz, map.Field("height_m"), All(map), config::ClusterOptions());
   EXPECT_EQ(split.parts.size(), 1u);
   EXPECT_LE(split.votes, 1);
 }
 
 TEST(StemSplitTest, EmptyAndSparseClusters) {
-  PointCloud map = stem_testing::EmptyMap();
+  PointCloud map = cluster_testing::EmptyMap();
   EXPECT_TRUE(SplitTouchingStems(map.xyz, map.Field("height_m"), {}, config::ClusterOptions()).parts.empty());
   std::mt19937_64 rng(5);
   Cylinder sparse = Stem(0, 0, 0.1);
   sparse.density_per_m2 = 20;  // no slice reaches split_min_slice_points
-  stem_testing::AddCylinder(&map, sparse, 0, &rng);
+  cluster_testing::AddCylinder(&map, sparse, 0, &rng);
   const StemSplit split = SplitTouchingStems(map.xyz, map.Field("height_m"), All(map), config::ClusterOptions());
   EXPECT_EQ(split.parts.size(), 1u);
   EXPECT_EQ(split.tested_slices, 0);
