@@ -4,6 +4,8 @@
 // the BVH build time, nearest-hit rays/s on 1 and 2 threads for MID360-like
 // beams cast from ground-level sensor positions among the trees, and full
 // survey beams/s (footprint sub-rays, noise, mixed echoes) through TraceBeam.
+// *_per_s counters use wall time; *_per_core_s use process CPU time, which a
+// machine shared with other jobs distorts less.
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
@@ -11,6 +13,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <ctime>
 #include <random>
 
 #include "forestinv/sim/beam_return.hpp"
@@ -91,6 +94,10 @@ void AddTree(SceneGeometry* g, int32_t id, const Eigen::Vector2f& xy, float radi
   }
 }
 
+// Process CPU time (all threads), so a rate per core can be reported that a
+// busy machine does not distort the way wall time is.
+double ProcessCpuS() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 struct Bench {
   SceneGeometry scene;
   std::vector<Eigen::Vector2f> trees;
@@ -156,6 +163,7 @@ void BM_CastRays(benchmark::State& state) {
   const size_t n = b.directions.size();
   int64_t rays = 0, hits = 0;
   size_t origin = 0;
+  const double cpu_start_s = ProcessCpuS();
   for (auto _ : state) {
     const Eigen::Vector3f o = b.origins[origin++ % b.origins.size()];
     hits += tbb::parallel_reduce(
@@ -169,10 +177,13 @@ void BM_CastRays(benchmark::State& state) {
         [](int64_t a, int64_t c) { return a + c; });
     rays += static_cast<int64_t>(n);
   }
+  const double cpu_s = ProcessCpuS() - cpu_start_s;
   state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+  state.counters["rays_per_core_s"] = static_cast<double>(rays) / cpu_s;
   state.counters["hit_share"] = static_cast<double>(hits) / static_cast<double>(rays);
 }
-BENCHMARK(BM_CastRays)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+// 16 iterations: one per sensor position.
+BENCHMARK(BM_CastRays)->Arg(1)->Arg(2)->UseRealTime()->Iterations(16)->Unit(benchmark::kMillisecond);
 
 // Whole beams as the survey traces them: centre + 4 footprint rays, noise.
 void BM_TraceBeams(benchmark::State& state) {
@@ -184,6 +195,7 @@ void BM_TraceBeams(benchmark::State& state) {
   const size_t n = b.directions.size();
   int64_t beams = 0;
   int64_t frame = 0;
+  const double cpu_start_s = ProcessCpuS();
   for (auto _ : state) {
     const Eigen::Vector3f o = b.origins[frame % b.origins.size()];
     const int64_t points = tbb::parallel_reduce(
@@ -205,8 +217,9 @@ void BM_TraceBeams(benchmark::State& state) {
   }
   state.counters["beams_per_s"] =
       benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsRate);
+  state.counters["beams_per_core_s"] = static_cast<double>(beams) / (ProcessCpuS() - cpu_start_s);
 }
-BENCHMARK(BM_TraceBeams)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TraceBeams)->Arg(1)->Arg(2)->UseRealTime()->Iterations(8)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -58,6 +58,6 @@ inline constexpr int kBvhMaxDepth = kBvhSahDepth + 33;
 
 // Builds the hierarchy over `boxes` (one per primitive, none empty). Leaves
 // hold at most `max_leaf_size` (1..16) primitives.
-Bvh BuildBvh(const std::vector<Aabb>& boxes, int max_leaf_size = 4);
+Bvh BuildBvh(const std::vector<Aabb>& boxes, int max_leaf_size = 8);
 
 }  // namespace forestinv::sim

@@ -196,6 +196,17 @@ RayHit RayCaster::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& uni
       }
     } else {
       const uint32_t left = node.first;
+      // Whichever child the ray enters, its own children (or primitives)
+      // come next: ask for both now so the two memory fetches overlap with
+      // the box tests instead of stalling one after the other.
+      for (uint32_t c = left; c <= left + 1; ++c) {
+        const BvhNode& child = nodes_[c];
+        if (child.count == 0) {
+          __builtin_prefetch(&nodes_[child.first]);
+        } else {
+          __builtin_prefetch(&primitives_[child.first]);
+        }
+      }
       float t_left = BoxEntry(nodes_[left], ray, t_best);
       float t_right = BoxEntry(nodes_[left + 1], ray, t_best);
       uint32_t near = left, far = left + 1;
