@@ -34,7 +34,7 @@ constexpr float kHalfPlotM = 30.0f;
 constexpr int kTerrainCells = 224;  // 224² × 2 ≈ 100 k triangles
 constexpr int kNumTrees = 40;
 constexpr int kStemSegments = 48;
-constexpr int kStemRows = 104;      // 48 × 104 × 2 ≈ 10 k triangles
+constexpr int kStemRows = 104;  // 48 × 104 × 2 ≈ 10 k triangles
 constexpr int kSpheresPerTree = 5000;
 
 float GroundZ(float x, float y) {
@@ -89,8 +89,9 @@ void AddTree(SceneGeometry* g, int32_t id, const Eigen::Vector2f& xy, float radi
     do {
       p = Eigen::Vector3f(u(*rng), u(*rng), u(*rng));
     } while (p.squaredNorm() > 1);
-    g->AddSphere({xy.x() + 3.0f * p.x(), xy.y() + 3.0f * p.y(), z0 + height * (0.7f + 0.25f * p.z())},
-                 size(*rng), leaves);
+    g->AddSphere(
+        {xy.x() + 3.0f * p.x(), xy.y() + 3.0f * p.y(), z0 + height * (0.7f + 0.25f * p.z())},
+        size(*rng), leaves);
   }
 }
 
@@ -178,12 +179,18 @@ void BM_CastRays(benchmark::State& state) {
     rays += static_cast<int64_t>(n);
   }
   const double cpu_s = ProcessCpuS() - cpu_start_s;
-  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
   state.counters["rays_per_core_s"] = static_cast<double>(rays) / cpu_s;
   state.counters["hit_share"] = static_cast<double>(hits) / static_cast<double>(rays);
 }
 // 16 iterations: one per sensor position.
-BENCHMARK(BM_CastRays)->Arg(1)->Arg(2)->UseRealTime()->Iterations(16)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CastRays)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Iterations(16)
+    ->Unit(benchmark::kMillisecond);
 
 // Whole beams as the survey traces them: centre + 4 footprint rays, noise.
 void BM_TraceBeams(benchmark::State& state) {
@@ -219,7 +226,12 @@ void BM_TraceBeams(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsRate);
   state.counters["beams_per_core_s"] = static_cast<double>(beams) / (ProcessCpuS() - cpu_start_s);
 }
-BENCHMARK(BM_TraceBeams)->Arg(1)->Arg(2)->UseRealTime()->Iterations(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TraceBeams)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Iterations(8)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -21,15 +21,18 @@ BeamPhysics Physics(float divergence_mrad) {
 
 TEST(BeamReturnTest, FlatSurfaceGivesAnOrdinaryReturnAtTheCentreRange) {
   SceneGeometry g;
-  g.AddTriangle({4, -10, -10}, {4, 10, -10}, {4, 0, 10}, g.AddTag(SurfaceTag{SemanticClass::kOther, 3, 0.5f}));
+  g.AddTriangle({4, -10, -10}, {4, 10, -10}, {4, 0, 10},
+                g.AddTag(SurfaceTag{SemanticClass::kOther, 3, 0.5f}));
   const RayCaster caster(g);
   const Eigen::Vector3f d = Eigen::Vector3f(1, 0.2f, 0.1f).normalized();
-  const BeamReturn r = TraceBeam(caster, g, Eigen::Vector3f::Zero(), d, Physics(3), BeamRandom(1, 0, 0));
+  const BeamReturn r =
+      TraceBeam(caster, g, Eigen::Vector3f::Zero(), d, Physics(3), BeamRandom(1, 0, 0));
   ASSERT_TRUE(r.valid);
   EXPECT_EQ(r.tag, kTagNormal);
   EXPECT_NEAR(r.range_m, 4 / d.x(), 1e-4);
   EXPECT_EQ(r.surface, 0u);
-  EXPECT_NEAR(r.intensity, EchoIntensity(0.5f, d.x(), 4 / d.x()), 4 * 3.0f) << "within intensity noise";
+  EXPECT_NEAR(r.intensity, EchoIntensity(0.5f, d.x(), 4 / d.x()), 4 * 3.0f)
+      << "within intensity noise";
 }
 
 TEST(BeamReturnTest, GrazingGroundIsNotTakenForAnEdge) {
@@ -60,12 +63,12 @@ TEST(BeamReturnTest, DropoutsAndZeroDivergence) {
   const RayCaster caster(g);
   BeamPhysics all_lost = Physics(2);
   all_lost.dropout_probability = 0.999999f;
-  const BeamReturn lost =
-      TraceBeam(caster, g, Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitX(), all_lost, BeamRandom(3, 0, 0));
+  const BeamReturn lost = TraceBeam(caster, g, Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitX(),
+                                    all_lost, BeamRandom(3, 0, 0));
   EXPECT_FALSE(lost.valid);
   EXPECT_TRUE(lost.dropped);
-  const BeamReturn kept =
-      TraceBeam(caster, g, Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitX(), Physics(0), BeamRandom(3, 0, 0));
+  const BeamReturn kept = TraceBeam(caster, g, Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitX(),
+                                    Physics(0), BeamRandom(3, 0, 0));
   EXPECT_TRUE(kept.valid);
   EXPECT_FALSE(kept.dropped);
   EXPECT_NEAR(kept.range_m, 10, 1e-4);

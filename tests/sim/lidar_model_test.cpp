@@ -52,7 +52,8 @@ TEST(LidarModelTest, FrameEventRangesTileTime) {
         const EventRange a = FrameEventRange(k, frame_period, event_period);
         const EventRange b = FrameEventRange(k + 1, frame_period, event_period);
         ASSERT_EQ(a.end, b.begin);
-        EXPECT_GE(static_cast<double>(a.begin) * event_period, static_cast<double>(k) * frame_period);
+        EXPECT_GE(static_cast<double>(a.begin) * event_period,
+                  static_cast<double>(k) * frame_period);
         EXPECT_LT(static_cast<double>(a.end - 1) * event_period,
                   static_cast<double>(k + 1) * frame_period);
       }
@@ -110,6 +111,21 @@ TEST(Vlp16Test, ConsecutiveFramesContinueTheFiringSequence) {
     const bool next_cycle = std::abs(gap - (55.296e-6 - 15 * 2.304e-6)) < 1e-9;
     EXPECT_TRUE(next_laser || next_cycle) << "frame " << k << " gap " << gap;
   }
+}
+
+TEST(Vlp16Test, PointsPerSecondStretchesTheCycle) {
+  const auto half = MakeLidarModel(Sensor("vlp16", 8 / 55.296e-6));
+  const std::vector<Beam> beams = half->FrameBeams(0);
+  EXPECT_NEAR(static_cast<double>(beams.size()), 0.1 / 55.296e-6 * 8, 16);
+  EXPECT_NEAR(beams[1].time_offset_s - beams[0].time_offset_s, 2 * 2.304e-6, 1e-10);
+  // 20 Hz: half a revolution's worth of firings per frame, still one revolution.
+  config::SensorOptions fast = Sensor("vlp16");
+  fast.frame_rate_hz = 20;
+  const std::vector<Beam> fast_beams = MakeLidarModel(fast)->FrameBeams(0);
+  EXPECT_NEAR(static_cast<double>(fast_beams.size()), 0.05 / 55.296e-6 * 16, 16);
+  ExpectTimesInFrame(fast_beams, 20);
+  EXPECT_NEAR(fast_beams[0].azimuth_rad - fast_beams[16].azimuth_rad,
+              2 * 360 * 10 * 55.296e-6 * kDeg, 1e-5);
 }
 
 TEST(Os1Test, ColumnsRingsAndTiming) {
@@ -170,6 +186,11 @@ TEST(Mid360Test, FieldOfViewRateAndLines) {
   EXPECT_LT(min_el, -5 * kDeg) << "the pattern reaches the bottom of the FoV";
   EXPECT_GT(max_el, 50 * kDeg) << "and the top";
   EXPECT_EQ(MakeLidarModel(Sensor("mid360", 100000))->FrameBeams(0).size(), 10000u);
+  config::SensorOptions fast = Sensor("mid360");
+  fast.frame_rate_hz = 20;
+  const std::vector<Beam> fast_beams = MakeLidarModel(fast)->FrameBeams(3);
+  EXPECT_EQ(fast_beams.size(), 10000u);
+  ExpectTimesInFrame(fast_beams, 20);
 }
 
 TEST(Mid360Test, CoverageFillsInOverFrames) {

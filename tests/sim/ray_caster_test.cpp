@@ -152,9 +152,9 @@ TEST(RayCasterTest, RaysThroughSharedEdgesAndVerticesDoNotSlipThrough) {
   for (int i = -18; i <= 18; ++i) {
     for (int j = -18; j <= 18; ++j) {
       // Exactly over grid vertices, cell edges and cell diagonals.
-      for (const Eigen::Vector2f& xy : {Eigen::Vector2f(0.5f * i, 0.5f * j),
-                                        Eigen::Vector2f(0.5f * i + 0.25f, 0.5f * j),
-                                        Eigen::Vector2f(0.5f * i + 0.25f, 0.5f * j + 0.25f)}) {
+      for (const Eigen::Vector2f& xy :
+           {Eigen::Vector2f(0.5f * i, 0.5f * j), Eigen::Vector2f(0.5f * i + 0.25f, 0.5f * j),
+            Eigen::Vector2f(0.5f * i + 0.25f, 0.5f * j + 0.25f)}) {
         if (!caster.Cast({xy.x(), xy.y(), 1.7f}, -Eigen::Vector3f::UnitZ(), 5).hit) ++misses;
       }
     }

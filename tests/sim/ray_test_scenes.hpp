@@ -65,7 +65,9 @@ class UniformMotion : public Trajectory {
  public:
   UniformMotion(double duration_s, const Eigen::Vector3d& start_m,
                 const Eigen::Vector3d& velocity_m_s, double yaw_rate_rad_s)
-      : duration_s_(duration_s), start_m_(start_m), velocity_m_s_(velocity_m_s),
+      : duration_s_(duration_s),
+        start_m_(start_m),
+        velocity_m_s_(velocity_m_s),
         yaw_rate_rad_s_(yaw_rate_rad_s) {}
 
   double DurationS() const override { return duration_s_; }
@@ -90,7 +92,8 @@ class UniformMotion : public Trajectory {
 // along its direction of travel.
 class OrbitMotion : public Trajectory {
  public:
-  OrbitMotion(double duration_s, const Eigen::Vector3d& centre_m, double radius_m, double omega_rad_s)
+  OrbitMotion(double duration_s, const Eigen::Vector3d& centre_m, double radius_m,
+              double omega_rad_s)
       : duration_s_(duration_s), centre_m_(centre_m), radius_m_(radius_m), omega_(omega_rad_s) {}
 
   double DurationS() const override { return duration_s_; }
@@ -102,7 +105,8 @@ class OrbitMotion : public Trajectory {
     s.world_from_body.translation() =
         centre_m_ + radius_m_ * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
     s.velocity_world_m_s = radius_m_ * omega_ * Eigen::Vector3d(-std::sin(a), std::cos(a), 0);
-    s.accel_world_m_s2 = -radius_m_ * omega_ * omega_ * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+    s.accel_world_m_s2 =
+        -radius_m_ * omega_ * omega_ * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
     s.angular_velocity_body_rad_s = Eigen::Vector3d(0, 0, omega_);
     return s;
   }

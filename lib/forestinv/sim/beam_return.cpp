@@ -50,7 +50,7 @@ struct Group {
   int count = 0;
   float range_sum = 0;
   float intensity_sum = 0;
-  uint32_t surface = 0;  // label of the group's first sample (centre ray first)
+  uint32_t surface = 0;     // label of the group's first sample (centre ray first)
   float centre_range = -1;  // the centre ray's range when it is in the group
 
   void Add(const Sample& s, bool is_centre) {
@@ -94,8 +94,8 @@ BeamReturn TraceBeam(const RayCaster& caster, const SceneGeometry& geometry,
     const double rotation = 6.283185307179586 * random.Uniform(kFootprintRotationStream);
     for (int k = 0; k < 4; ++k) {
       const double phi = rotation + 1.5707963267948966 * k;
-      const Eigen::Vector3f offset = static_cast<float>(std::cos(phi)) * u +
-                                     static_cast<float>(std::sin(phi)) * v;
+      const Eigen::Vector3f offset =
+          static_cast<float>(std::cos(phi)) * u + static_cast<float>(std::sin(phi)) * v;
       const Eigen::Vector3f d = (direction_world + tan_half * offset).normalized();
       samples[num_samples++].hit = caster.Cast(origin_world, d, physics.max_range_m);
     }
@@ -106,8 +106,8 @@ BeamReturn TraceBeam(const RayCaster& caster, const SceneGeometry& geometry,
     Sample& s = samples[i];
     if (!s.hit.hit) continue;
     const float cos_incidence = -s.hit.normal.dot(direction_world);
-    s.intensity = EchoIntensity(geometry.tags[s.hit.tag].reflectivity, cos_incidence,
-                                s.hit.range_m);
+    s.intensity =
+        EchoIntensity(geometry.tags[s.hit.tag].reflectivity, cos_incidence, s.hit.range_m);
     if (nearest < 0 || s.hit.range_m < samples[nearest].hit.range_m) nearest = i;
   }
   if (nearest < 0) return out;  // nothing within max range
@@ -148,7 +148,8 @@ BeamReturn TraceBeam(const RayCaster& caster, const SceneGeometry& geometry,
     const float w_miss = 1.0f - w_near - w_far;
     const double mix_probability = kMaxMixedProbability * 4.0 * w_near * (1.0 - w_near);
     if (far_group.count > 0 && random.Uniform(kMixStream) < mix_probability) {
-      range_m = (w_near * near_group.EchoRange() + w_far * far_group.EchoRange()) / (w_near + w_far);
+      range_m =
+          (w_near * near_group.EchoRange() + w_far * far_group.EchoRange()) / (w_near + w_far);
       intensity = w_near * near_group.MeanIntensity() + w_far * far_group.MeanIntensity();
       out.surface = w_far > w_near ? far_group.surface : near_group.surface;
       out.tag = kTagMixedEdge;

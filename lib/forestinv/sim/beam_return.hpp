@@ -47,15 +47,15 @@ inline constexpr uint8_t kTagMixedEdge = 0x02;
 struct BeamPhysics {
   float min_range_m = 0.1f;
   float max_range_m = 70.0f;
-  float range_noise_m = 0.01f;       // 1-sigma
+  float range_noise_m = 0.01f;  // 1-sigma
   float dropout_probability = 0.02f;
   float beam_divergence_rad = 0.002f;  // full angle; 0 casts the centre ray only
 };
 
 struct BeamReturn {
   bool valid = false;
-  float range_m = 0;     // measured, with noise, along the centre ray
-  float intensity = 0;   // 0..255 (Livox scale: 0-150 diffuse, 150-255 retro-reflective)
+  float range_m = 0;    // measured, with noise, along the centre ray
+  float intensity = 0;  // 0..255 (Livox scale: 0-150 diffuse, 150-255 retro-reflective)
   uint8_t tag = kTagNormal;
   uint32_t surface = 0;  // SceneGeometry tag index of the surface it is labelled with
   bool dropped = false;  // lost to the random dropout (not for lack of a surface)

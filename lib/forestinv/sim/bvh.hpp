@@ -45,9 +45,9 @@ struct BvhNode {
 static_assert(sizeof(BvhNode) == 32, "BvhNode is meant to be 32 bytes");
 
 struct Bvh {
-  std::vector<BvhNode> nodes;              // nodes[0] is the root (when not empty)
-  std::vector<uint32_t> primitive_order;   // leaf ranges index this; values index the input boxes
-  int depth = 0;                           // longest root-to-leaf path (root = 1)
+  std::vector<BvhNode> nodes;             // nodes[0] is the root (when not empty)
+  std::vector<uint32_t> primitive_order;  // leaf ranges index this; values index the input boxes
+  int depth = 0;                          // longest root-to-leaf path (root = 1)
 };
 
 // No root-to-leaf path is longer than this, so traversal can use a fixed stack:

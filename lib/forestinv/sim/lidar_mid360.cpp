@@ -53,13 +53,13 @@ Beam Mid360Model::BeamAt(int64_t point_index) const {
   const double azimuth_turns = Frac(kAzimuthRevPerS * t + 0.25 * line);
   const double wobble = kWobbleRad * std::sin(kTwoPi * Frac(kSlowWobbleHz * t + 0.414214 * line));
   const double fast_phase = kTwoPi * Frac(kFastElevationHz * t + 0.381966 * line) + wobble;
-  const double swing =
-      std::asin(kTurnSharpness * std::sin(fast_phase)) / std::asin(kTurnSharpness);
+  const double swing = std::asin(kTurnSharpness * std::sin(fast_phase)) / std::asin(kTurnSharpness);
   const double mid = 0.5 * (kMaxElevationRad + kMinElevationRad);
   const double half = 0.5 * (kMaxElevationRad - kMinElevationRad);
   Beam beam;
   // Wrapped to [-π, π) like every model's azimuth.
-  beam.azimuth_rad = static_cast<float>(kTwoPi * azimuth_turns - (azimuth_turns >= 0.5 ? kTwoPi : 0));
+  beam.azimuth_rad =
+      static_cast<float>(kTwoPi * azimuth_turns - (azimuth_turns >= 0.5 ? kTwoPi : 0));
   beam.elevation_rad = static_cast<float>(mid + half * swing);
   beam.time_offset_s = 0;
   beam.ring = static_cast<uint16_t>(line);

@@ -16,8 +16,8 @@ constexpr double kVlp16CycleS = 55.296e-6;
 constexpr double kVlp16FiringS = 2.304e-6;
 constexpr int kVlp16Lasers = 16;
 // Elevation (deg) by laser ID, the order in which a cycle fires them.
-constexpr double kVlp16LaserElevationDeg[kVlp16Lasers] = {-15, 1,  -13, 3,  -11, 5,  -9, 7,
-                                                          -7,  9,  -5,  11, -3,  13, -1, 15};
+constexpr double kVlp16LaserElevationDeg[kVlp16Lasers] = {-15, 1, -13, 3,  -11, 5,  -9, 7,
+                                                          -7,  9, -5,  11, -3,  13, -1, 15};
 
 constexpr int kOs1Beams = 64;
 constexpr double kOs1HalfFovDeg = 16.6;

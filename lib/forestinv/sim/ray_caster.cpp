@@ -33,8 +33,8 @@ Ray MakeRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction) {
     ray.d[k] = direction[k];
     // A zero component would give 0·inf = NaN in the slab test when the
     // origin lies on a box face; a tiny stand-in gives the same answer.
-    const float dk = std::abs(direction[k]) < 1e-20f ? std::copysign(1e-20f, direction[k])
-                                                      : direction[k];
+    const float dk =
+        std::abs(direction[k]) < 1e-20f ? std::copysign(1e-20f, direction[k]) : direction[k];
     ray.inv_d[k] = 1.0f / dk;
   }
   return ray;
@@ -104,7 +104,8 @@ struct StackEntry {
 RayCaster::RayCaster(const SceneGeometry& geometry) {
   const size_t num_triangles = geometry.triangles.size();
   const size_t num_spheres = geometry.spheres.size();
-  if (geometry.triangle_tags.size() != num_triangles || geometry.sphere_tags.size() != num_spheres) {
+  if (geometry.triangle_tags.size() != num_triangles ||
+      geometry.sphere_tags.size() != num_spheres) {
     throw Error("RayCaster: scene geometry needs one tag per triangle and per sphere");
   }
   const auto num_vertices = static_cast<int64_t>(geometry.vertices.size());
@@ -127,7 +128,8 @@ RayCaster::RayCaster(const SceneGeometry& geometry) {
   for (size_t i = 0; i < num_spheres; ++i) {
     const Eigen::Vector4f& s = geometry.spheres[i];
     if (!(s.w() > 0)) {
-      throw Error("RayCaster: sphere " + std::to_string(i) + " has radius " + std::to_string(s.w()));
+      throw Error("RayCaster: sphere " + std::to_string(i) + " has radius " +
+                  std::to_string(s.w()));
     }
     if (geometry.sphere_tags[i] >= num_tags) {
       throw Error("RayCaster: sphere " + std::to_string(i) + " has tag " +

@@ -16,7 +16,7 @@ struct RayHit {
   bool hit = false;
   float range_m = 0;  // distance from the origin along the unit direction
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit, on the side facing the origin
-  uint32_t tag = 0;   // index into SceneGeometry::tags
+  uint32_t tag = 0;                                  // index into SceneGeometry::tags
 };
 
 class RayCaster {

@@ -33,7 +33,8 @@ struct Slot {
 Eigen::Isometry3d ImuFromLidar(const config::SensorOptions& sensor) {
   const auto& e = sensor.imu_from_lidar_xyz_qxyzw;
   Eigen::Isometry3d imu_from_lidar = Eigen::Isometry3d::Identity();
-  imu_from_lidar.linear() = Eigen::Quaterniond(e[6], e[3], e[4], e[5]).normalized().toRotationMatrix();
+  imu_from_lidar.linear() =
+      Eigen::Quaterniond(e[6], e[3], e[4], e[5]).normalized().toRotationMatrix();
   imu_from_lidar.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
   return imu_from_lidar;
 }
@@ -67,43 +68,46 @@ void TraceFrame(const RayCaster& caster, const SceneGeometry& geometry,
   const double duration_s = trajectory.DurationS();
   slots->assign(beams.size(), Slot{});
 
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, beams.size(), kBeamGrain),
-                    [&](const tbb::blocked_range<size_t>& range) {
-    // Beams fired together (an Ouster column) share one trajectory lookup.
-    double pose_time_s = -1;
-    Eigen::Isometry3d world_from_lidar = Eigen::Isometry3d::Identity();
-    for (size_t i = range.begin(); i != range.end(); ++i) {
-      const Beam& beam = beams[i];
-      // Clamped: the last frame may end a rounding error past the trajectory.
-      const double t_s = std::min(start_s + beam.time_offset_s, duration_s);
-      if (t_s != pose_time_s) {
-        world_from_lidar = trajectory.StateAt(t_s).world_from_body * imu_from_lidar;
-        pose_time_s = t_s;
-      }
-      const Eigen::Vector3f direction_lidar = BeamDirection(beam);
-      const Eigen::Vector3f origin_world = world_from_lidar.translation().cast<float>();
-      const Eigen::Vector3f direction_world =
-          (world_from_lidar.linear() * direction_lidar.cast<double>()).normalized().cast<float>();
-      const BeamReturn echo =
-          TraceBeam(caster, geometry, origin_world, direction_world, physics,
-                    BeamRandom(seed, frame_index, static_cast<int64_t>(i)));
-      Slot& slot = (*slots)[i];
-      slot.dropped = echo.dropped;
-      if (!echo.valid) continue;
-      const SurfaceTag& surface = geometry.tags[echo.surface];
-      slot.valid = true;
-      slot.point.xyz_lidar_m = echo.range_m * direction_lidar;
-      slot.point.intensity = echo.intensity;
-      slot.point.time_offset_ns =
-          std::min(static_cast<int64_t>(std::llround(beam.time_offset_s * 1e9)), last_offset_ns);
-      slot.point.ring = beam.ring;
-      slot.point.tag = echo.tag;
-      slot.point.semantic_class = surface.semantic_class;
-      slot.point.tree_id = surface.tree_id;
-      slot.xyz_world_m =
-          (world_from_lidar * slot.point.xyz_lidar_m.cast<double>()).cast<float>();
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, beams.size(), kBeamGrain),
+      [&](const tbb::blocked_range<size_t>& range) {
+        // Beams fired together (an Ouster column) share one trajectory lookup.
+        double pose_time_s = -1;
+        Eigen::Isometry3d world_from_lidar = Eigen::Isometry3d::Identity();
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          const Beam& beam = beams[i];
+          // Clamped: the last frame may end a rounding error past the trajectory.
+          const double t_s = std::min(start_s + beam.time_offset_s, duration_s);
+          if (t_s != pose_time_s) {
+            world_from_lidar = trajectory.StateAt(t_s).world_from_body * imu_from_lidar;
+            pose_time_s = t_s;
+          }
+          const Eigen::Vector3f direction_lidar = BeamDirection(beam);
+          const Eigen::Vector3f origin_world = world_from_lidar.translation().cast<float>();
+          const Eigen::Vector3f direction_world =
+              (world_from_lidar.linear() * direction_lidar.cast<double>())
+                  .normalized()
+                  .cast<float>();
+          const BeamReturn echo =
+              TraceBeam(caster, geometry, origin_world, direction_world, physics,
+                        BeamRandom(seed, frame_index, static_cast<int64_t>(i)));
+          Slot& slot = (*slots)[i];
+          slot.dropped = echo.dropped;
+          if (!echo.valid) continue;
+          const SurfaceTag& surface = geometry.tags[echo.surface];
+          slot.valid = true;
+          slot.point.xyz_lidar_m = echo.range_m * direction_lidar;
+          slot.point.intensity = echo.intensity;
+          slot.point.time_offset_ns = std::min(
+              static_cast<int64_t>(std::llround(beam.time_offset_s * 1e9)), last_offset_ns);
+          slot.point.ring = beam.ring;
+          slot.point.tag = echo.tag;
+          slot.point.semantic_class = surface.semantic_class;
+          slot.point.tree_id = surface.tree_id;
+          slot.xyz_world_m =
+              (world_from_lidar * slot.point.xyz_lidar_m.cast<double>()).cast<float>();
+        }
+      });
 }
 
 SimFrame Compact(const std::vector<Slot>& slots, int64_t frame_index, double frame_period_s) {
@@ -136,15 +140,14 @@ class VisibilityTally {
         slot.xyz_world_m.cast<double>() - trees_[it->second].breast_height_centre_m;
     if (std::abs(d.z()) > kBreastHeightHalfWindowM) return;
     const double turns = (std::atan2(d.y(), d.x()) + kPi) / (2 * kPi);  // [0, 1]
-    const int sector = std::min(static_cast<int>(turns * kNumVisibilitySectors),
-                                kNumVisibilitySectors - 1);
+    const int sector =
+        std::min(static_cast<int>(turns * kNumVisibilitySectors), kNumVisibilitySectors - 1);
     seen_[it->second].set(static_cast<size_t>(sector));
   }
 
   void Store(std::vector<TreeTruth>* trees) const {
     for (size_t i = 0; i < trees->size(); ++i) {
-      (*trees)[i].visible_fraction =
-          static_cast<double>(seen_[i].count()) / kNumVisibilitySectors;
+      (*trees)[i].visible_fraction = static_cast<double>(seen_[i].count()) / kNumVisibilitySectors;
     }
   }
 

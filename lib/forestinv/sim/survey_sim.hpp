@@ -32,14 +32,14 @@ struct SimPoint {
   float intensity;              // 0..255, Livox reflectivity scale
   int64_t time_offset_ns;       // from the frame start
   uint16_t ring;
-  uint8_t tag;                  // kTagNormal, or kTagMixedEdge for a merged edge echo
+  uint8_t tag;  // kTagNormal, or kTagMixedEdge for a merged edge echo
   SemanticClass semantic_class;
-  int32_t tree_id;              // -1 when the surface belongs to no tree
+  int32_t tree_id;  // -1 when the surface belongs to no tree
 };
 
 struct SimFrame {
   int64_t frame_index = 0;
-  double start_time_s = 0;  // trajectory clock
+  double start_time_s = 0;       // trajectory clock
   std::vector<SimPoint> points;  // in firing order
 };
 
