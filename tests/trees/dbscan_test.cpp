@@ -151,8 +151,7 @@ TEST(DbscanTest, RejectsBadParameters) {
   const std::vector<Eigen::Vector3d> p{{0, 0, 0}};
   EXPECT_THROW(Dbscan(p, 0.0, 3), Error);
   EXPECT_THROW(Dbscan(p, 0.1, 0), Error);
-  const SpatialGrid other(std::vector<Eigen::Vector3d>{{0, 0, 0}, {1, 1, 1}}, 0.1);
-  EXPECT_THROW(Dbscan(other, p, 0.1, 3), Error);
+  EXPECT_THROW(Dbscan({Eigen::Vector3d(NAN, 0, 0)}, 0.1, 3), Error);
 }
 
 }  // namespace

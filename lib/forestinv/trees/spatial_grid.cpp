@@ -17,6 +17,9 @@ namespace {
 // at a 10 cm cell, more than any plot.
 constexpr int kKeyBits = 21;
 constexpr int64_t kMaxCells = int64_t{1} << kKeyBits;
+constexpr uint64_t kKeyMask = (uint64_t{1} << kKeyBits) - 1;
+
+uint64_t ColumnKey(uint64_t cell_key) { return cell_key >> kKeyBits; }
 
 }  // namespace
 
@@ -61,6 +64,12 @@ SpatialGrid::SpatialGrid(const std::vector<Eigen::Vector3d>& points, double cell
     }
   }
   cell_begin_.push_back(static_cast<uint32_t>(points.size()));
+  columns_.reserve(cell_keys_.size());
+  for (size_t c = 0; c < cell_keys_.size(); ++c) {
+    Range& column = columns_[ColumnKey(cell_keys_[c])];
+    if (column.end == 0) column.begin = static_cast<uint32_t>(c);
+    column.end = static_cast<uint32_t>(c + 1);
+  }
 }
 
 SpatialGrid::Cell SpatialGrid::CellOf(const Eigen::Vector3d& p) const {
@@ -78,14 +87,44 @@ uint64_t SpatialGrid::Key(int64_t x, int64_t y, int64_t z) {
          static_cast<uint64_t>(z);
 }
 
-void SpatialGrid::ColumnRange(int64_t x, int64_t y, int64_t z_lo, int64_t z_hi, uint32_t* begin,
-                              uint32_t* end) const {
-  *begin = *end = 0;
-  if (z_lo > z_hi) return;
-  const auto first = std::lower_bound(cell_keys_.begin(), cell_keys_.end(), Key(x, y, z_lo));
-  const auto last = std::upper_bound(first, cell_keys_.end(), Key(x, y, z_hi));
-  *begin = cell_begin_[first - cell_keys_.begin()];
-  *end = cell_begin_[last - cell_keys_.begin()];
+SpatialGrid::Cell SpatialGrid::Unpack(uint64_t key) {
+  return {static_cast<int64_t>(key >> (2 * kKeyBits)), static_cast<int64_t>((key >> kKeyBits) & kKeyMask),
+          static_cast<int64_t>(key & kKeyMask)};
+}
+
+SpatialGrid::Range SpatialGrid::ColumnCells(int64_t x, int64_t y, int64_t z_lo, int64_t z_hi) const {
+  const auto it = columns_.find(ColumnKey(Key(x, y, 0)));
+  if (it == columns_.end() || z_lo > z_hi) return {};
+  const auto first = cell_keys_.begin() + it->second.begin;
+  const auto last = cell_keys_.begin() + it->second.end;
+  const auto lo = std::lower_bound(first, last, Key(x, y, z_lo));
+  const auto hi = std::upper_bound(lo, last, Key(x, y, z_hi));
+  return {static_cast<uint32_t>(lo - cell_keys_.begin()), static_cast<uint32_t>(hi - cell_keys_.begin())};
+}
+
+void SpatialGrid::BoxCells(const Cell& lo, const Cell& hi, std::vector<Range>* cell_runs) const {
+  cell_runs->clear();
+  const int64_t z_lo = std::max<int64_t>(lo.z, 0), z_hi = std::min(hi.z, extent_.z - 1);
+  for (int64_t x = std::max<int64_t>(lo.x, 0); x <= std::min(hi.x, extent_.x - 1); ++x) {
+    for (int64_t y = std::max<int64_t>(lo.y, 0); y <= std::min(hi.y, extent_.y - 1); ++y) {
+      const Range run = ColumnCells(x, y, z_lo, z_hi);
+      if (run.end > run.begin) cell_runs->push_back(run);
+    }
+  }
+}
+
+void SpatialGrid::NeighbourCells(size_t cell, int reach, std::vector<Range>* cell_runs) const {
+  const Cell c = Unpack(cell_keys_[cell]);
+  BoxCells({c.x - reach, c.y - reach, c.z - reach}, {c.x + reach, c.y + reach, c.z + reach}, cell_runs);
+}
+
+void SpatialGrid::CellNeighbourhood(size_t cell, double radius_m, std::vector<Range>* ranges) const {
+  ranges->clear();
+  if (!(radius_m >= 0)) return;
+  // A point anywhere in the cell reaches ceil(r / cell) cells to each side.
+  const double reach = std::min(std::ceil(radius_m / cell_size_m_), static_cast<double>(kMaxCells));
+  NeighbourCells(cell, static_cast<int>(reach), ranges);
+  for (Range& r : *ranges) r = PointsOfCells(r);
 }
 
 std::vector<uint32_t> SpatialGrid::RadiusSearch(const Eigen::Vector3d& query, double radius_m) const {
