@@ -11,7 +11,7 @@
 namespace forestinv::trees {
 namespace {
 
-using testing::NoisyArc;
+using circle_testing::NoisyArc;
 
 TEST(AlgebraicCircleTest, ExactArcIsRecoveredByBoth) {
   std::mt19937_64 rng(1);

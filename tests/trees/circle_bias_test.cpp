@@ -11,7 +11,7 @@
 namespace forestinv::trees {
 namespace {
 
-using testing::kPi;
+using circle_testing::kPi;
 
 std::vector<Eigen::Vector2d> EvenArc(double r, double span_deg, int n) {
   std::vector<Eigen::Vector2d> pts;

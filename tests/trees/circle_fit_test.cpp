@@ -18,8 +18,8 @@
 namespace forestinv::trees {
 namespace {
 
-using testing::kPi;
-using testing::NoisyArc;
+using circle_testing::kPi;
+using circle_testing::NoisyArc;
 
 TEST(CircleFitTest, ExactCircleIsRecoveredWithItsQuality) {
   std::vector<Eigen::Vector2d> pts;
@@ -65,8 +65,9 @@ TEST(CircleFitTest, UnbiasedOnPartialArcs) {
       }
       const double mean = sum / converged;
       const double sd = std::sqrt(sum_sq / converged - mean * mean);
-      std::printf("arc %3.0f deg r %.2f m: mean radius error %+.2f mm (standard error %.2f), sd %.2f mm (%d/%d)\n",
-                  span, r, mean * 1e3, sd / std::sqrt(converged) * 1e3, sd * 1e3, converged, trials);
+      std::printf(
+          "arc %3.0f deg r %.2f m: mean radius error %+.2f mm (standard error %.2f), sd %.2f mm (%d/%d)\n",
+          span, r, mean * 1e3, sd / std::sqrt(converged) * 1e3, sd * 1e3, converged, trials);
       EXPECT_EQ(converged, trials) << span << " deg, r " << r;
       EXPECT_LE(std::abs(mean), 0.001) << span << " deg, r " << r;
     }
@@ -99,8 +100,9 @@ TEST(CircleFitTest, RansacRejectsTwentyPercentClutter) {
   int good = 0;
   for (int trial = 0; trial < 50; ++trial) {
     auto pts = NoisyArc({0, 0}, 0.2, 30.0 * trial, 200, 80, 0.008, &rng);
-    for (int i = 0; i < 10; ++i) pts.emplace_back(0.25 + 0.03 * i, 0.1 + 0.01 * i + 0.003 * u(rng));  // branch
-    for (int i = 0; i < 10; ++i) pts.emplace_back(u(rng), u(rng));                                     // scatter
+    for (int i = 0; i < 10; ++i)
+      pts.emplace_back(0.25 + 0.03 * i, 0.1 + 0.01 * i + 0.003 * u(rng));  // branch
+    for (int i = 0; i < 10; ++i) pts.emplace_back(u(rng), u(rng));         // scatter
     const CircleFit fit = FitCircle(pts, config::FitDbhOptions(), static_cast<uint64_t>(trial));
     const CircleFit plain = FitCircleTaubin(pts);
     ASSERT_TRUE(fit.converged) << trial;
@@ -139,10 +141,11 @@ TEST(CircleFitTest, GeometricRefinementBeatsAlgebraicStart) {
     geo_bias += full.radius_m - 0.12;
     kasa_bias += FitCircleKasa(pts).radius_m - 0.12;
   }
-  std::printf("120 deg arc r 0.12 m, noise 1 cm: mean |error| Taubin %.2f mm, fit %.2f mm; "
-              "bias Kasa %+.2f, Taubin %+.2f, fit %+.2f mm\n",
-              alg_abs / kTrials * 1e3, geo_abs / kTrials * 1e3, kasa_bias / kTrials * 1e3,
-              alg_bias / kTrials * 1e3, geo_bias / kTrials * 1e3);
+  std::printf(
+      "120 deg arc r 0.12 m, noise 1 cm: mean |error| Taubin %.2f mm, fit %.2f mm; "
+      "bias Kasa %+.2f, Taubin %+.2f, fit %+.2f mm\n",
+      alg_abs / kTrials * 1e3, geo_abs / kTrials * 1e3, kasa_bias / kTrials * 1e3, alg_bias / kTrials * 1e3,
+      geo_bias / kTrials * 1e3);
   EXPECT_LT(std::abs(geo_bias), 0.6 * std::abs(alg_bias));
   EXPECT_LT(kasa_bias / kTrials, -0.005);
 }

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-namespace forestinv::trees::testing {
+namespace forestinv::trees::circle_testing {
 
 inline constexpr double kPi = 3.14159265358979323846;
 
@@ -25,4 +25,4 @@ inline std::vector<Eigen::Vector2d> NoisyArc(const Eigen::Vector2d& centre, doub
   return out;
 }
 
-}  // namespace forestinv::trees::testing
+}  // namespace forestinv::trees::circle_testing

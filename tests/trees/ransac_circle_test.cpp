@@ -11,7 +11,7 @@
 namespace forestinv::trees {
 namespace {
 
-using testing::NoisyArc;
+using circle_testing::NoisyArc;
 
 TEST(RansacCircleTest, CircleThroughThreePoints) {
   Eigen::Vector2d c;
@@ -53,7 +53,7 @@ TEST(RansacCircleTest, FindsTheStemAmongHalfClutter) {
 
 TEST(RansacCircleTest, RespectsRadiusLimits) {
   std::mt19937_64 rng(4);
-  const auto pts = NoisyArc({0, 0}, 1.5, 0, 360, 50, 0.002, &rng);  // a 3 m "stem"
+  const auto pts = NoisyArc({0, 0}, 1.5, 0, 360, 50, 0.002, &rng);        // a 3 m "stem"
   EXPECT_FALSE(FindCircleRansac(pts, config::FitDbhOptions(), 1).found);  // max_radius_m 1
   config::FitDbhOptions wide;
   wide.max_radius_m = 2.0;

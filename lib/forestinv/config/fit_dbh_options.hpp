@@ -22,6 +22,9 @@ struct FitDbhOptions {
   double axis_min_height_m = 0.5;
   double axis_max_height_m = 2.6;
   double axis_step_m = 0.3;
+  // A fitted axis leaning more than this from the vertical is not believed
+  // (too few or wrong slice centres): the stem is measured on a vertical axis.
+  double max_lean_deg = 30.0;
   // RANSAC hypotheses (three-point circles) per slice; fewer when the inlier
   // share found so far makes ransac_confidence reachable sooner.
   int ransac_iterations = 300;
@@ -50,7 +53,8 @@ struct FitDbhOptions {
   int min_slices = 3;
   // A stem whose inlier RMSE exceeds this is flagged "poor_fit" (bark, branches, noise).
   double max_rmse_m = 0.02;
-  // Remove the geometric fit's known radius bias σ²/(2r) (Al-Sharadqah & Chernov 2009).
+  // Remove the geometric fit's second-order bias (σ²/(2r) on a full circle, more on
+  // a partial arc; trees/circle_bias.hpp).
   bool correct_radius_bias = true;
   // Foliage farther than this horizontally from every stem axis belongs to no tree.
   double crown_radius_m = 4.0;
@@ -65,6 +69,7 @@ struct FitDbhOptions {
     v("axis_min_height_m", axis_min_height_m, "lowest slice used to estimate the stem axis (m)");
     v("axis_max_height_m", axis_max_height_m, "highest slice used to estimate the stem axis (m)");
     v("axis_step_m", axis_step_m, "spacing of the axis slices (m)");
+    v("max_lean_deg", max_lean_deg, "largest believable stem lean; beyond it a vertical axis is used (deg)");
     v("ransac_iterations", ransac_iterations, "most RANSAC hypotheses per slice");
     v("ransac_confidence", ransac_confidence, "RANSAC stops early once this confidence is reached");
     v("ransac_threshold_m", ransac_threshold_m, "inlier distance to a circle (m)");
@@ -79,8 +84,9 @@ struct FitDbhOptions {
     v("max_taper_slope", max_taper_slope, "largest radius change per metre of stem");
     v("min_slices", min_slices, "fewest consistent DBH slices for an ok stem");
     v("max_rmse_m", max_rmse_m, "largest inlier RMSE of an ok stem (m)");
-    v("correct_radius_bias", correct_radius_bias, "remove the geometric fit's sigma^2/(2r) radius bias");
-    v("crown_radius_m", crown_radius_m, "foliage within this horizontal distance of a stem axis joins it (m)");
+    v("correct_radius_bias", correct_radius_bias, "subtract the geometric circle fit's second-order bias");
+    v("crown_radius_m", crown_radius_m,
+      "foliage within this horizontal distance of a stem axis joins it (m)");
     v("height_percentile", height_percentile, "tree height = this percentile of its point heights");
   }
   bool Check(std::string* why) const;

@@ -63,7 +63,8 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const std::string& name, double sc
   throw Error("fit_dbh.robust_loss: unknown loss \"" + name + "\" (huber, cauchy or none)");
 }
 
-std::vector<Eigen::Vector2d> Subset(const std::vector<Eigen::Vector2d>& points_m, const std::vector<int>& idx) {
+std::vector<Eigen::Vector2d> Subset(const std::vector<Eigen::Vector2d>& points_m,
+                                    const std::vector<int>& idx) {
   std::vector<Eigen::Vector2d> out;
   out.reserve(idx.size());
   for (int i : idx) out.push_back(points_m[static_cast<size_t>(i)]);
@@ -162,11 +163,12 @@ CircleFit FitCircle(const std::vector<Eigen::Vector2d>& points_m, const config::
     fit.radius_m = refined.radius_m;
     return fit;
   }
-  inliers = Subset(points_m, CircleInliers(points_m, refined.centre_m, refined.radius_m,
-                                           options.ransac_threshold_m));
+  inliers = Subset(points_m,
+                   CircleInliers(points_m, refined.centre_m, refined.radius_m, options.ransac_threshold_m));
   if (static_cast<int>(inliers.size()) < options.min_points) return fit;
   refined = RefineCircleGeometric(inliers, refined, options);
-  if (!refined.converged || refined.radius_m < options.min_radius_m || refined.radius_m > options.max_radius_m) {
+  if (!refined.converged || refined.radius_m < options.min_radius_m ||
+      refined.radius_m > options.max_radius_m) {
     refined.converged = false;
     refined.num_points = fit.num_points;
     return refined;
@@ -178,8 +180,8 @@ CircleFit FitCircle(const std::vector<Eigen::Vector2d>& points_m, const config::
     // less the three degrees of freedom the fit used.
     const double n = static_cast<double>(inliers.size());
     const double rmse = CircleRmse(inliers, refined.centre_m, refined.radius_m);
-    const CircleBias bias = GeometricFitBias(inliers, refined.centre_m, refined.radius_m,
-                                             rmse * rmse * n / (n - 3.0));
+    const CircleBias bias =
+        GeometricFitBias(inliers, refined.centre_m, refined.radius_m, rmse * rmse * n / (n - 3.0));
     if (bias.valid) {
       refined.centre_m -= bias.centre_m;
       refined.radius_m -= bias.radius_m;
