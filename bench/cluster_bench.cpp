@@ -5,9 +5,9 @@
 // merge, rules, ids), each on 1 and 2 threads. Figures: ms per run (the time
 // column) and points/s.
 //
-// BM_SurveyAccuracy simulates a longer, denser survey than the unit test's
-// (demo-small, 30 s at the MID360's full rate) and reports recall and precision
-// of the clusters against its truth, with the truth labels and DEM.
+// BM_SurveyAccuracy simulates surveys longer and denser than the unit test's
+// (the scenario presets, shortened) and reports recall and precision of the
+// clusters against their truth, with the truth labels and DEM.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "forestinv/config/sectioned_config.hpp"
 #include "forestinv/core/semantic_class.hpp"
@@ -125,13 +126,35 @@ void BM_ClusterStems(benchmark::State& state) {
 }
 BENCHMARK(BM_ClusterStems)->Arg(1)->Arg(2)->UseRealTime()->Iterations(3)->Unit(benchmark::kMillisecond);
 
+// Surveys longer and denser than the unit test's, one per scenario preset, each
+// shortened to keep the benchmark to about a minute of simulation per preset.
+struct Survey {
+  const char* preset;
+  std::vector<std::string> overrides;
+};
+const std::vector<Survey>& Surveys() {
+  static const std::vector<Survey> surveys{
+      {"demo-small", {"platform.duration_s=30"}},
+      {"paper-birch-25m", {"platform.duration_s=40"}},
+      {"slope-20deg", {"platform.duration_s=40"}},
+      {"dense-conifer-understory", {"platform.duration_s=40", "scene.plot_size_x_m=20", "scene.plot_size_y_m=20"}},
+      {"backpack-vlp16-transect", {"platform.duration_s=30"}},
+  };
+  return surveys;
+}
+
 // Recall: trees with visible_fraction ≥ 0.3 matched by exactly one stem within
 // 0.3 m (at the base or at breast height); precision: stems matching any tree.
+// Misses and false stems are listed on stderr.
 void BM_SurveyAccuracy(benchmark::State& state) {
   namespace fs = std::filesystem;
+  const Survey& survey = Surveys()[static_cast<size_t>(state.range(0))];
+  state.SetLabel(survey.preset);
   const fs::path dir = fs::temp_directory_path() / ("forestinv_cluster_bench_" + std::to_string(::getpid()));
+  std::vector<std::string> overrides = survey.overrides;
+  overrides.push_back("run.threads=2");
   const auto config = forestinv::config::ResolveSections<forestinv::config::SimConfig>(
-      forestinv::pipeline::FindSimPreset("demo-small"), {"platform.duration_s=30", "run.threads=2"});
+      forestinv::pipeline::FindSimPreset(survey.preset), overrides);
   forestinv::pipeline::Simulate(config, dir.string(), true);
   PointCloud map = forestinv::io::ReadPointCloud((dir / "truth_map.pcd").string());
   const auto truth = forestinv::pipeline::ReadTruthTrees((dir / "trees.csv").string());
@@ -142,32 +165,43 @@ void BM_SurveyAccuracy(benchmark::State& state) {
 
   trees::StemClusterResult r;
   for (auto _ : state) r = trees::ClusterStems(map, forestinv::config::ClusterOptions());
-  const auto matches = [](const trees::StemCluster& s, const forestinv::sim::TreeTruth& t) {
+  const auto distance = [](const trees::StemCluster& s, const forestinv::sim::TreeTruth& t) {
     const Eigen::Vector3d& d = s.axis_direction;
     const Eigen::Vector3d at_bh = s.base_xyz_m + d * ((t.breast_height_centre_m.z() - s.base_xyz_m.z()) / d.z());
     return std::min((s.base_xyz_m.head<2>() - Eigen::Vector2d(t.x_m, t.y_m)).norm(),
-                    (at_bh - t.breast_height_centre_m).head<2>().norm()) <= 0.3;
+                    (at_bh - t.breast_height_centre_m).head<2>().norm());
   };
   int visible = 0, found = 0, true_stems = 0;
   for (const auto& t : truth) {
     if (t.visible_fraction < 0.3) continue;
     ++visible;
     int n = 0;
-    for (const auto& s : r.stems) n += matches(s, t);
+    for (const auto& s : r.stems) n += distance(s, t) <= 0.3;
     found += n == 1;
+    if (n != 1) {
+      std::fprintf(stderr, "%s: tree %d (%.2f, %.2f) dbh %.1f cm visible %.2f lean %.1f: %d stems\n",
+                   survey.preset, t.tree_id, t.x_m, t.y_m, t.dbh_cm, t.visible_fraction, t.lean_deg, n);
+    }
   }
   for (const auto& s : r.stems) {
-    bool any = false;
-    for (const auto& t : truth) any = any || matches(s, t);
-    true_stems += any;
+    double nearest = 1e9;
+    for (const auto& t : truth) nearest = std::min(nearest, distance(s, t));
+    true_stems += nearest <= 0.3;
+    if (nearest > 0.3) {
+      std::fprintf(stderr, "%s: stem %d (%.2f, %.2f) %zu points, %.1f-%.1f m: nearest tree %.2f m\n",
+                   survey.preset, s.tree_id, s.base_xyz_m.x(), s.base_xyz_m.y(), s.num_points, s.min_height_m,
+                   s.max_height_m, nearest);
+    }
   }
   state.counters["map_points"] = static_cast<double>(map.size());
   state.counters["trees_visible"] = visible;
   state.counters["stems"] = static_cast<double>(r.stems.size());
+  state.counters["splits"] = static_cast<double>(r.stats.splits);
+  state.counters["merges"] = static_cast<double>(r.stats.merges);
   state.counters["recall"] = visible ? static_cast<double>(found) / visible : 0.0;
   state.counters["precision"] = r.stems.empty() ? 0.0 : static_cast<double>(true_stems) / r.stems.size();
 }
-BENCHMARK(BM_SurveyAccuracy)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SurveyAccuracy)->DenseRange(0, 4)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,4 +1,4 @@
-// Stem clustering on a simulated survey's truth map: the simulator's labels and
+// Stem clustering on simulated surveys' truth maps: the simulator's labels and
 // its true DEM stand in for the segment and normalize-dem stages, so what is
 // measured here is the clustering alone.
 #include <gtest/gtest.h>
@@ -6,7 +6,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
+#include <cstdio>
+#include <iterator>
+#include <string>
+#include <vector>
 
 #include "forestinv/config/sectioned_config.hpp"
 #include "forestinv/io/cloud_file.hpp"
@@ -21,48 +24,56 @@ namespace {
 
 using ::forestinv::testing::ScratchDir;
 
-// A 16 × 16 m birch plot (demo-small's) driven for 6 s at a fifth of the MID360's
-// point rate: a dozen trees, seen from one short stretch of path, as sparse and
-// one-sided as a quick survey makes them.
-config::SimConfig SurveyConfig() {
-  return config::ResolveSections<config::SimConfig>(
-      pipeline::FindSimPreset("demo-small"),
-      {"scene.margin_m=4", "platform.duration_s=6", "platform.still_start_s=1", "sensor.points_per_second=40000",
-       "run.threads=2"});
+// Two quick surveys, as sparse and one-sided as a short drive makes them:
+// demo-small's 16 × 16 m birch plot driven for 6 s with a MID360 at a fifth of
+// its point rate, and the first 20 m of the VLP-16 backpack transect walked for
+// 8 s, whose 16 rings cut stems into pieces along their axes (the merge's case).
+struct Survey {
+  const char* name;
+  const char* preset;
+  std::vector<std::string> overrides;
+};
+const Survey kSurveys[] = {
+    {"Mid360Vehicle", "demo-small",
+     {"scene.margin_m=4", "platform.duration_s=6", "platform.still_start_s=1", "sensor.points_per_second=40000",
+      "run.threads=2"}},
+    {"Vlp16Backpack", "backpack-vlp16-transect",
+     {"scene.plot_size_x_m=20", "scene.margin_m=4", "platform.duration_s=8", "platform.still_start_s=1",
+      "sensor.points_per_second=100000", "run.threads=2"}},
+};
+
+struct SurveyData {
+  PointCloud map;  // truth map with height_m = z − true DEM
+  std::vector<sim::TreeTruth> trees;
+};
+
+// Each survey is simulated once, on first use.
+const SurveyData& Data(int which) {
+  static SurveyData data[std::size(kSurveys)];
+  static bool done[std::size(kSurveys)] = {};
+  if (!done[which]) {
+    const Survey& survey = kSurveys[which];
+    const ScratchDir dir;
+    const auto start = std::chrono::steady_clock::now();
+    const std::string sim = (dir.path() / "sim").string();
+    pipeline::Simulate(
+        config::ResolveSections<config::SimConfig>(pipeline::FindSimPreset(survey.preset), survey.overrides), sim,
+        false);
+    SurveyData& d = data[which];
+    d.map = io::ReadPointCloud(sim + "/truth_map.pcd");
+    d.trees = pipeline::ReadTruthTrees(sim + "/trees.csv");
+    const Raster dem = io::ReadGeoTiff(sim + "/dem.tif");
+    auto& height = d.map.AddField("height_m", FieldType::kFloat32);
+    for (size_t i = 0; i < d.map.size(); ++i) {
+      height[i] = d.map.xyz[i].z() - dem.Sample(d.map.xyz[i].x(), d.map.xyz[i].y());
+    }
+    std::printf("%s: simulated %zu points, %zu trees in %.1f s\n", survey.name, d.map.size(), d.trees.size(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    done[which] = true;
+  }
+  return data[which];
 }
 
-class StemClustersSurveyTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new ScratchDir();
-    const auto start = std::chrono::steady_clock::now();
-    const std::string sim = (dir_->path() / "sim").string();
-    pipeline::Simulate(SurveyConfig(), sim, false);
-    map_ = new PointCloud(io::ReadPointCloud(sim + "/truth_map.pcd"));
-    trees_ = new std::vector<sim::TreeTruth>(pipeline::ReadTruthTrees(sim + "/trees.csv"));
-    const Raster dem = io::ReadGeoTiff(sim + "/dem.tif");
-    auto& height = map_->AddField("height_m", FieldType::kFloat32);
-    for (size_t i = 0; i < map_->size(); ++i) {
-      height[i] = map_->xyz[i].z() - dem.Sample(map_->xyz[i].x(), map_->xyz[i].y());
-    }
-    std::printf("simulated %zu points, %zu trees in %.1f s\n", map_->size(), trees_->size(),
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  static void TearDownTestSuite() {
-    delete map_;
-    delete trees_;
-    delete dir_;
-  }
-
-  static ScratchDir* dir_;
-  static PointCloud* map_;
-  static std::vector<sim::TreeTruth>* trees_;
-};
-ScratchDir* StemClustersSurveyTest::dir_ = nullptr;
-PointCloud* StemClustersSurveyTest::map_ = nullptr;
-std::vector<sim::TreeTruth>* StemClustersSurveyTest::trees_ = nullptr;
-
-constexpr double kBreastHeightM = 1.3;
 constexpr double kMatchRadiusM = 0.3;
 
 // A stem matches a tree when its base is within kMatchRadiusM of the tree's
@@ -76,27 +87,29 @@ bool Matches(const StemCluster& s, const sim::TreeTruth& t) {
   return std::min(at_base, at_bh) <= kMatchRadiusM;
 }
 
-TEST_F(StemClustersSurveyTest, EveryVisibleTreeIsOneClusterAndClustersAreTrees) {
-  const StemClusterResult r = ClusterStems(*map_, config::ClusterOptions());
+class StemClustersSurveyTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(StemClustersSurveyTest, EveryVisibleTreeIsOneClusterAndClustersAreTrees) {
+  const SurveyData& data = Data(GetParam());
+  const StemClusterResult r = ClusterStems(data.map, config::ClusterOptions());
   const auto& st = r.stats;
   std::printf("band %zu, noise %zu, dbscan %zu, splits %zu, merges %zu, high %zu, small %zu, stems %zu\n",
               st.band_points, st.noise_points, st.clusters_found, st.splits, st.merges, st.discarded_high,
               st.discarded_small, st.stems);
   int visible = 0, found = 0;
-  for (const auto& t : *trees_) {
-    int matches = 0;
-    for (const auto& s : r.stems) matches += Matches(s, t);
-    std::printf("tree %d at (%.2f, %.2f) dbh %.1f cm visible %.2f: %d clusters\n", t.tree_id, t.x_m, t.y_m,
-                t.dbh_cm, t.visible_fraction, matches);
+  for (const auto& t : data.trees) {
     if (t.visible_fraction < 0.3) continue;
     ++visible;
+    int matches = 0;
+    for (const auto& s : r.stems) matches += Matches(s, t);
     found += matches == 1;
-    EXPECT_EQ(matches, 1) << "tree " << t.tree_id << " visible " << t.visible_fraction;
+    EXPECT_EQ(matches, 1) << "tree " << t.tree_id << " at (" << t.x_m << ", " << t.y_m << ") visible "
+                          << t.visible_fraction;
   }
   int true_stems = 0;
   for (const auto& s : r.stems) {
     bool any = false;
-    for (const auto& t : *trees_) any = any || Matches(s, t);
+    for (const auto& t : data.trees) any = any || Matches(s, t);
     true_stems += any;
     if (!any) {
       std::printf("stem %d at (%.2f, %.2f, %.2f) with %zu points matches no tree\n", s.tree_id, s.base_xyz_m.x(),
@@ -111,20 +124,27 @@ TEST_F(StemClustersSurveyTest, EveryVisibleTreeIsOneClusterAndClustersAreTrees) 
   EXPECT_GE(precision, 0.98);
 }
 
-TEST_F(StemClustersSurveyTest, IdenticalForOneAndTwoThreads) {
+TEST_P(StemClustersSurveyTest, IdenticalForOneAndTwoThreads) {
+  const SurveyData& data = Data(GetParam());
   StemClusterResult one, two;
   {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-    one = ClusterStems(*map_, config::ClusterOptions());
+    one = ClusterStems(data.map, config::ClusterOptions());
   }
   {
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-    two = ClusterStems(*map_, config::ClusterOptions());
+    two = ClusterStems(data.map, config::ClusterOptions());
   }
   EXPECT_EQ(one.point_tree_id, two.point_tree_id);
   ASSERT_EQ(one.stems.size(), two.stems.size());
-  for (size_t k = 0; k < one.stems.size(); ++k) EXPECT_EQ(one.stems[k].base_xyz_m, two.stems[k].base_xyz_m);
+  for (size_t k = 0; k < one.stems.size(); ++k) {
+    EXPECT_EQ(one.stems[k].point_indices, two.stems[k].point_indices);
+    EXPECT_EQ(one.stems[k].base_xyz_m, two.stems[k].base_xyz_m);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Surveys, StemClustersSurveyTest, ::testing::Range(0, static_cast<int>(std::size(kSurveys))),
+                         [](const ::testing::TestParamInfo<int>& param) { return kSurveys[param.param].name; });
 
 }  // namespace
 }  // namespace forestinv::trees
