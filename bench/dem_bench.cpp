@@ -4,6 +4,7 @@
 // thinned points. Reports points/s and milliseconds per run.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <random>
@@ -11,6 +12,7 @@
 #include "forestinv/config/dem_options.hpp"
 #include "forestinv/dem/delaunay.hpp"
 #include "forestinv/dem/dem_builder.hpp"
+#include "forestinv/dem/ground_outliers.hpp"
 #include "forestinv/dem/ground_thin.hpp"
 #include "forestinv/dem/height_normalize.hpp"
 
@@ -42,34 +44,64 @@ const std::vector<Eigen::Vector3d>& Ground(int side_m) {
 
 DemExtent Extent(int side_m) { return {kX0, kY0, kX0 + side_m, kY0 + side_m}; }
 
+// Runs `body` once per iteration and reports wall-clock ms per run and
+// `points` per second (Google Benchmark's own rate counters use CPU time
+// unless told otherwise; wall clock is what a user waits for).
+template <class F>
+void Timed(benchmark::State& state, size_t points, F&& body) {
+  double seconds = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    body();
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const double runs = static_cast<double>(state.iterations());
+  state.counters["ms"] = 1e3 * seconds / runs;
+  state.counters["Mpoints_per_s"] = 1e-6 * static_cast<double>(points) * runs / seconds;
+}
+
 void BM_BuildDem(benchmark::State& state) {
   const int side = static_cast<int>(state.range(0));
   const auto& ground = Ground(side);
-  const forestinv::config::DemOptions options;
   forestinv::dem::DemResult result;
-  for (auto _ : state) {
-    result = forestinv::dem::BuildDem(ground, Extent(side), options);
+  Timed(state, ground.size(), [&] {
+    result = forestinv::dem::BuildDem(ground, Extent(side), forestinv::config::DemOptions());
     benchmark::DoNotOptimize(result.dem.values.data());
-  }
-  state.counters["points_per_s"] = benchmark::Counter(double(ground.size()), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["ms"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  });
   state.counters["tin_vertices"] = double(result.ground_points_used);
   state.counters["rejected"] = double(result.rejected_above_neighbours + result.rejected_below_neighbours);
   state.counters["cells"] = double(result.dem.values.size());
 }
 BENCHMARK(BM_BuildDem)->Arg(25)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The stages of BuildDem on their own.
+void BM_ThinLowest(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0));
+  const auto& ground = Ground(side);
+  Timed(state, ground.size(), [&] { benchmark::DoNotOptimize(forestinv::dem::ThinLowest(ground, 0.1).data()); });
+}
+BENCHMARK(BM_ThinLowest)->Arg(25)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RejectGroundOutliers(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0));
+  const auto thinned = forestinv::dem::ThinLowest(Ground(side), 0.1);
+  Timed(state, thinned.size(), [&] {
+    const auto r = forestinv::dem::RejectGroundOutliers(thinned, forestinv::config::DemOptions());
+    benchmark::DoNotOptimize(r.kept.data());
+  });
+  state.counters["points"] = double(thinned.size());
+}
+BENCHMARK(BM_RejectGroundOutliers)->Arg(25)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_Delaunay(benchmark::State& state) {
   const int side = static_cast<int>(state.range(0));
   const auto thinned = forestinv::dem::ThinLowest(Ground(side), 0.1);
   std::vector<Eigen::Vector2d> xy(thinned.size());
   for (size_t i = 0; i < thinned.size(); ++i) xy[i] = thinned[i].head<2>();
-  for (auto _ : state) {
+  Timed(state, xy.size(), [&] {
     forestinv::dem::Delaunay d(xy);
     benchmark::DoNotOptimize(d.triangles().data());
-  }
-  state.counters["points_per_s"] = benchmark::Counter(double(xy.size()), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["ms"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  });
   state.counters["points"] = double(xy.size());
 }
 BENCHMARK(BM_Delaunay)->Arg(25)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -78,12 +110,10 @@ void BM_HeightAboveGround(benchmark::State& state) {
   const int side = static_cast<int>(state.range(0));
   const auto& ground = Ground(side);
   const auto dem = forestinv::dem::BuildDem(ground, Extent(side), forestinv::config::DemOptions()).dem;
-  for (auto _ : state) {
+  Timed(state, ground.size(), [&] {
     auto height = forestinv::dem::HeightAboveGround(ground, dem);
     benchmark::DoNotOptimize(height.data());
-  }
-  state.counters["points_per_s"] = benchmark::Counter(double(ground.size()), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["ms"] = benchmark::Counter(1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  });
 }
 BENCHMARK(BM_HeightAboveGround)->Arg(25)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 

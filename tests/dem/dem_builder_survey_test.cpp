@@ -36,7 +36,7 @@ class SimulatedSurveyTest : public ::testing::Test {
     const auto config = config::ResolveSections<config::SimConfig>(
         pipeline::FindSimPreset("demo-small"),
         {"scene.plot_size_x_m=12", "scene.plot_size_y_m=12", "scene.margin_m=4", "scene.slope_deg=10",
-         "platform.duration_s=3", "platform.still_start_s=1", "sensor.points_per_second=50000"});
+         "platform.duration_s=8", "platform.still_start_s=1", "sensor.points_per_second=100000"});
     pipeline::Simulate(config, (dir_->path() / "sim").string(), false);
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -56,53 +56,58 @@ TEST_F(SimulatedSurveyTest, DemMatchesTheTrueTerrainAndStemsStandAtBreastHeight)
             << " bridged), " << r.filled_cells << " filled, " << r.nodata_cells << " nodata, "
             << r.build_s * 1000 << " ms\n";
 
-  // Cells with data within 6 m of the path (where the sensor saw the ground densely).
-  double sum2 = 0, max_err = 0;
-  size_t cells = 0, near_cells = 0;
+  // Cells with data within 10 m of the path. The MID360's lowest beam is 7°
+  // below the horizon, so from about 1 m up it first meets the ground 5–8 m
+  // away: the path itself runs through a blind zone, bridged or nodata.
+  double sum2 = 0, max_err = 0, sum2_all = 0;
+  size_t cells = 0, cells_all = 0;
   for (int row = 0; row < r.dem.height; ++row) {
     for (int col = 0; col < r.dem.width; ++col) {
       const double x = r.dem.CellCentreX(col), y = r.dem.CellCentreY(row);
-      bool near = false;
-      for (size_t k = 0; k < trajectory.size() && !near; k += 10) {
-        near = (trajectory[k].world_from_body.translation().head<2>() - Eigen::Vector2d(x, y)).norm() < 6.0;
-      }
-      if (!near) continue;
-      ++near_cells;
       const float v = r.dem.At(row, col);
       const double t = truth.Sample(x, y);
       if (r.dem.IsNodata(v) || std::isnan(t)) continue;
+      sum2_all += (v - t) * (v - t);
+      ++cells_all;
+      bool near = false;
+      for (size_t k = 0; k < trajectory.size() && !near; k += 10) {
+        near = (trajectory[k].world_from_body.translation().head<2>() - Eigen::Vector2d(x, y)).norm() < 10.0;
+      }
+      if (!near) continue;
       sum2 += (v - t) * (v - t);
       max_err = std::max(max_err, std::abs(v - t));
       ++cells;
     }
   }
-  ASSERT_GT(cells, 200u);
+  ASSERT_GT(cells, 300u);
   const double rmse = std::sqrt(sum2 / cells);
-  std::cout << "  DEM vs truth near the path: rmse " << rmse * 100 << " cm, max " << max_err * 100 << " cm over "
-            << cells << " of " << near_cells << " cells\n";
+  std::cout << "  DEM vs truth within 10 m of the path: rmse " << rmse * 100 << " cm, max " << max_err * 100
+            << " cm over " << cells << " cells; all " << cells_all << " data cells: rmse "
+            << std::sqrt(sum2_all / cells_all) * 100 << " cm\n";
   EXPECT_LE(rmse, 0.05);
-  EXPECT_GE(static_cast<double>(cells), 0.9 * near_cells);
 
   // Trunk returns within 5 cm of each stem's breast-height centre: their
-  // height above the DEM is that centre's height above the stem base (1.3 m
-  // of arc along a stem leaning ≤ 5°).
+  // height above the DEM against their height above the true terrain at the
+  // same XY (which includes the slope across the stem's width), and about
+  // 1.3 m (breast height is 1.3 m of arc along a stem leaning ≤ 5°).
   const std::vector<double> height = HeightAboveGround(map, r.dem);
   const auto& label = map.Field("label");
   const auto& tree_id = map.Field("tree_id");
   int trees_checked = 0;
   for (const auto& t : pipeline::ReadTruthTrees(Out("trees.csv"))) {
-    std::vector<double> h;
+    std::vector<double> h, h_true;
     for (size_t i = 0; i < map.size(); ++i) {
       if (tree_id[i] != t.tree_id || label[i] != static_cast<double>(SemanticClass::kTrunk)) continue;
       if (std::abs(map.xyz[i].z() - t.breast_height_centre_m.z()) > 0.05 || std::isnan(height[i])) continue;
       h.push_back(height[i]);
+      h_true.push_back(map.xyz[i].z() - truth.Sample(map.xyz[i].x(), map.xyz[i].y()));
     }
     if (h.size() < 20) continue;
-    const double median = Median(h);
-    const double expected = t.breast_height_centre_m.z() - t.z_base_m;
+    const double median = Median(h), median_true = Median(h_true);
     std::cout << "  tree " << t.tree_id << ": " << h.size() << " trunk points at breast height, median height "
-              << median << " m (truth " << expected << " m)\n";
-    EXPECT_NEAR(median, expected, 0.05) << "tree " << t.tree_id;
+              << median << " m (above the true terrain " << median_true << " m, breast height centre "
+              << t.breast_height_centre_m.z() - t.z_base_m << " m above the base)\n";
+    EXPECT_NEAR(median, median_true, 0.03) << "tree " << t.tree_id;
     EXPECT_NEAR(median, 1.3, 0.1) << "tree " << t.tree_id;
     ++trees_checked;
   }

@@ -38,9 +38,11 @@ TEST(DemOptionsTest, RejectsBadValuesNamingTheKey) {
   ExpectRejected(F([](auto& o) { o.thin_cell_m = -0.1; }), "thin_cell_m");
   ExpectRejected(F([](auto& o) { o.neighbour_radius_m = 0; }), "neighbour_radius_m");
   ExpectRejected(F([](auto& o) { o.neighbour_radius_m = 0.05; }), "neighbour_radius_m");
+  ExpectRejected(F([](auto& o) { o.slope_radius_m = 0.4; }), "slope_radius_m");
   ExpectRejected(F([](auto& o) { o.max_above_neighbours_m = 0; }), "max_above_neighbours_m");
   ExpectRejected(F([](auto& o) { o.max_below_neighbours_m = NAN; }), "max_below_neighbours_m");
   ExpectRejected(F([](auto& o) { o.min_neighbours = 2; }), "min_neighbours");
+  ExpectRejected(F([](auto& o) { o.max_tin_edge_m = 0; }), "max_tin_edge_m");
   ExpectRejected(F([](auto& o) { o.max_extrapolation_m = -1; }), "max_extrapolation_m");
   ExpectRejected(F([](auto& o) { o.max_distance_to_ground_m = 0; }), "max_distance_to_ground_m");
   ExpectRejected(F([](auto& o) { o.hillshade_azimuth_deg = 400; }), "hillshade_azimuth_deg");

@@ -23,9 +23,13 @@ bool DemOptions::Check(std::string* why) const {
   if (!(neighbour_radius_m >= thin_cell_m)) {
     return Fail(why, "neighbour_radius_m: must be >= thin_cell_m (a thinned point needs neighbours)");
   }
+  if (!(slope_radius_m >= neighbour_radius_m) || !std::isfinite(slope_radius_m)) {
+    return Fail(why, "slope_radius_m: must be >= neighbour_radius_m");
+  }
   if (!(max_above_neighbours_m > 0)) return Fail(why, "max_above_neighbours_m: must be > 0");
   if (!(max_below_neighbours_m > 0)) return Fail(why, "max_below_neighbours_m: must be > 0");
   if (min_neighbours < 3) return Fail(why, "min_neighbours: must be >= 3 (a plane needs three points)");
+  if (!(max_tin_edge_m > 0)) return Fail(why, "max_tin_edge_m: must be > 0");
   if (!(max_extrapolation_m >= 0) || !std::isfinite(max_extrapolation_m)) {
     return Fail(why, "max_extrapolation_m: must be >= 0");
   }

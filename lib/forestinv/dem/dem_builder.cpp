@@ -2,7 +2,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
 #include "forestinv/dem/ground_outliers.hpp"
+#include "forestinv/dem/ground_plane.hpp"
 #include "forestinv/dem/ground_thin.hpp"
 #include "forestinv/dem/ground_tin.hpp"
 #include "forestinv/dem/point_grid.hpp"
@@ -20,23 +20,35 @@ namespace {
 
 enum CellKind : uint8_t { kNodata, kTin, kGap, kFilled };
 
-// Slope of the ground near a hull point: a least-squares plane through the
-// ground points within `radius_m`. Extrapolating with one hull triangle's
-// plane would be fragile, since hull triangles are often slivers whose tilt
-// across the hull is set by centimetres of noise. Zero when undetermined.
-Eigen::Vector2d LocalGradient(const std::vector<Eigen::Vector3d>& points, const PointGrid& grid,
-                              const Eigen::Vector2d& at, double radius_m) {
-  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+// The trimmed plane through the ground points within radius_m of `at`.
+PlaneFit FitLocalPlane(const std::vector<Eigen::Vector3d>& points, const PointGrid& grid, const Eigen::Vector2d& at,
+                       double radius_m, const config::DemOptions& options) {
+  std::vector<Eigen::Vector3d> offsets;
   grid.ForEachWithin(at.x(), at.y(), radius_m, [&](size_t j) {
-    const Eigen::Vector3d row(1.0, points[j].x() - at.x(), points[j].y() - at.y());
-    ata.noalias() += row * row.transpose();
-    atb += row * points[j].z();
+    offsets.push_back(points[j] - Eigen::Vector3d(at.x(), at.y(), 0.0));
   });
-  if (ata(0, 0) < 3) return Eigen::Vector2d::Zero();
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
-  if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-6) return Eigen::Vector2d::Zero();
-  return ldlt.solve(atb).tail<2>();
+  return FitTrimmedPlane(offsets, options.max_above_neighbours_m, options.max_below_neighbours_m);
+}
+
+// Fill values for cells the TIN does not interpolate. Both use the slope of a
+// plane fitted to the nearby ground rather than one triangle's: hull triangles
+// are often slivers whose tilt across the hull is set by centimetres of noise,
+// and a long triangle across a gap joins ground metres apart.
+// Outside the hull: the TIN's value at the nearest hull point, continued along
+// the local slope, so the fill meets the TIN without a step.
+double ExtrapolateFromHull(const GroundTin::Probe& probe, const Eigen::Vector2d& cell,
+                           const std::vector<Eigen::Vector3d>& points, const PointGrid& grid, double radius_m,
+                           const config::DemOptions& options) {
+  const PlaneFit plane = FitLocalPlane(points, grid, probe.nearest_xy, radius_m, options);
+  return probe.z_m + plane.gradient.dot(cell - probe.nearest_xy);
+}
+// In a gap: the plane of the ground around the nearest ground point.
+double ExtrapolateFromGround(const Eigen::Vector3d& nearest, const Eigen::Vector2d& cell,
+                             const std::vector<Eigen::Vector3d>& points, const PointGrid& grid, double radius_m,
+                             const config::DemOptions& options) {
+  const PlaneFit plane = FitLocalPlane(points, grid, nearest.head<2>(), radius_m, options);
+  if (!plane.ok) return nearest.z();
+  return plane.height_m + plane.gradient.dot(cell - nearest.head<2>());
 }
 
 }  // namespace
@@ -82,7 +94,7 @@ DemResult BuildDem(const std::vector<Eigen::Vector3d>& ground_points, const DemE
   // Buckets about as large as the DEM cells: nearest-point searches then touch
   // a few dozen points, and the gradient fits a few hundred.
   const PointGrid grid(points, std::max(options.cell_size_m, options.thin_cell_m));
-  const double gradient_radius_m = std::max(options.neighbour_radius_m, 2 * options.cell_size_m);
+  const double plane_radius_m = std::max(options.neighbour_radius_m, 2 * options.cell_size_m);
 
   std::vector<uint8_t> kind(dem.values.size(), kNodata);
   std::vector<double> gap(static_cast<size_t>(dem.height), 0.0);
@@ -94,19 +106,25 @@ DemResult BuildDem(const std::vector<Eigen::Vector3d>& ground_points, const DemE
       for (int c = 0; c < dem.width; ++c) {
         const double x = dem.CellCentreX(c), y = dem.CellCentreY(r);
         double distance_m;
-        if (tin.IsEmpty() || grid.Nearest(x, y, reach_m, &distance_m) < 0) continue;
+        const int64_t nearest = tin.IsEmpty() ? -1 : grid.Nearest(x, y, reach_m, &distance_m);
+        if (nearest < 0) continue;
         const GroundTin::Probe probe = tin.At(x, y, hint);
         hint = probe.triangle;
+        const Eigen::Vector2d centre(x, y);
         const size_t cell = static_cast<size_t>(r) * dem.width + c;
         if (probe.inside) {
           if (distance_m > options.max_distance_to_ground_m) continue;
-          dem.values[cell] = static_cast<float>(probe.z_m);
-          kind[cell] = distance_m > options.cell_size_m ? kGap : kTin;
+          if (probe.longest_edge_m <= options.max_tin_edge_m) {
+            dem.values[cell] = static_cast<float>(probe.z_m);
+            kind[cell] = distance_m > options.cell_size_m ? kGap : kTin;
+          } else {
+            dem.values[cell] = static_cast<float>(
+                ExtrapolateFromGround(points[nearest], centre, points, grid, plane_radius_m, options));
+            kind[cell] = kFilled;
+          }
         } else {
           if (distance_m > options.max_extrapolation_m) continue;
-          const Eigen::Vector2d g = LocalGradient(points, grid, probe.nearest_xy, gradient_radius_m);
-          const Eigen::Vector2d offset = Eigen::Vector2d(x, y) - probe.nearest_xy;
-          dem.values[cell] = static_cast<float>(probe.z_m + g.dot(offset));
+          dem.values[cell] = static_cast<float>(ExtrapolateFromHull(probe, centre, points, grid, plane_radius_m, options));
           kind[cell] = kFilled;
         }
         gap[r] = std::max(gap[r], distance_m);

@@ -2,8 +2,9 @@
 // The DEM of the normalize-dem stage: ground points → thinned (lowest per
 // cell) → outliers above/below their neighbours rejected → Delaunay TIN →
 // linear interpolation at raster cell centres, as in the paper's 0.5 m
-// TIN-interpolated DEM. Borders just outside the TIN's hull are extrapolated,
-// cells far from any ground point are nodata.
+// TIN-interpolated DEM. Borders just outside the TIN's hull and the rims of
+// gaps too wide for the TIN are filled from the local ground plane; cells far
+// from any ground point are nodata.
 #include <Eigen/Core>
 #include <cstddef>
 #include <string>
@@ -32,9 +33,10 @@ struct DemResult {
   size_t ground_points_used = 0;         // TIN vertices
   size_t tin_triangles = 0;
   // What happened to the cells (tin + filled + nodata = all).
-  size_t tin_cells = 0;     // inside the TIN's hull, interpolated
+  size_t tin_cells = 0;     // interpolated in a triangle with edges ≤ max_tin_edge_m
   size_t gap_cells = 0;     // of tin_cells, no ground point within one cell: a bridged gap
-  size_t filled_cells = 0;  // outside the hull, within max_extrapolation_m: extrapolated
+  size_t filled_cells = 0;  // from the plane of the nearest ground: outside the hull (within
+                            // max_extrapolation_m) or in a longer triangle (within max_distance_to_ground_m)
   size_t nodata_cells = 0;
   double max_gap_m = 0;     // largest distance from a data cell's centre to its nearest ground point
   double build_s = 0;

@@ -1,6 +1,7 @@
 #include "forestinv/dem/ground_tin.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace forestinv::dem {
@@ -43,6 +44,7 @@ GroundTin::Probe GroundTin::At(double x_m, double y_m, int32_t hint) const {
     const double wa = cross(c - b, xy - b) / area, wb = cross(a - c, xy - c) / area;
     const double wc = 1.0 - wa - wb;
     probe.inside = true;
+    probe.longest_edge_m = std::sqrt(std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()}));
     probe.z_m = wa * points_[v[0]].z() + wb * points_[v[1]].z() + wc * points_[v[2]].z();
     return probe;
   }

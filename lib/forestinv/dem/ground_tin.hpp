@@ -25,6 +25,7 @@ class GroundTin {
     int32_t triangle = 0;  // containing triangle, or the nearest hull edge's ghost
     double z_m = 0;        // inside: the interpolated height; outside: the height
                            // at nearest_xy, the closest point of the hull boundary
+    double longest_edge_m = 0;                             // inside only: of the containing triangle
     Eigen::Vector2d nearest_xy = Eigen::Vector2d::Zero();  // outside only
     double hull_distance_m = 0;                            // outside only
   };
