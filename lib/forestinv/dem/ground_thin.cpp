@@ -33,17 +33,18 @@ std::vector<Eigen::Vector3d> ThinLowest(const std::vector<Eigen::Vector3d>& poin
   if (points.size() >= UINT32_MAX) throw Error("ThinLowest: too many points");
   std::vector<uint32_t> finite;
   finite.reserve(points.size());
-  double min_x = INFINITY, min_y = INFINITY, max_x = -INFINITY;
+  double min_x = INFINITY, min_y = INFINITY, max_x = -INFINITY, max_y = -INFINITY;
   for (size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) continue;
     finite.push_back(static_cast<uint32_t>(i));
     min_x = std::min(min_x, points[i].x()), max_x = std::max(max_x, points[i].x());
-    min_y = std::min(min_y, points[i].y());
+    min_y = std::min(min_y, points[i].y()), max_y = std::max(max_y, points[i].y());
   }
   if (finite.empty()) return {};
   // Cell indices relative to the cell holding the box's south-west corner.
   const double col0 = std::floor(min_x / cell_m), row0 = std::floor(min_y / cell_m);
   const auto cols = static_cast<int64_t>(std::floor(max_x / cell_m) - col0) + 1;
+  const auto rows = static_cast<int64_t>(std::floor(max_y / cell_m) - row0) + 1;
   std::vector<Keyed> keyed(finite.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, finite.size()), [&](const tbb::blocked_range<size_t>& range) {
     for (size_t k = range.begin(); k != range.end(); ++k) {
@@ -53,8 +54,23 @@ std::vector<Eigen::Vector3d> ThinLowest(const std::vector<Eigen::Vector3d>& poin
       keyed[k] = {row * cols + col, p.z(), finite[k]};
     }
   });
-  tbb::parallel_sort(keyed.begin(), keyed.end());
   std::vector<Eigen::Vector3d> out;
+  // A dense table of cells when it is not much larger than the input: one
+  // pass keeps each cell's lowest point, in O(n). Sparse boxes (a long
+  // transect) sort instead.
+  const double cells = static_cast<double>(cols) * static_cast<double>(rows);
+  if (cells <= std::max(4.0 * static_cast<double>(keyed.size()), double(1 << 20))) {
+    std::vector<uint32_t> lowest(static_cast<size_t>(cells), UINT32_MAX);
+    for (size_t k = 0; k < keyed.size(); ++k) {
+      uint32_t& best = lowest[static_cast<size_t>(keyed[k].cell)];
+      if (best == UINT32_MAX || keyed[k] < keyed[best]) best = static_cast<uint32_t>(k);
+    }
+    for (uint32_t k : lowest) {
+      if (k != UINT32_MAX) out.push_back(points[keyed[k].index]);
+    }
+    return out;
+  }
+  tbb::parallel_sort(keyed.begin(), keyed.end());
   for (size_t k = 0; k < keyed.size(); ++k) {
     if (k == 0 || keyed[k].cell != keyed[k - 1].cell) out.push_back(points[keyed[k].index]);
   }
