@@ -43,6 +43,8 @@ TEST(ClusterOptionsTest, RejectsBadValuesNamingTheKey) {
   ExpectRejected(F([](auto& o) { o.band_max_height_m = o.band_min_height_m; }), "band_max_height_m");
   ExpectRejected(F([](auto& o) { o.max_base_height_m = o.band_min_height_m - 0.1; }), "max_base_height_m");
   ExpectRejected(F([](auto& o) { o.min_cluster_points = 0; }), "min_cluster_points");
+  ExpectRejected(F([](auto& o) { o.min_height_span_m = -0.1; }), "min_height_span_m");
+  ExpectRejected(F([](auto& o) { o.min_height_span_m = 2.5; }), "min_height_span_m");
   ExpectRejected(F([](auto& o) { o.base_slice_m = 0; }), "base_slice_m");
   ExpectRejected(F([](auto& o) { o.split_slice_step_m = -1; }), "split_slice_step_m");
   ExpectRejected(F([](auto& o) { o.split_slice_thickness_m = 0; }), "split_slice_thickness_m");

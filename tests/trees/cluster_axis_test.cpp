@@ -43,6 +43,56 @@ TEST(ClusterAxisTest, LeaningCylinderGivesItsAxis) {
   EXPECT_EQ(line.num_points, map.size());
 }
 
+TEST(ClusterAxisTest, OneSidedStemIsCentredByItsSectionCircle) {
+  std::mt19937_64 rng(3);
+  PointCloud map = cluster_testing::EmptyMap();
+  Cylinder c;
+  c.base_m = Eigen::Vector3d(5, 5, 0);
+  c.axis = cluster_testing::Leaning(8, 120);
+  c.radius_m = 0.2;
+  c.height_from_m = 0.5;
+  c.height_to_m = 3.0;
+  c.arc_start_deg = 200;
+  c.arc_span_deg = 150;  // seen from one side, as from a path beside it
+  cluster_testing::AddCylinder(&map, c, 0, &rng);
+  const AxisLine line = FitAxisLine(map.xyz, All(map.size()));
+  ASSERT_TRUE(line.line_like);
+  EXPECT_NEAR(line.radius_m, 0.2, 0.01);
+  EXPECT_LT(line.DistanceTo(c.AxisAt(1.3)), 0.01);
+  // The plain centroid would sit ~0.14 m (0.7 r) towards the seen side.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : map.xyz) centroid += p;
+  centroid /= static_cast<double>(map.size());
+  const Eigen::Vector3d d = c.axis;
+  const Eigen::Vector3d off = (centroid - c.base_m) - (centroid - c.base_m).dot(d) * d;
+  EXPECT_GT(off.norm(), 0.1);
+  // SectionCentre of the lowest half metre, across the known axis.
+  std::vector<uint32_t> low;
+  for (uint32_t i = 0; i < map.size(); ++i) {
+    if (map.Field("height_m")[i] < 1.0) low.push_back(i);
+  }
+  double radius = 0;
+  const Eigen::Vector3d centre = SectionCentre(map.xyz, low, d, 0.02, 0.6, &radius);
+  EXPECT_NEAR(radius, 0.2, 0.01);
+  EXPECT_LT(((centre - c.base_m) - (centre - c.base_m).dot(d) * d).norm(), 0.01);
+}
+
+TEST(ClusterAxisTest, ShortArcsAndNoisyBlobsKeepTheCentroid) {
+  std::mt19937_64 rng(4);
+  PointCloud map = cluster_testing::EmptyMap();
+  Cylinder c;
+  c.radius_m = 0.2;
+  c.height_from_m = 0.5;
+  c.height_to_m = 2.0;
+  c.arc_span_deg = 90;  // one scan line's worth of a stem: the centre is not determined
+  cluster_testing::AddCylinder(&map, c, 0, &rng);
+  const AxisLine arc = FitAxisLine(map.xyz, All(map.size()));
+  EXPECT_EQ(arc.radius_m, 0.0);
+  PointCloud blob = cluster_testing::EmptyMap();
+  cluster_testing::AddClutter(&blob, {0, 0, 1}, {0.5, 0.5, 1.5}, 300, SemanticClass::kTrunk, &rng);
+  EXPECT_EQ(FitAxisLine(blob.xyz, All(blob.size())).radius_m, 0.0);
+}
+
 TEST(ClusterAxisTest, BlobsAreVerticalAndTinyInputsAreSafe) {
   std::mt19937_64 rng(2);
   PointCloud map = cluster_testing::EmptyMap();

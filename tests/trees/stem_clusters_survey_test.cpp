@@ -8,10 +8,12 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "forestinv/config/sectioned_config.hpp"
+#include "forestinv/core/semantic_class.hpp"
 #include "forestinv/io/cloud_file.hpp"
 #include "forestinv/io/geotiff.hpp"
 #include "forestinv/pipeline/sim_truth_writer.hpp"
@@ -141,6 +143,66 @@ TEST_P(StemClustersSurveyTest, IdenticalForOneAndTwoThreads) {
     EXPECT_EQ(one.stems[k].point_indices, two.stems[k].point_indices);
     EXPECT_EQ(one.stems[k].base_xyz_m, two.stems[k].base_xyz_m);
   }
+}
+
+// A segmenter's mistakes, seeded: a share of trunk returns lost to foliage, a
+// share of the other returns called trunk at random, and whole shrubs called
+// trunk (every foliage point within 0.3 m of `shrubs` foliage points 0.5–2 m up).
+PointCloud WithSegmentationErrors(const PointCloud& map, double lost_trunk, double false_trunk, int shrubs,
+                                  uint64_t seed) {
+  PointCloud noisy = map;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto& label = noisy.FindField("label")->values;
+  const auto& height = noisy.Field("height_m");
+  const double trunk = static_cast<double>(SemanticClass::kTrunk);
+  const double foliage = static_cast<double>(SemanticClass::kFoliage);
+  std::vector<Eigen::Vector3d> centres;
+  std::uniform_int_distribution<size_t> pick(0, noisy.size() - 1);
+  for (int tries = 0; static_cast<int>(centres.size()) < shrubs && tries < 1000000; ++tries) {
+    const size_t i = pick(rng);
+    if (label[i] == foliage && height[i] > 0.5 && height[i] < 2.0) centres.push_back(noisy.xyz[i]);
+  }
+  for (size_t i = 0; i < noisy.size(); ++i) {
+    const double draw = u(rng);
+    if (label[i] == trunk) {
+      if (draw < lost_trunk) label[i] = foliage;
+      continue;
+    }
+    bool in_shrub = false;
+    if (label[i] == foliage) {
+      for (const auto& c : centres) in_shrub = in_shrub || (noisy.xyz[i] - c).norm() < 0.3;
+    }
+    if (in_shrub || draw < false_trunk) label[i] = trunk;
+  }
+  return noisy;
+}
+
+// Observed with the defaults: recall 11/11 and 14/15, precision 12/13 and 19/21
+// (the false stems are foliage masses spanning over half a metre, for fit-dbh's
+// circle test to reject). The bounds guard the span rule: without it precision
+// falls to 0.7–0.8.
+TEST_P(StemClustersSurveyTest, ToleratesSegmentationErrors) {
+  const SurveyData& data = Data(GetParam());
+  const PointCloud noisy = WithSegmentationErrors(data.map, 0.3, 0.05, 30, 7);
+  const StemClusterResult r = ClusterStems(noisy, config::ClusterOptions());
+  int visible = 0, found = 0, true_stems = 0;
+  for (const auto& t : data.trees) {
+    if (t.visible_fraction < 0.3) continue;
+    ++visible;
+    int matches = 0;
+    for (const auto& s : r.stems) matches += Matches(s, t);
+    found += matches == 1;
+  }
+  for (const auto& s : r.stems) {
+    bool any = false;
+    for (const auto& t : data.trees) any = any || Matches(s, t);
+    true_stems += any;
+  }
+  std::printf("with segmentation errors: recall %d/%d, precision %d/%zu, discarded short %zu\n", found, visible,
+              true_stems, r.stems.size(), r.stats.discarded_short);
+  EXPECT_GE(found, 0.9 * visible);
+  EXPECT_GE(true_stems, 0.85 * static_cast<double>(r.stems.size()));
 }
 
 INSTANTIATE_TEST_SUITE_P(Surveys, StemClustersSurveyTest, ::testing::Range(0, static_cast<int>(std::size(kSurveys))),

@@ -130,6 +130,7 @@ TEST(StemClustersTest, OcclusionGapIsMerged) {
   // Without the merge the upper piece floats above max_base_height_m and is lost.
   config::ClusterOptions no_merge;
   no_merge.merge_max_gap_m = 0.3;
+  no_merge.min_height_span_m = 0.3;  // keep the 0.5 m lower piece
   const StemClusterResult lost = ClusterStems(map, no_merge);
   EXPECT_EQ(lost.stats.merges, 0u);
   EXPECT_EQ(lost.stats.discarded_high, 1u);
@@ -190,6 +191,23 @@ TEST(StemClustersTest, SmallClustersAreDiscarded) {
   EXPECT_EQ(r.stats.clusters_found, 2u);
   EXPECT_EQ(r.stats.discarded_small, 1u);
   ASSERT_EQ(r.stems.size(), 1u);
+}
+
+TEST(StemClustersTest, ShortBlobsAreDiscarded) {
+  std::mt19937_64 rng(7);
+  PointCloud map = cluster_testing::EmptyMap();
+  cluster_testing::AddCylinder(&map, Stem(0, 0, 0.15), 0, &rng);
+  // A shrub that segmentation called trunk: a dense ball 0.3 m across at 0.8 m.
+  std::normal_distribution<double> ball(0.0, 0.08);
+  for (int i = 0; i < 600; ++i) {
+    cluster_testing::AddPoint(&map, Eigen::Vector3d(2 + ball(rng), 1 + ball(rng), 0.8 + ball(rng)),
+                              SemanticClass::kTrunk, 0.0, 1);
+  }
+  const StemClusterResult r = ClusterStems(map, config::ClusterOptions());
+  EXPECT_EQ(r.stats.clusters_found, 2u);
+  EXPECT_EQ(r.stats.discarded_short, 1u);
+  ASSERT_EQ(r.stems.size(), 1u);
+  EXPECT_EQ(Majority(map, r.stems[0]).first, 0);
 }
 
 TEST(StemClustersTest, IdenticalForAnyThreadCount) {

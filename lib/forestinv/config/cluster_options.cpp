@@ -28,6 +28,9 @@ bool ClusterOptions::Check(std::string* why) const {
     return Reject(why, "max_base_height_m", ">= band_min_height_m");
   }
   if (min_cluster_points < 1) return Reject(why, "min_cluster_points", ">= 1");
+  if (!(min_height_span_m >= 0) || !(min_height_span_m < band_max_height_m - band_min_height_m)) {
+    return Reject(why, "min_height_span_m", ">= 0 and less than the band's height");
+  }
   if (!(base_slice_m > 0)) return Reject(why, "base_slice_m", "> 0");
   if (!(split_slice_step_m > 0)) return Reject(why, "split_slice_step_m", "> 0");
   if (!(split_slice_thickness_m > 0)) return Reject(why, "split_slice_thickness_m", "> 0");

@@ -25,8 +25,12 @@ struct ClusterOptions {
   double max_base_height_m = 1.5;
   // Stems (after splitting and merging) with fewer points are discarded.
   int min_cluster_points = 40;
-  // Height of the lowest part of a stem whose centroid places it (m above the
-  // stem's lowest point); also the sort key of tree ids.
+  // Stems spanning less height than this (m) are discarded: a shrub or a piece
+  // of debris that segmentation called trunk is a short blob, and a stem seen
+  // over less than this gives no diameter at breast height either.
+  double min_height_span_m = 0.5;
+  // Height of the lowest part of a stem whose section centre places it (m above
+  // the stem's lowest point); the base position is also the sort key of tree ids.
   double base_slice_m = 0.5;
 
   // Splitting a cluster that holds two touching stems tests horizontal slices this
@@ -55,8 +59,8 @@ struct ClusterOptions {
   // between them may be at most merge_max_gap_m (m)...
   double merge_max_gap_m = 1.2;
   // ...they may overlap vertically by at most merge_max_overlap_m (m)...
-  double merge_max_overlap_m = 0.1;
-  // ...one piece's centroid lies within merge_max_offset_m of the other's axis (m)...
+  double merge_max_overlap_m = 0.3;
+  // ...each piece's section centre lies within merge_max_offset_m of the other's axis (m)...
   double merge_max_offset_m = 0.15;
   // ...and their axes differ by at most merge_max_angle_deg (when both are elongated).
   double merge_max_angle_deg = 15.0;
@@ -70,7 +74,8 @@ struct ClusterOptions {
     v("max_base_height_m", max_base_height_m,
       "discard a cluster whose lowest point is higher above ground than this (m)");
     v("min_cluster_points", min_cluster_points, "discard stems with fewer points");
-    v("base_slice_m", base_slice_m, "lowest part of a stem whose centroid places it (m)");
+    v("min_height_span_m", min_height_span_m, "discard stems spanning less height above ground (m)");
+    v("base_slice_m", base_slice_m, "lowest part of a stem whose section centre places it (m)");
     v("split_slice_step_m", split_slice_step_m, "spacing of the slices tested for two stems (m)");
     v("split_slice_thickness_m", split_slice_thickness_m, "thickness of a tested slice (m)");
     v("split_min_slice_points", split_min_slice_points, "a slice with fewer points is not tested");
@@ -83,7 +88,7 @@ struct ClusterOptions {
     v("split_max_stems", split_max_stems, "most stems one cluster splits into (1 = no splitting)");
     v("merge_max_gap_m", merge_max_gap_m, "largest vertical gap between merged pieces of a stem (m)");
     v("merge_max_overlap_m", merge_max_overlap_m, "largest vertical overlap of merged pieces (m)");
-    v("merge_max_offset_m", merge_max_offset_m, "largest distance of a piece's centroid from the other's axis (m)");
+    v("merge_max_offset_m", merge_max_offset_m, "largest distance of a piece's section centre from the other's axis (m)");
     v("merge_max_angle_deg", merge_max_angle_deg, "largest angle between merged pieces' axes (deg)");
   }
   bool Check(std::string* why) const;

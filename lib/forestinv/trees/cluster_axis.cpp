@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "forestinv/trees/slice_circles.hpp"
+
 namespace forestinv::trees {
 
 namespace {
@@ -12,6 +14,26 @@ namespace {
 constexpr double kMinElongation = 1.5;
 // A line this close to horizontal (|direction.z| below it) has no useful AtZ.
 constexpr double kMinVerticalComponent = 1e-3;
+// A section circle is trusted with this many points and an RMS below both limits.
+constexpr size_t kMinCirclePoints = 10;
+constexpr double kMaxCircleRmsShare = 0.25;
+constexpr double kMaxCircleRmsM = 0.03;
+// ...and the points cover at least this much of its circumference: the centre
+// of a shorter arc (one scan line across a stem) is poorly determined.
+constexpr double kMinArcDeg = 120.0;
+constexpr double kPi = 3.14159265358979323846;
+
+// Degrees of the circle around `centre` covered by `section`: 360 minus the
+// largest angular gap between consecutive points.
+double ArcCoverageDeg(const std::vector<Eigen::Vector2d>& section, const Eigen::Vector2d& centre) {
+  std::vector<double> angle;
+  angle.reserve(section.size());
+  for (const auto& p : section) angle.push_back(std::atan2(p.y() - centre.y(), p.x() - centre.x()));
+  std::sort(angle.begin(), angle.end());
+  double gap = angle.front() + 2 * kPi - angle.back();
+  for (size_t k = 1; k < angle.size(); ++k) gap = std::max(gap, angle[k] - angle[k - 1]);
+  return 360.0 - gap * 180.0 / kPi;
+}
 
 }  // namespace
 
@@ -25,7 +47,41 @@ Eigen::Vector3d AxisLine::AtZ(double z_m) const {
   return centroid_m + direction * ((z_m - centroid_m.z()) / direction.z());
 }
 
-AxisLine FitAxisLine(const std::vector<Eigen::Vector3d>& points, const std::vector<uint32_t>& indices) {
+Eigen::Vector3d SectionCentre(const std::vector<Eigen::Vector3d>& points, const std::vector<uint32_t>& indices,
+                              const Eigen::Vector3d& direction, double min_radius_m, double max_radius_m,
+                              double* radius_m) {
+  if (radius_m) *radius_m = 0;
+  if (indices.empty()) return Eigen::Vector3d::Zero();
+  // About the first point, for UTM-sized coordinates (see FitAxisLine).
+  const Eigen::Vector3d ref = points[indices[0]];
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (uint32_t i : indices) sum += points[i] - ref;
+  const Eigen::Vector3d mean = sum / static_cast<double>(indices.size());
+  const Eigen::Vector3d centroid = ref + mean;
+  if (indices.size() < kMinCirclePoints) return centroid;
+  // The plane across the axis, in a basis (u, v).
+  const Eigen::Vector3d& d = direction;
+  const Eigen::Vector3d u =
+      (std::abs(d.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(d).cross(d).normalized();
+  const Eigen::Vector3d v = d.cross(u);
+  std::vector<Eigen::Vector2d> section;
+  section.reserve(indices.size());
+  for (uint32_t i : indices) {
+    const Eigen::Vector3d q = points[i] - ref - mean;
+    section.emplace_back(q.dot(u), q.dot(v));
+  }
+  const SliceCircle circle = FitSliceCircle(section);
+  if (!circle.valid || circle.radius_m < min_radius_m || circle.radius_m > max_radius_m ||
+      circle.rms_m > std::min(kMaxCircleRmsM, kMaxCircleRmsShare * circle.radius_m) ||
+      ArcCoverageDeg(section, circle.centre_m) < kMinArcDeg) {
+    return centroid;
+  }
+  if (radius_m) *radius_m = circle.radius_m;
+  return centroid + circle.centre_m.x() * u + circle.centre_m.y() * v;
+}
+
+AxisLine FitAxisLine(const std::vector<Eigen::Vector3d>& points, const std::vector<uint32_t>& indices,
+                     double min_radius_m, double max_radius_m) {
   AxisLine line;
   if (indices.empty()) return line;
   line.num_points = indices.size();
@@ -58,6 +114,8 @@ AxisLine FitAxisLine(const std::vector<Eigen::Vector3d>& points, const std::vect
     if (dir.z() < 0) dir = -dir;
     line.direction = dir;
   }
+
+  line.centroid_m = SectionCentre(points, indices, line.direction, min_radius_m, max_radius_m, &line.radius_m);
   return line;
 }
 

@@ -22,6 +22,9 @@ namespace {
 // A stem whose axis is flatter than this (|direction.z|) is not carried down to
 // the ground: extrapolating a near-horizontal line would throw the base far away.
 constexpr double kMinAxisZForBase = 0.5;
+// Section circles outside this radius range are not stems; the centroid places those.
+constexpr double kMinSectionRadiusM = 0.02;
+constexpr double kMaxSectionRadiusM = 0.6;
 
 std::vector<uint32_t> BandPoints(const PointCloud& map, const config::ClusterOptions& o) {
   const auto& label = map.Field("label");
@@ -47,21 +50,19 @@ void Describe(const PointCloud& map, const std::vector<double>& height, const co
     s->min_height_m = std::min(s->min_height_m, height[i]);
     s->max_height_m = std::max(s->max_height_m, height[i]);
   }
-  const Eigen::Vector3d ref = map.xyz[s->point_indices[0]];
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::vector<uint32_t> base;
   double ground_sum = 0;
-  size_t n = 0;
   for (uint32_t i : s->point_indices) {
     if (height[i] > s->min_height_m + o.base_slice_m) continue;
-    sum += map.xyz[i] - ref;
+    base.push_back(i);
     ground_sum += map.xyz[i].z() - height[i];
-    ++n;
   }
-  const Eigen::Vector3d centroid = ref + sum / static_cast<double>(n);
-  const double ground_z = ground_sum / static_cast<double>(n);
+  const double ground_z = ground_sum / static_cast<double>(base.size());
   const Eigen::Vector3d& d = axis.direction;
-  s->base_xyz_m = d.z() >= kMinAxisZForBase ? Eigen::Vector3d(centroid + d * ((ground_z - centroid.z()) / d.z()))
-                                            : Eigen::Vector3d(centroid.x(), centroid.y(), ground_z);
+  // The section centre of the lowest part, across the whole stem's axis.
+  const Eigen::Vector3d centre = SectionCentre(map.xyz, base, d, kMinSectionRadiusM, kMaxSectionRadiusM);
+  s->base_xyz_m = d.z() >= kMinAxisZForBase ? Eigen::Vector3d(centre + d * ((ground_z - centre.z()) / d.z()))
+                                            : Eigen::Vector3d(centre.x(), centre.y(), ground_z);
 }
 
 }  // namespace
@@ -117,10 +118,12 @@ StemClusterResult ClusterStems(const PointCloud& map, const config::ClusterOptio
     Describe(map, height, options, &stems[s]);
   });
 
-  // 5. The paper's base-height rule, then the size rule.
+  // 5. The paper's base-height rule, then the span and size rules.
   for (auto& s : stems) {
     if (s.min_height_m > options.max_base_height_m) {
       ++out.stats.discarded_high;
+    } else if (s.max_height_m - s.min_height_m < options.min_height_span_m) {
+      ++out.stats.discarded_short;
     } else if (s.num_points < static_cast<size_t>(options.min_cluster_points)) {
       ++out.stats.discarded_small;
     } else {

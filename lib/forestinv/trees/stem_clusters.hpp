@@ -9,7 +9,8 @@
 //  4. Merge pieces of one stem broken along its axis by occlusion (stem_merge.hpp).
 //  5. Discard, in this order: stems whose lowest point is higher above ground
 //     than max_base_height_m (the paper's rule: branches and crown pieces float),
-//     then stems with fewer than min_cluster_points points.
+//     stems spanning less than min_height_span_m (shrubs called trunk), then
+//     stems with fewer than min_cluster_points points.
 //  6. Tree ids 1..N in order of the stems' base position: x, then y, then the
 //     smallest point index (a tie-break for identical positions). The ids follow
 //     from the input alone, whatever the thread count.
@@ -25,8 +26,9 @@ namespace forestinv::trees {
 struct StemCluster {
   int32_t tree_id = -1;                 // 1..N
   std::vector<uint32_t> point_indices;  // into the input map, ascending
-  // Where the stem meets the ground: the centroid of its lowest base_slice_m,
-  // carried along the axis down to the ground under those points (z − height_m).
+  // Where the stem meets the ground: the section centre of its lowest
+  // base_slice_m (cluster_axis.hpp; the centroid when no circle fits), carried
+  // along the axis down to the ground under those points (mean z − height_m).
   Eigen::Vector3d base_xyz_m = Eigen::Vector3d::Zero();
   // PCA axis of all its points, unit, z ≥ 0 (vertical for a piece too short to tell).
   Eigen::Vector3d axis_direction = Eigen::Vector3d::UnitZ();
@@ -41,6 +43,7 @@ struct StemClusterStats {
   size_t splits = 0;             // stems added by splitting clusters
   size_t merges = 0;             // pieces joined onto another piece of their stem
   size_t discarded_high = 0;     // stems whose lowest point was above max_base_height_m
+  size_t discarded_short = 0;    // stems spanning less than min_height_span_m
   size_t discarded_small = 0;    // stems with fewer than min_cluster_points
   size_t stems = 0;              // clusters kept
 };

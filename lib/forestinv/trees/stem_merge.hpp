@@ -6,7 +6,8 @@
 //     pieces are two objects, however close);
 //   - their axes agree: both elongated (AxisLine::line_like) pieces point within
 //     merge_max_angle_deg of each other;
-//   - they are collinear: the centroid of each piece lies within
+//   - they are collinear: the axis point of each piece (its section centre, or
+//     its centroid when no circle fits; cluster_axis.hpp) lies within
 //     merge_max_offset_m of the other piece's axis (an axis that is not
 //     line-like is taken vertical, as stems are).
 // Pieces are merged transitively (connected components over all pairs).
