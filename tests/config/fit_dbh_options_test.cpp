@@ -68,6 +68,8 @@ TEST(FitDbhOptionsTest, RejectsBadValuesNamingTheKey) {
   ExpectRejected(F([](auto& o) { o.min_slices = 0; }), "min_slices");
   ExpectRejected(F([](auto& o) { o.min_slices = 6; }), "min_slices");
   ExpectRejected(F([](auto& o) { o.max_rmse_m = 0; }), "max_rmse_m");
+  ExpectRejected(F([](auto& o) { o.noise_model = "gaussian"; }), "noise_model");
+  ExpectRejected(F([](auto& o) { o.ellipse_prior_fraction = 0; }), "ellipse_prior_fraction");
   ExpectRejected(F([](auto& o) { o.crown_radius_m = 0; }), "crown_radius_m");
   ExpectRejected(F([](auto& o) { o.height_percentile = 0; }), "height_percentile");
   ExpectRejected(F([](auto& o) { o.height_percentile = 101; }), "height_percentile");

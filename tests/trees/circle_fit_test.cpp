@@ -40,10 +40,13 @@ TEST(CircleFitTest, ExactCircleIsRecoveredWithItsQuality) {
 
 // The single-pass case: one side of the stem. Many seeded trials per arc and
 // radius (more on short arcs, where one fit scatters by ~9 mm); the mean
-// radius error must stay within 1 mm with 1 cm noise. Trials run in parallel,
-// each with its own generator, so the figures do not depend on the threads.
+// radius error must stay within 1 mm with 1 cm noise. The noise here is
+// isotropic, so is the bias correction's noise model (the default, "range",
+// is LiDAR's; see UnbiasedUnderRangeNoise). Trials run in parallel, each with
+// its own generator, so the figures do not depend on the threads.
 TEST(CircleFitTest, UnbiasedOnPartialArcs) {
-  const config::FitDbhOptions options;
+  config::FitDbhOptions options;
+  options.noise_model = "isotropic";
   for (double span : {360.0, 180.0, 120.0}) {
     const int trials = span > 300 ? 400 : span > 150 ? 800 : 2000;
     for (double r : {0.10, 0.20, 0.30}) {
@@ -92,6 +95,46 @@ TEST(CircleFitTest, BiasCorrectionRemovesTheOutwardBias) {
   EXPECT_LT(std::abs(sum_corrected / kTrials), 0.0002);
 }
 
+// A slice as one pass of a LiDAR sees it: a far sensor, returns evenly
+// spread across the stem's silhouette (the visible 180°), 1 cm of range noise
+// along the line of sight. Uncorrected, the least-squares circle is too small
+// by ~σ²/r (the noise at the silhouette runs along the circle and across
+// it at once); the "range" noise model removes that to within 1 mm, the
+// isotropic model does not.
+TEST(CircleFitTest, UnbiasedUnderRangeNoise) {
+  config::FitDbhOptions range, isotropic, none;
+  isotropic.noise_model = "isotropic";
+  none.correct_radius_bias = false;
+  for (double r : {0.10, 0.20, 0.30}) {
+    constexpr int kTrials = 800;
+    std::vector<Eigen::Vector3d> error(kTrials);
+    tbb::parallel_for(0, kTrials, [&](int t) {
+      std::mt19937_64 rng(static_cast<uint64_t>(t) + static_cast<uint64_t>(r * 1e4));
+      std::uniform_real_distribution<double> lateral(-r, r);
+      std::normal_distribution<double> noise(0, 0.01);
+      std::vector<Eigen::Vector2d> pts;
+      for (int i = 0; i < 100; ++i) {
+        const double x = lateral(rng);
+        pts.emplace_back(x, -std::sqrt(r * r - x * x) + noise(rng));  // the sensor is far down −y
+      }
+      error[static_cast<size_t>(t)] =
+          Eigen::Vector3d(FitCircle(pts, range, 1).radius_m - r, FitCircle(pts, isotropic, 1).radius_m - r,
+                          FitCircle(pts, none, 1).radius_m - r);
+    });
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& e : error) mean += e / kTrials;
+    std::printf(
+        "range noise, 180 deg, r %.2f m: mean radius error %+.2f mm (range model), %+.2f (isotropic), "
+        "%+.2f (none)\n",
+        r, mean.x() * 1e3, mean.y() * 1e3, mean.z() * 1e3);
+    EXPECT_LE(std::abs(mean.x()), 0.001) << r;
+    if (r < 0.15) {
+      EXPECT_LT(mean.y(), -0.0015) << r;
+      EXPECT_LT(mean.z(), -0.0015) << r;
+    }
+  }
+}
+
 // 20 % of the slice is clutter: a branch crossing it and scattered understory
 // returns. RANSAC keeps the stem; a plain least-squares fit does not.
 TEST(CircleFitTest, RansacRejectsTwentyPercentClutter) {
@@ -123,6 +166,7 @@ TEST(CircleFitTest, RansacRejectsTwentyPercentClutter) {
 TEST(CircleFitTest, GeometricRefinementBeatsAlgebraicStart) {
   config::FitDbhOptions options;
   options.robust_loss = "none";  // the pure least-squares comparison
+  options.noise_model = "isotropic";
   double alg_abs = 0, geo_abs = 0, alg_bias = 0, geo_bias = 0, kasa_bias = 0;
   constexpr int kTrials = 2000;
   for (int t = 0; t < kTrials; ++t) {

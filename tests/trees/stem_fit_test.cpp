@@ -61,8 +61,8 @@ TEST(StemFitTest, LeaningStemMeasuredAlongItsAxis) {
   EXPECT_LT((fit.base_m - stem.base_m).norm(), 0.01);
 }
 
-// The same on 100 random stems seen from one side (180°) with 1 cm noise:
-// no bias, RMSE within 3 mm.
+// The same on 100 random stems seen from one side (180°) with 1 cm of
+// LiDAR-like noise (along the line of sight): no bias, RMSE within 3 mm.
 TEST(StemFitTest, LeaningStemsSeenFromOneSide) {
   double sum = 0, sum_sq = 0, max_abs = 0;
   constexpr int kStems = 100;
@@ -75,6 +75,7 @@ TEST(StemFitTest, LeaningStemsSeenFromOneSide) {
     stem.visible_start_deg = 53.0 * i;
     stem.visible_span_deg = 180;
     stem.noise_m = 0.01;
+    stem.range_noise = true;
     const StemFit fit = FitOne(stem, static_cast<uint64_t>(i) + 1000);
     ASSERT_TRUE(fit.ok) << i << " " << fit.quality << ": " << fit.reason;
     const double e = fit.dbh_m - 2 * stem.radius_at_bh_m;
@@ -90,6 +91,42 @@ TEST(StemFitTest, LeaningStemsSeenFromOneSide) {
       sum / kStems * 1e3, std::sqrt(sum_sq / kStems) * 1e3, max_abs * 1e3, kStems);
   EXPECT_LT(std::abs(sum / kStems), 0.001);
   EXPECT_LT(std::sqrt(sum_sq / kStems), 0.003);
+}
+
+// Elliptical stems (1 − minor/major = 0.1) seen from one side: a circle takes
+// the curvature of the half it sees, several millimetres off the tape's
+// diameter either way; the shared-ellipse section fit gets the girth.
+TEST(StemFitTest, EllipticalStemsSeenFromOneSide) {
+  config::FitDbhOptions circles;
+  circles.elliptic_section = false;
+  double sum_sq_ellipse = 0, sum_sq_circle = 0, sum_ellipse = 0;
+  constexpr int kStems = 60;
+  for (int i = 0; i < kStems; ++i) {
+    SyntheticStem stem;
+    stem.ellipticity = 0.1;
+    stem.major_deg = 29.0 * i;
+    stem.visible_start_deg = 0;
+    stem.visible_span_deg = 180;
+    stem.noise_m = 0.008;
+    stem.range_noise = true;
+    stem.radius_at_bh_m = 0.08 + 0.002 * i;
+    const StemFit e = FitOne(stem, static_cast<uint64_t>(i) + 5000);
+    const StemFit c = FitOne(stem, static_cast<uint64_t>(i) + 5000, circles);
+    ASSERT_FALSE(std::isnan(e.dbh_m)) << i << " " << e.reason;
+    sum_ellipse += e.dbh_m - stem.TapeDbh();
+    sum_sq_ellipse += std::pow(e.dbh_m - stem.TapeDbh(), 2);
+    sum_sq_circle += std::pow(c.dbh_m - stem.TapeDbh(), 2);
+  }
+  const double rmse_e = std::sqrt(sum_sq_ellipse / kStems), rmse_c = std::sqrt(sum_sq_circle / kStems);
+  std::printf(
+      "ellipticity 0.1, 180 deg, range noise 8 mm: DBH RMSE %.2f mm (ellipse), %.2f mm (circles); "
+      "bias %+.2f mm\n",
+      rmse_e * 1e3, rmse_c * 1e3, sum_ellipse / kStems * 1e3);
+  // Measured: 4.6 mm against 15.4 mm (the prior, sized for ellipticities
+  // around 0.05, shrinks this 0.1 a little towards a circle).
+  EXPECT_LT(rmse_e, 0.006);
+  EXPECT_LT(rmse_e, 0.4 * rmse_c);
+  EXPECT_LT(std::abs(sum_ellipse / kStems), 0.0015);
 }
 
 // Slicing a leaning stem horizontally measures an ellipse, 1/cos(lean) wide

@@ -22,8 +22,16 @@ struct SyntheticStem {
   double taper = -0.006;         // radius change per metre along the axis
   double visible_start_deg = 0;  // visible sector around the axis
   double visible_span_deg = 360;
-  double noise_m = 0.005;  // isotropic 1-σ per coordinate
-  int num_points = 4000;   // over length_m
+  double noise_m = 0.005;  // 1-σ: per coordinate, or along the line of sight with range_noise
+  // LiDAR-like noise: along the line of sight from a far sensor facing the
+  // middle of the visible sector, instead of isotropic.
+  bool range_noise = false;
+  // Elliptical section: 1 − minor/major, same area as the circle of the
+  // nominal radius (as the simulator makes them), major axis at this angle
+  // from the stem frame's first axis.
+  double ellipticity = 0;
+  double major_deg = 0;
+  int num_points = 4000;  // over length_m
   double length_m = 3.5;
   Eigen::Vector2d ground_slope{0, 0};  // dz/dx, dz/dy of the ground plane through base_m
 
@@ -35,6 +43,14 @@ struct SyntheticStem {
     return base_m.z() + ground_slope.dot(Eigen::Vector2d(x - base_m.x(), y - base_m.y()));
   }
   double RadiusAt(double s_m) const { return radius_at_bh_m + taper * (s_m - 1.3); }
+  // Semi-axes at breast height.
+  double Major() const { return radius_at_bh_m / std::sqrt(1 - ellipticity); }
+  double Minor() const { return radius_at_bh_m * std::sqrt(1 - ellipticity); }
+  // The tape's diameter at breast height: the section's perimeter / π (Ramanujan).
+  double TapeDbh() const {
+    const double a = Major(), b = Minor(), h = (a - b) * (a - b) / ((a + b) * (a + b));
+    return (a + b) * (1 + 3 * h / (10 + std::sqrt(4 - 3 * h)));
+  }
 };
 
 // Appends the stem's points (label trunk, height_m above the ground plane).
@@ -51,8 +67,19 @@ inline void AddStem(const SyntheticStem& stem, std::mt19937_64* rng, PointCloud*
   std::normal_distribution<double> noise(0, stem.noise_m);
   for (int i = 0; i < stem.num_points; ++i) {
     const double s = s_dist(*rng), a = a_dist(*rng);
-    const Eigen::Vector3d p = stem.base_m + s * d + stem.RadiusAt(s) * (std::cos(a) * e1 + std::sin(a) * e2) +
-                              Eigen::Vector3d(noise(*rng), noise(*rng), noise(*rng));
+    // On the ellipse, at parameter t = a − major (for a circle, the angle a).
+    const double major = stem.major_deg * kStemPi / 180, scale = stem.RadiusAt(s) / stem.radius_at_bh_m;
+    const Eigen::Vector3d e_major = std::cos(major) * e1 + std::sin(major) * e2;
+    const Eigen::Vector3d e_minor = -std::sin(major) * e1 + std::cos(major) * e2;
+    Eigen::Vector3d p =
+        stem.base_m + s * d +
+        scale * (stem.Major() * std::cos(a - major) * e_major + stem.Minor() * std::sin(a - major) * e_minor);
+    if (stem.range_noise) {
+      const double mid = (stem.visible_start_deg + 0.5 * stem.visible_span_deg) * kStemPi / 180;
+      p += noise(*rng) * (std::cos(mid) * e1 + std::sin(mid) * e2);
+    } else {
+      p += Eigen::Vector3d(noise(*rng), noise(*rng), noise(*rng));
+    }
     cloud->xyz.push_back(p);
     label.push_back(static_cast<double>(SemanticClass::kTrunk));
     height.push_back(p.z() - stem.GroundZ(p.x(), p.y()));

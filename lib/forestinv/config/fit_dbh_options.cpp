@@ -63,6 +63,10 @@ bool FitDbhOptions::Check(std::string* why) const {
     return Fail(why, "min_slices", "must not exceed the number of slice_offsets_m");
   }
   if (!Positive(max_rmse_m)) return Fail(why, "max_rmse_m", "must be > 0");
+  if (noise_model != "range" && noise_model != "isotropic") {
+    return Fail(why, "noise_model", "must be range or isotropic (got \"" + noise_model + "\")");
+  }
+  if (!Positive(ellipse_prior_fraction)) return Fail(why, "ellipse_prior_fraction", "must be > 0");
   if (!Positive(crown_radius_m)) return Fail(why, "crown_radius_m", "must be > 0");
   if (!(height_percentile > 0 && height_percentile <= 100)) {
     return Fail(why, "height_percentile", "must be in (0, 100]");

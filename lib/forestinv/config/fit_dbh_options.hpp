@@ -56,6 +56,15 @@ struct FitDbhOptions {
   // Remove the geometric fit's second-order bias (σ²/(2r) on a full circle, more on
   // a partial arc; trees/circle_bias.hpp).
   bool correct_radius_bias = true;
+  // Noise model of that correction: "range" (LiDAR: noise along the line of
+  // sight, taken as the direction the slice's arc faces; isotropic once the
+  // arc closes beyond 330°) or "isotropic" (the same in every direction).
+  std::string noise_model = "range";
+  // Refit the DBH slices together with a shared second harmonic (an ellipse)
+  // and take the DBH as that section's perimeter / π (trees/stem_section_fit.hpp).
+  bool elliptic_section = true;
+  // Prior standard deviation of that harmonic's amplitude, as a fraction of the radius.
+  double ellipse_prior_fraction = 0.03;
   // Foliage farther than this horizontally from every stem axis belongs to no tree.
   double crown_radius_m = 4.0;
   // Tree height: this percentile of the heights of the tree's points (resists stray points).
@@ -85,6 +94,11 @@ struct FitDbhOptions {
     v("min_slices", min_slices, "fewest consistent DBH slices for an ok stem");
     v("max_rmse_m", max_rmse_m, "largest inlier RMSE of an ok stem (m)");
     v("correct_radius_bias", correct_radius_bias, "subtract the geometric circle fit's second-order bias");
+    v("noise_model", noise_model,
+      "noise of the bias correction: range (along the line of sight) | isotropic");
+    v("elliptic_section", elliptic_section, "fit the DBH slices with a shared ellipse (second harmonic)");
+    v("ellipse_prior_fraction", ellipse_prior_fraction,
+      "prior sd of the ellipse harmonic, fraction of the radius");
     v("crown_radius_m", crown_radius_m,
       "foliage within this horizontal distance of a stem axis joins it (m)");
     v("height_percentile", height_percentile, "tree height = this percentile of its point heights");

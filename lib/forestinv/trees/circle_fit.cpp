@@ -6,10 +6,10 @@
 #include <cmath>
 #include <memory>
 
-#include "forestinv/core/error.hpp"
 #include "forestinv/trees/algebraic_circle.hpp"
 #include "forestinv/trees/circle_bias.hpp"
 #include "forestinv/trees/ransac_circle.hpp"
+#include "forestinv/trees/robust_loss.hpp"
 
 namespace forestinv::trees {
 
@@ -51,17 +51,6 @@ class DistanceToCircle final : public ceres::SizedCostFunction<1, 2, 1> {
  private:
   Eigen::Vector2d p_;
 };
-
-// Huber and Cauchy both leave residuals below the scale quadratic (ordinary
-// least squares for the noise) and damp larger ones: residual branch points
-// and mixed returns that survived RANSAC pull less than linearly (Huber) or
-// hardly at all (Cauchy).
-std::unique_ptr<ceres::LossFunction> MakeLoss(const std::string& name, double scale_m) {
-  if (name == "huber") return std::make_unique<ceres::HuberLoss>(scale_m);
-  if (name == "cauchy") return std::make_unique<ceres::CauchyLoss>(scale_m);
-  if (name == "none") return nullptr;
-  throw Error("fit_dbh.robust_loss: unknown loss \"" + name + "\" (huber, cauchy or none)");
-}
 
 std::vector<Eigen::Vector2d> Subset(const std::vector<Eigen::Vector2d>& points_m,
                                     const std::vector<int>& idx) {
@@ -111,7 +100,8 @@ CircleFit RefineCircleGeometric(const std::vector<Eigen::Vector2d>& points_m, co
   CircleFit fit = start;
   fit.converged = false;
   fit.num_points = static_cast<int>(points_m.size());
-  std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.robust_loss, options.robust_loss_scale_m);
+  std::unique_ptr<ceres::LossFunction> loss =
+      MakeRobustLoss(options.robust_loss, options.robust_loss_scale_m);
   if (points_m.size() < 3) return fit;
   double centre[2] = {start.centre_m.x(), start.centre_m.y()};
   double radius = start.radius_m;
@@ -174,14 +164,8 @@ CircleFit FitCircle(const std::vector<Eigen::Vector2d>& points_m, const config::
     return refined;
   }
   if (options.correct_radius_bias && static_cast<int>(inliers.size()) > 3) {
-    // Least-squares distance fits come out slightly too large: noise along
-    // the circle always lengthens |p − c| (σ²/(2r) on a full circle, more on a
-    // partial arc — circle_bias.hpp derives it). σ² comes from the residuals,
-    // less the three degrees of freedom the fit used.
-    const double n = static_cast<double>(inliers.size());
-    const double rmse = CircleRmse(inliers, refined.centre_m, refined.radius_m);
-    const CircleBias bias =
-        GeometricFitBias(inliers, refined.centre_m, refined.radius_m, rmse * rmse * n / (n - 3.0));
+    const CircleBias bias = EstimateCircleBias(inliers, refined.centre_m, refined.radius_m,
+                                               options.noise_model, options.ransac_threshold_m);
     if (bias.valid) {
       refined.centre_m -= bias.centre_m;
       refined.radius_m -= bias.radius_m;

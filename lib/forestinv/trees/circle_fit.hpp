@@ -7,7 +7,9 @@
 //      partial arcs;
 //   3. geometric least squares in Ceres, residual |p − c| − r under a robust
 //      loss, refines it; inliers are re-selected around the refined circle and
-//      the refinement repeated once.
+//      the refinement repeated once;
+//   4. the least-squares circle's second-order bias under the configured
+//      noise model is subtracted (circle_bias.hpp; correct_radius_bias).
 // Every result says how good it is: converged, rmse_m, arc_coverage_deg, num_inliers.
 #include <Eigen/Core>
 #include <cstdint>

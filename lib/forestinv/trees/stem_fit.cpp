@@ -10,18 +10,22 @@
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
 #include "forestinv/trees/circle_fit.hpp"
+#include "forestinv/trees/ransac_circle.hpp"
 #include "forestinv/trees/stem_axis_fit.hpp"
+#include "forestinv/trees/stem_section_fit.hpp"
 #include "forestinv/trees/taper_check.hpp"
 
 namespace forestinv::trees {
 
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
 // Slice numbers for the DBH slices' seeds, clear of the axis slices' numbers.
 constexpr uint64_t kDbhSliceSeedBase = 1u << 20;
 
 struct DbhSlice {
   double offset_m = 0;
+  std::vector<Eigen::Vector2d> points_m;  // slice-plane coordinates
   CircleFit circle;
 };
 
@@ -94,9 +98,9 @@ StemFit FitStemChecked(const PointCloud& map, const std::vector<uint32_t>& point
   for (size_t k = 0; k < options.slice_offsets_m.size(); ++k) {
     DbhSlice slice;
     slice.offset_m = options.slice_offsets_m[k];
-    const auto pts =
+    slice.points_m =
         CutSlice(points, axis.axis, options.breast_height_m + slice.offset_m, options.slice_thickness_m);
-    slice.circle = FitCircle(pts, options, MixSeed(stem_seed, kDbhSliceSeedBase + k));
+    slice.circle = FitCircle(slice.points_m, options, MixSeed(stem_seed, kDbhSliceSeedBase + k));
     zone_points += slice.circle.num_points;
     slices_with_points += slice.circle.num_points >= options.min_points ? 1 : 0;
     if (slice.circle.converged) {
@@ -120,12 +124,14 @@ StemFit FitStemChecked(const PointCloud& map, const std::vector<uint32_t>& point
     return fit;
   }
 
-  const TaperFit taper = FitTaper(taper_in, options.max_taper_residual_m, options.max_taper_slope);
+  TaperFit taper = FitTaper(taper_in, options.max_taper_residual_m, options.max_taper_slope);
   fit.dbh_m = 2.0 * taper.radius_at_zero_m;
   double sum_sq = 0, coverage = 0;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  std::vector<size_t> used;  // indices into taper_in
   for (size_t j = 0; j < taper_in.size(); ++j) {
     if (!taper.used[j]) continue;
+    used.push_back(j);
     const CircleFit& c = slices[taper_slice[j]].circle;
     ++fit.slices_used;
     fit.num_points += c.num_points;
@@ -136,6 +142,37 @@ StemFit FitStemChecked(const PointCloud& map, const std::vector<uint32_t>& point
   }
   fit.rmse_m = std::sqrt(sum_sq / std::max(1, fit.num_inliers));
   fit.arc_coverage_deg = coverage / std::max(1, fit.slices_used);
+  if (options.elliptic_section && !used.empty()) {
+    // The consistent slices refitted as one elliptical section
+    // (stem_section_fit.hpp); the taper line through their new radii.
+    std::vector<SectionSlice> section_in;
+    for (size_t j : used) {
+      const DbhSlice& slice = slices[taper_slice[j]];
+      SectionSlice in;
+      in.circle = slice.circle;
+      for (int i : CircleInliers(slice.points_m, slice.circle.centre_m, slice.circle.radius_m,
+                                 options.ransac_threshold_m)) {
+        in.inliers_m.push_back(slice.points_m[static_cast<size_t>(i)]);
+      }
+      section_in.push_back(std::move(in));
+    }
+    const SectionFit section = FitStemSection(section_in, options);
+    if (section.converged) {
+      std::vector<TaperSlice> refit;
+      centre.setZero();
+      for (size_t u = 0; u < used.size(); ++u) {
+        refit.push_back({taper_in[used[u]].offset_m, section.radii_m[u], taper_in[used[u]].weight});
+        centre += taper_in[used[u]].weight * section.centres_m[u];
+      }
+      const TaperFit line = FitTaper(refit, options.max_taper_residual_m, options.max_taper_slope);
+      if (line.valid) {
+        fit.dbh_m = SectionGirthM(line.radius_at_zero_m, section.harmonic_m) / kPi;
+        fit.ellipticity = SectionEllipticity(line.radius_at_zero_m, section.harmonic_m);
+        fit.rmse_m = section.rmse_m;
+        taper.slope = line.slope;
+      }
+    }
+  }
   fit.breast_height_centre_m =
       axis.axis.FromSlice(options.breast_height_m, centre / std::max(1, fit.num_inliers));
 

@@ -9,12 +9,18 @@
 //      slice_offsets_m along it (breast height measured along the axis from
 //      where it meets the ground, as a tape is placed on a leaning stem);
 //   4. the taper check (taper_check.hpp): a straight taper line through the
-//      slice radii, slices off it rejected.
-// DBH is twice the taper line's radius at breast height, not the radius of the
-// breast-height slice alone: with slices spread evenly around it that is the
-// weighted mean of every consistent slice (√5 less noise from five slices),
-// and it equals the breast-height slice when the stem tapers linearly over
-// ±0.2 m, which it does to a fraction of a millimetre.
+//      slice radii, slices off it rejected;
+//   5. the consistent slices refitted as one section with a shared ellipse
+//      (stem_section_fit.hpp, unless elliptic_section is off), each slice's
+//      radius corrected for the fit's second-order bias under LiDAR range
+//      noise (circle_bias.hpp), and the taper line through those radii.
+// DBH is the perimeter / π of the section with the taper line's radius at
+// breast height — the diameter a tape reads (trees.csv's truth is the same:
+// girth of the convex cross-section along the axis / π). The taper line's
+// value rather than the breast-height slice alone: with slices spread evenly
+// around breast height it is the weighted mean of every consistent slice (√5
+// less noise from five), and it equals the breast-height slice when the stem
+// tapers linearly over ±0.2 m, which it does to a fraction of a millimetre.
 //
 // Quality, first failing rule wins:
 //   "few_points"          fewer than min_points points in (or min_slices slices of) the DBH zone
@@ -50,10 +56,11 @@ struct StemFit {
   Eigen::Vector3d axis_direction = Eigen::Vector3d::UnitZ();  // unit, upwards
   double lean_deg = 0;                                        // axis angle from the vertical
   double rmse_m = std::numeric_limits<double>::quiet_NaN();   // inlier RMSE over the slices used
-  double arc_coverage_deg = 0;                                // mean inlier arc coverage of the slices used
-  int num_points = 0;                                         // points in the slices used
-  int num_inliers = 0;                                        // their inliers
-  int slices_used = 0;                                        // DBH slices that passed the taper check
+  double ellipticity = 0;       // 1 − minor/major of the fitted section (0 for circles)
+  double arc_coverage_deg = 0;  // mean inlier arc coverage of the slices used
+  int num_points = 0;           // points in the slices used
+  int num_inliers = 0;          // their inliers
+  int slices_used = 0;          // DBH slices that passed the taper check
   // Tree height above the ground (tree_height.hpp fills it); NaN until then.
   double height_m = std::numeric_limits<double>::quiet_NaN();
 };
