@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace forestinv::trees {
 namespace {
 
@@ -31,6 +33,17 @@ TEST(StemMergeTest, StackedCollinearPiecesAreOneStem) {
   const AxisLine l1 = Piece(Eigen::Vector3d(0, 0, 0.75), lean, 0.5, 1.0);
   const AxisLine l2 = Piece(Eigen::Vector3d(0, 0, 0.75) + lean * 1.55, lean, 1.6, 3.0);
   EXPECT_TRUE(SameStem(l1, l2, o));
+  // A short, thick lower piece (not line-like) under a leaning upper piece: its
+  // assumed vertical axis misses the upper piece by 0.3 m, the upper axis hits it.
+  const Eigen::Vector3d lean10(std::tan(10 * 3.14159265358979 / 180), 0, 1);
+  const AxisLine stub = Piece(Eigen::Vector3d(0, 0, 0.75), kUp, 0.5, 1.0, false);
+  const AxisLine upper = Piece(Eigen::Vector3d(0, 0, 0.75) + lean10 * 1.55, lean10, 1.6, 3.0);
+  EXPECT_GT(stub.DistanceTo(upper.centroid_m), 0.25);
+  EXPECT_TRUE(SameStem(stub, upper, o));
+  EXPECT_TRUE(SameStem(upper, stub, o));
+  // Two blobs: compared on vertical axes.
+  EXPECT_TRUE(SameStem(stub, Piece({0.05, 0, 1.5}, kUp, 1.4, 1.6, false), o));
+  EXPECT_FALSE(SameStem(stub, Piece({0.25, 0, 1.5}, kUp, 1.4, 1.6, false), o));
 }
 
 TEST(StemMergeTest, EachRuleRejects) {

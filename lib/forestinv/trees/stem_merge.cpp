@@ -27,7 +27,13 @@ bool SameStem(const AxisLine& a, const AxisLine& b, const config::ClusterOptions
     const double cos_angle = std::min(1.0, std::abs(a.direction.dot(b.direction)));
     if (std::acos(cos_angle) * 180.0 / kPi > o.merge_max_angle_deg) return false;
   }
-  return a.DistanceTo(b.centroid_m) <= o.merge_max_offset_m && b.DistanceTo(a.centroid_m) <= o.merge_max_offset_m;
+  // A piece that is not line-like has only an assumed (vertical) axis: it is not
+  // held against the other piece, which may lean; two such pieces are compared
+  // on their assumed axes.
+  const bool test_a = a.line_like || !b.line_like;
+  const bool test_b = b.line_like || !a.line_like;
+  return (!test_a || a.DistanceTo(b.centroid_m) <= o.merge_max_offset_m) &&
+         (!test_b || b.DistanceTo(a.centroid_m) <= o.merge_max_offset_m);
 }
 
 std::vector<uint32_t> MergeStemPieces(const std::vector<AxisLine>& pieces, const config::ClusterOptions& o) {

@@ -8,8 +8,9 @@
 //     merge_max_angle_deg of each other;
 //   - they are collinear: the axis point of each piece (its section centre, or
 //     its centroid when no circle fits; cluster_axis.hpp) lies within
-//     merge_max_offset_m of the other piece's axis (an axis that is not
-//     line-like is taken vertical, as stems are).
+//     merge_max_offset_m of the other piece's axis. A piece too short to be
+//     line-like has no axis of its own: only its point is tested, against the
+//     other's axis; two such pieces are tested on vertical axes, as stems are.
 // Pieces are merged transitively (connected components over all pairs).
 #include <cstdint>
 #include <vector>
