@@ -1,5 +1,7 @@
 #include "forestinv/trees/spatial_grid.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include <cmath>
@@ -18,6 +20,7 @@ namespace {
 constexpr int kKeyBits = 21;
 constexpr int64_t kMaxCells = int64_t{1} << kKeyBits;
 constexpr uint64_t kKeyMask = (uint64_t{1} << kKeyBits) - 1;
+constexpr size_t kGrain = 4096;  // points per task
 
 uint64_t ColumnKey(uint64_t cell_key) { return cell_key >> kKeyBits; }
 
@@ -48,16 +51,22 @@ SpatialGrid::SpatialGrid(const std::vector<Eigen::Vector3d>& points, double cell
 
   // Sorting (key, index) pairs gives one order for any thread count: the pairs are unique.
   std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Cell c = CellOf(points[i]);
-    keyed[i] = {Key(c.x, c.y, c.z), static_cast<uint32_t>(i)};
-  }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), kGrain), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      const Cell c = CellOf(points[i]);
+      keyed[i] = {Key(c.x, c.y, c.z), static_cast<uint32_t>(i)};
+    }
+  });
   tbb::parallel_sort(keyed.begin(), keyed.end());
   points_.resize(points.size());
   index_.resize(points.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, keyed.size(), kGrain), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k < r.end(); ++k) {
+      index_[k] = keyed[k].second;
+      points_[k] = points[keyed[k].second];
+    }
+  });
   for (size_t k = 0; k < keyed.size(); ++k) {
-    index_[k] = keyed[k].second;
-    points_[k] = points[keyed[k].second];
     if (k == 0 || keyed[k].first != keyed[k - 1].first) {
       cell_keys_.push_back(keyed[k].first);
       cell_begin_.push_back(static_cast<uint32_t>(k));
