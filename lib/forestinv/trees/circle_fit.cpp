@@ -130,6 +130,26 @@ CircleFit RefineCircleGeometric(const std::vector<Eigen::Vector2d>& points_m, co
   return fit;
 }
 
+CircleFit FitCircleAlgebraicRobust(const std::vector<Eigen::Vector2d>& points_m,
+                                   const config::FitDbhOptions& options, uint64_t seed) {
+  CircleFit fit;
+  fit.num_points = static_cast<int>(points_m.size());
+  if (fit.num_points < options.min_points) return fit;
+  const RansacCircle ransac = FindCircleRansac(points_m, options, seed);
+  if (!ransac.found || static_cast<int>(ransac.inliers.size()) < options.min_points) return fit;
+  CircleFit taubin = FitCircleTaubin(Subset(points_m, ransac.inliers));
+  if (!taubin.converged) return fit;
+  const std::vector<Eigen::Vector2d> inliers =
+      Subset(points_m, CircleInliers(points_m, taubin.centre_m, taubin.radius_m, options.ransac_threshold_m));
+  if (static_cast<int>(inliers.size()) < options.min_points) return fit;
+  taubin = FitCircleTaubin(inliers);
+  if (!taubin.converged || taubin.radius_m < options.min_radius_m || taubin.radius_m > options.max_radius_m) {
+    return fit;
+  }
+  Describe(points_m, options.ransac_threshold_m, &taubin);
+  return taubin;
+}
+
 CircleFit FitCircle(const std::vector<Eigen::Vector2d>& points_m, const config::FitDbhOptions& options,
                     uint64_t seed) {
   CircleFit fit;

@@ -43,6 +43,13 @@ CircleFit RefineCircleGeometric(const std::vector<Eigen::Vector2d>& points_m, co
 CircleFit FitCircle(const std::vector<Eigen::Vector2d>& points_m, const config::FitDbhOptions& options,
                     uint64_t seed);
 
+// Steps 1–2 only, with the inliers re-selected around the Taubin circle and
+// Taubin repeated: no Ceres, no bias correction. A centre good to a fraction
+// of the noise at a fraction of the cost — what the stem-axis slices need;
+// the DBH slices get FitCircle.
+CircleFit FitCircleAlgebraicRobust(const std::vector<Eigen::Vector2d>& points_m,
+                                   const config::FitDbhOptions& options, uint64_t seed);
+
 // Angle (deg) spanned by the points around `centre_m`: 360° minus the largest
 // angular gap between consecutive points. 0 for fewer than two points.
 double ArcCoverageDeg(const std::vector<Eigen::Vector2d>& points_m, const Eigen::Vector2d& centre_m);

@@ -152,7 +152,7 @@ AxisFit EstimateStemAxis(const std::vector<Eigen::Vector3d>& points_m, const Gro
       const double s = options.axis_min_height_m + k * options.axis_step_m;
       const std::vector<Eigen::Vector2d> slice = CutSlice(points_m, fit.axis, s, options.slice_thickness_m);
       const CircleFit circle =
-          FitCircle(slice, options, MixSeed(seed, static_cast<uint64_t>(pass * 1000 + k)));
+          FitCircleAlgebraicRobust(slice, options, MixSeed(seed, static_cast<uint64_t>(pass * 1000 + k)));
       if (circle.converged) centres.push_back({s, circle.centre_m});
     }
     Eigen::Vector2d alpha, beta;
