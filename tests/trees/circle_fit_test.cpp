@@ -224,6 +224,22 @@ TEST(CircleFitTest, EllipseGivesGirthEquivalentDiameter) {
   EXPECT_EQ(fit.num_inliers, 400);
 }
 
+// The axis slices' cheap fit: RANSAC and Taubin, no Ceres. Its centre
+// survives the same clutter, to within a few millimetres.
+TEST(CircleFitTest, AlgebraicRobustFitFindsTheCentre) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  auto pts = NoisyArc({1, 2}, 0.15, 0, 180, 100, 0.01, &rng);
+  for (int i = 0; i < 25; ++i) pts.emplace_back(1 + u(rng), 2 + u(rng));
+  const CircleFit fit = FitCircleAlgebraicRobust(pts, config::FitDbhOptions(), 1);
+  ASSERT_TRUE(fit.converged);
+  EXPECT_LT((fit.centre_m - Eigen::Vector2d(1, 2)).norm(), 0.006);
+  EXPECT_NEAR(fit.radius_m, 0.15, 0.006);
+  EXPECT_EQ(fit.num_points, 125);
+  EXPECT_GE(fit.num_inliers, 95);
+  EXPECT_FALSE(FitCircleAlgebraicRobust({{0, 0}, {1, 0}, {0, 1}}, config::FitDbhOptions(), 1).converged);
+}
+
 TEST(CircleFitTest, TooFewPointsDoNotConverge) {
   std::mt19937_64 rng(2);
   const auto pts = NoisyArc({0, 0}, 0.2, 0, 360, 8, 0.005, &rng);
