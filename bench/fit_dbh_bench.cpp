@@ -10,6 +10,7 @@
 #include <tbb/global_control.h>
 
 #include <Eigen/Geometry>
+#include <chrono>
 #include <cmath>
 #include <random>
 
@@ -98,8 +99,11 @@ void BM_FitStems(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
                               static_cast<size_t>(state.range(0)));
   std::vector<trees::StemFit> fits;
+  double seconds = 0;
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     fits = trees::FitStems(f.map, f.stems, forestinv::config::FitDbhOptions(), 1);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     benchmark::DoNotOptimize(fits.data());
   }
   double sum = 0, sum_sq = 0;
@@ -114,9 +118,7 @@ void BM_FitStems(benchmark::State& state) {
   }
   state.counters["trees_per_s"] =
       benchmark::Counter(static_cast<double>(kStems) * state.iterations(), benchmark::Counter::kIsRate);
-  state.counters["ms_per_tree"] =
-      benchmark::Counter(static_cast<double>(kStems) * state.iterations() / 1e3,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ms_per_tree"] = 1e3 * seconds / (static_cast<double>(kStems) * state.iterations());
   state.counters["ok"] = ok;
   state.counters["dbh_bias_mm"] = 1e3 * sum / n;
   state.counters["dbh_rmse_mm"] = 1e3 * std::sqrt(sum_sq / n);
