@@ -7,7 +7,8 @@ forestinv_module(config PUBLIC forestinv_core)
 forestinv_module(io
   PUBLIC forestinv_config
   PRIVATE ${rosbag_storage_LIBRARIES} ${roscpp_serialization_LIBRARIES} ${rostime_LIBRARIES}
-          ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES} BZip2::BZip2 GDAL::GDAL)
+          ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES} BZip2::BZip2 GDAL::GDAL
+          opencv_core opencv_imgcodecs)
 target_include_directories(forestinv_io SYSTEM PRIVATE
   ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 
@@ -18,7 +19,15 @@ forestinv_module(sim PUBLIC forestinv_config TBB::tbb)
 forestinv_module(dem PUBLIC forestinv_config TBB::tbb)
 forestinv_module(trees PUBLIC forestinv_config TBB::tbb PRIVATE Ceres::ceres)
 
-forestinv_module(pipeline PUBLIC forestinv_io forestinv_sim forestinv_dem forestinv_trees TBB::tbb)
+# LiDAR-inertial odometry and mapping; range-image and geometric segmentation.
+forestinv_module(odometry PUBLIC forestinv_config TBB::tbb PRIVATE Ceres::ceres)
+forestinv_module(segment PUBLIC forestinv_config TBB::tbb)
+# Plot statistics, plots and the HTML report; comparisons with ground truth.
+forestinv_module(report PUBLIC forestinv_config TBB::tbb PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+forestinv_module(eval PUBLIC forestinv_config TBB::tbb)
+
+forestinv_module(pipeline PUBLIC forestinv_io forestinv_sim forestinv_dem forestinv_trees
+  forestinv_odometry forestinv_segment forestinv_report forestinv_eval TBB::tbb)
 # Where `simulate --preset NAME` finds configs/sim/NAME.json when the binary
 # runs from the build tree.
 target_compile_definitions(forestinv_pipeline PRIVATE FORESTINV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
