@@ -1,0 +1,354 @@
+#include "forestinv/odometry/ikd_tree.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "forestinv/core/error.hpp"
+
+namespace forestinv::odometry {
+
+namespace {
+
+bool Disjoint(const Eigen::Vector3f& box_min, const Eigen::Vector3f& box_max, const IkdBox& box) {
+  // A subtree box is closed ([min, max]: its extreme points are in it), the query box half-open.
+  return (box_max.array() < box.min.array()).any() || (box_min.array() >= box.max.array()).any();
+}
+
+bool Inside(const Eigen::Vector3f& box_min, const Eigen::Vector3f& box_max, const IkdBox& box) {
+  return (box_min.array() >= box.min.array()).all() && (box_max.array() < box.max.array()).all();
+}
+
+// Keeps `best` sorted by distance (then by arrival, so ties stay in tree order)
+// and at most k long.
+void Offer(const IkdNeighbour& candidate, size_t k, std::vector<IkdNeighbour>* best) {
+  auto it = std::upper_bound(best->begin(), best->end(), candidate,
+                             [](const IkdNeighbour& a, const IkdNeighbour& b) {
+                               return a.squared_distance_m2 < b.squared_distance_m2;
+                             });
+  if (best->size() == k) {
+    if (it == best->end()) return;
+    best->pop_back();
+  }
+  best->insert(it, candidate);
+}
+
+}  // namespace
+
+IkdTree::IkdTree(IkdTreeOptions options) : options_(options) {
+  if (!(options_.balance_alpha > 0.5 && options_.balance_alpha < 1)) {
+    throw Error("ikd-tree: balance_alpha must be in (0.5, 1)");
+  }
+  if (!(options_.delete_alpha > 0 && options_.delete_alpha < 1)) {
+    throw Error("ikd-tree: delete_alpha must be in (0, 1)");
+  }
+  if (options_.min_rebuild_size < 1) throw Error("ikd-tree: min_rebuild_size must be >= 1");
+}
+
+int32_t IkdTree::NewNode(const Eigen::Vector3f& point, uint32_t tag) {
+  Node node;
+  node.point = point;
+  node.box_min = node.box_max = point;
+  node.tag = tag;
+  if (!free_.empty()) {
+    const int32_t n = free_.back();
+    free_.pop_back();
+    nodes_[n] = node;
+    return n;
+  }
+  nodes_.push_back(node);
+  return static_cast<int32_t>(nodes_.size() - 1);
+}
+
+void IkdTree::PushDown(int32_t n) {
+  if (!nodes_[n].tree_deleted) return;
+  for (const int32_t c : {nodes_[n].left, nodes_[n].right}) {
+    if (c < 0) continue;
+    nodes_[c].tree_deleted = nodes_[c].deleted = true;
+    nodes_[c].invalid = nodes_[c].size;
+  }
+  // The label now sits on the children; the node's own point stays deleted, and
+  // a later insert below it must not be hidden by a stale subtree label.
+  nodes_[n].tree_deleted = false;
+}
+
+void IkdTree::Update(int32_t n) {
+  Node& nd = nodes_[n];
+  nd.size = 1 + SizeOf(nd.left) + SizeOf(nd.right);
+  nd.invalid = (nd.deleted ? 1 : 0) + InvalidOf(nd.left) + InvalidOf(nd.right);
+  nd.box_min = nd.box_max = nd.point;
+  for (const int32_t c : {nd.left, nd.right}) {
+    if (c < 0) continue;
+    nd.box_min = nd.box_min.cwiseMin(nodes_[c].box_min);
+    nd.box_max = nd.box_max.cwiseMax(nodes_[c].box_max);
+  }
+}
+
+void IkdTree::Collect(int32_t n, std::vector<Eigen::Vector3f>* points, std::vector<uint32_t>* tags) {
+  if (n < 0) return;
+  PushDown(n);
+  Collect(nodes_[n].left, points, tags);
+  if (!nodes_[n].deleted) {
+    points->push_back(nodes_[n].point);
+    tags->push_back(nodes_[n].tag);
+  }
+  Collect(nodes_[n].right, points, tags);
+  free_.push_back(n);
+}
+
+int32_t IkdTree::BuildRange(std::vector<Eigen::Vector3f>& points, std::vector<uint32_t>& tags,
+                            std::vector<uint32_t>& order, size_t begin, size_t end) {
+  if (begin >= end) return -1;
+  Eigen::Vector3f lo = points[order[begin]], hi = lo;
+  for (size_t i = begin + 1; i < end; ++i) {
+    lo = lo.cwiseMin(points[order[i]]);
+    hi = hi.cwiseMax(points[order[i]]);
+  }
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const size_t mid = begin + (end - begin) / 2;
+  // Ties broken by input position, so the build is a function of the input alone.
+  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                   [&](uint32_t a, uint32_t b) {
+                     const float pa = points[a][axis], pb = points[b][axis];
+                     return pa < pb || (pa == pb && a < b);
+                   });
+  const int32_t n = NewNode(points[order[mid]], tags[order[mid]]);
+  nodes_[n].axis = static_cast<uint8_t>(axis);
+  const int32_t left = BuildRange(points, tags, order, begin, mid);
+  const int32_t right = BuildRange(points, tags, order, mid + 1, end);
+  nodes_[n].left = left;
+  nodes_[n].right = right;
+  Update(n);
+  return n;
+}
+
+int32_t IkdTree::BuildFrom(std::vector<Eigen::Vector3f>& points, std::vector<uint32_t>& tags) {
+  std::vector<uint32_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0u);
+  return BuildRange(points, tags, order, 0, points.size());
+}
+
+int32_t IkdTree::Rebuild(int32_t n, const Eigen::Vector3f* extra_point, uint32_t extra_tag) {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<uint32_t> tags;
+  points.reserve(SizeOf(n) + 1);
+  tags.reserve(SizeOf(n) + 1);
+  Collect(n, &points, &tags);
+  if (extra_point != nullptr) {
+    points.push_back(*extra_point);
+    tags.push_back(extra_tag);
+  }
+  ++stats_.rebuilds;
+  stats_.rebuilt_points += points.size();
+  return BuildFrom(points, tags);
+}
+
+bool IkdTree::NeedsRebuild(uint32_t size, uint32_t largest_child, uint32_t invalid) const {
+  if (size < static_cast<uint32_t>(options_.min_rebuild_size)) return false;
+  return largest_child > options_.balance_alpha * size || invalid > options_.delete_alpha * size;
+}
+
+void IkdTree::Build(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& tags) {
+  if (!tags.empty() && tags.size() != points.size()) {
+    throw Error("ikd-tree: Build got " + std::to_string(tags.size()) + " tags for " +
+                std::to_string(points.size()) + " points");
+  }
+  nodes_.clear();
+  free_.clear();
+  std::vector<Eigen::Vector3f> p = points;
+  std::vector<uint32_t> t = tags;
+  if (t.empty()) {
+    t.resize(p.size());
+    std::iota(t.begin(), t.end(), 0u);
+  }
+  nodes_.reserve(p.size());
+  root_ = BuildFrom(p, t);
+}
+
+int32_t IkdTree::InsertAt(int32_t n, const Eigen::Vector3f& point, uint32_t tag) {
+  if (n < 0) return NewNode(point, tag);
+  PushDown(n);
+  const Node& nd = nodes_[n];
+  const bool go_left = point[nd.axis] < nd.point[nd.axis];
+  const int32_t child = go_left ? nd.left : nd.right;
+  // The balance check is made on the way down, with the sizes the insert will
+  // give, so the top-most subtree that goes out of balance is the one rebuilt
+  // (rebuilding below it first would be wasted work).
+  const uint32_t size_after = nd.size + 1;
+  const uint32_t child_after = SizeOf(child) + 1;
+  const uint32_t other = go_left ? SizeOf(nd.right) : SizeOf(nd.left);
+  if (NeedsRebuild(size_after, std::max(child_after, other), nd.invalid)) return Rebuild(n, &point, tag);
+  const int32_t c = InsertAt(child, point, tag);
+  if (go_left) {
+    nodes_[n].left = c;
+  } else {
+    nodes_[n].right = c;
+  }
+  // From the children, not size + 1: a rebuild below may have dropped deleted nodes.
+  Update(n);
+  return n;
+}
+
+void IkdTree::Insert(const Eigen::Vector3f& point, uint32_t tag) {
+  if (!point.allFinite()) throw Error("ikd-tree: cannot insert a point that is not finite");
+  root_ = InsertAt(root_, point, tag);
+}
+
+size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& tags,
+                                  double voxel_m) {
+  if (tags.size() != points.size()) throw Error("ikd-tree: InsertDownsampled needs one tag per point");
+  if (!(voxel_m > 0)) throw Error("ikd-tree: voxel size must be > 0");
+  const float voxel = static_cast<float>(voxel_m);
+  size_t inserted = 0;
+  std::vector<IkdNeighbour> in_voxel;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f& p = points[i];
+    if (!p.allFinite()) throw Error("ikd-tree: cannot insert a point that is not finite");
+    IkdBox box;
+    box.min = (p / voxel).array().floor().matrix() * voxel;
+    box.max = box.min + Eigen::Vector3f::Constant(voxel);
+    const Eigen::Vector3f centre = box.min + Eigen::Vector3f::Constant(0.5f * voxel);
+    in_voxel.clear();
+    BoxSearch(box, &in_voxel);
+    const float d_new = (p - centre).squaredNorm();
+    bool keep = true;
+    for (const auto& q : in_voxel) {
+      if ((q.point - centre).squaredNorm() <= d_new) {
+        keep = false;
+        break;
+      }
+    }
+    if (!keep) continue;
+    if (!in_voxel.empty()) DeleteBox(box);
+    Insert(p, tags[i]);
+    ++inserted;
+  }
+  return inserted;
+}
+
+int32_t IkdTree::DeleteAt(int32_t n, const IkdBox& box, size_t* count) {
+  if (n < 0 || AllDeleted(n)) return n;
+  if (Disjoint(nodes_[n].box_min, nodes_[n].box_max, box)) return n;
+  PushDown(n);
+  if (Inside(nodes_[n].box_min, nodes_[n].box_max, box)) {
+    Node& nd = nodes_[n];
+    *count += nd.size - nd.invalid;
+    nd.tree_deleted = nd.deleted = true;
+    nd.invalid = nd.size;
+    return n;  // the parent's delete_alpha check rebuilds it away
+  }
+  if (!nodes_[n].deleted && box.Contains(nodes_[n].point)) {
+    nodes_[n].deleted = true;
+    ++*count;
+  }
+  const int32_t left = DeleteAt(nodes_[n].left, box, count);
+  nodes_[n].left = left;
+  const int32_t right = DeleteAt(nodes_[n].right, box, count);
+  nodes_[n].right = right;
+  Update(n);
+  const Node& nd = nodes_[n];
+  if (NeedsRebuild(nd.size, std::max(SizeOf(nd.left), SizeOf(nd.right)), nd.invalid)) {
+    return Rebuild(n, nullptr, 0);
+  }
+  return n;
+}
+
+size_t IkdTree::DeleteBox(const IkdBox& box) {
+  size_t count = 0;
+  root_ = DeleteAt(root_, box, &count);
+  // A root that is entirely deleted (possible below min_rebuild_size) is dropped.
+  if (root_ >= 0 && AllDeleted(root_)) root_ = Rebuild(root_, nullptr, 0);
+  return count;
+}
+
+float IkdTree::BoxDistance2(int32_t n, const Eigen::Vector3f& q) const {
+  const Node& nd = nodes_[n];
+  const Eigen::Vector3f d = (nd.box_min - q).cwiseMax(q - nd.box_max).cwiseMax(0.0f);
+  return d.squaredNorm();
+}
+
+void IkdTree::KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best,
+                         float* bound2) const {
+  if (n < 0 || AllDeleted(n)) return;
+  if (BoxDistance2(n, q) > *bound2) return;
+  const Node& nd = nodes_[n];
+  if (!nd.deleted) {
+    const float d2 = (nd.point - q).squaredNorm();
+    if (d2 <= *bound2) {
+      Offer({nd.point, nd.tag, d2}, k, best);
+      if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
+    }
+  }
+  int32_t first = nd.left, second = nd.right;
+  if (first >= 0 && second >= 0 && BoxDistance2(second, q) < BoxDistance2(first, q)) std::swap(first, second);
+  KNearestAt(first, q, k, best, bound2);
+  KNearestAt(second, q, k, best, bound2);
+}
+
+void IkdTree::KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeighbour>* out,
+                       float max_distance_m) const {
+  out->clear();
+  if (k <= 0 || root_ < 0) return;
+  out->reserve(static_cast<size_t>(k) + 1);
+  float bound2 = std::isinf(max_distance_m) ? max_distance_m : max_distance_m * max_distance_m;
+  KNearestAt(root_, query, static_cast<size_t>(k), out, &bound2);
+}
+
+void IkdTree::RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const {
+  if (n < 0 || AllDeleted(n) || BoxDistance2(n, q) > r2) return;
+  const Node& nd = nodes_[n];
+  RadiusAt(nd.left, q, r2, out);
+  if (!nd.deleted) {
+    const float d2 = (nd.point - q).squaredNorm();
+    if (d2 <= r2) out->push_back({nd.point, nd.tag, d2});
+  }
+  RadiusAt(nd.right, q, r2, out);
+}
+
+void IkdTree::RadiusSearch(const Eigen::Vector3f& query, float radius_m, std::vector<IkdNeighbour>* out) const {
+  out->clear();
+  if (root_ >= 0 && radius_m >= 0) RadiusAt(root_, query, radius_m * radius_m, out);
+}
+
+void IkdTree::BoxAt(int32_t n, const IkdBox& box, std::vector<IkdNeighbour>* out) const {
+  if (n < 0 || AllDeleted(n)) return;
+  const Node& nd = nodes_[n];
+  if (Disjoint(nd.box_min, nd.box_max, box)) return;
+  BoxAt(nd.left, box, out);
+  if (!nd.deleted && box.Contains(nd.point)) out->push_back({nd.point, nd.tag, 0.0f});
+  BoxAt(nd.right, box, out);
+}
+
+void IkdTree::BoxSearch(const IkdBox& box, std::vector<IkdNeighbour>* out) const {
+  out->clear();
+  BoxAt(root_, box, out);
+}
+
+size_t IkdTree::size() const { return root_ < 0 ? 0 : nodes_[root_].size - nodes_[root_].invalid; }
+
+size_t IkdTree::num_nodes() const { return SizeOf(root_); }
+
+int IkdTree::HeightAt(int32_t n) const {
+  if (n < 0) return 0;
+  return 1 + std::max(HeightAt(nodes_[n].left), HeightAt(nodes_[n].right));
+}
+
+int IkdTree::Height() const { return HeightAt(root_); }
+
+void IkdTree::PointsAt(int32_t n, std::vector<IkdNeighbour>* out) const {
+  if (n < 0 || AllDeleted(n)) return;
+  const Node& nd = nodes_[n];
+  PointsAt(nd.left, out);
+  if (!nd.deleted) out->push_back({nd.point, nd.tag, 0.0f});
+  PointsAt(nd.right, out);
+}
+
+std::vector<IkdNeighbour> IkdTree::Points() const {
+  std::vector<IkdNeighbour> out;
+  out.reserve(size());
+  PointsAt(root_, &out);
+  return out;
+}
+
+}  // namespace forestinv::odometry

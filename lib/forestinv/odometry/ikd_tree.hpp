@@ -1,0 +1,140 @@
+#pragma once
+// An incremental k-d tree for the odometry map, after the idea of ikd-Tree
+// (Cai, Xu, Zhang: "ikd-Tree: An Incremental K-D Tree for Robotic
+// Applications", 2021): points are inserted one by one into the leaf their
+// coordinates lead to, deleted lazily (a label on a node, or on a whole
+// subtree for a box delete, pushed down only when a later change passes
+// through), and a subtree is rebuilt into a balanced one when
+//   - one child holds more than balance_alpha of its nodes, or
+//   - more than delete_alpha of its nodes are deleted.
+// Unlike ikd-Tree, rebuilds happen synchronously inside the call that
+// triggered them (no second thread), so the tree — and every query answer —
+// depends only on the sequence of calls.
+//
+// Each subtree keeps the bounding box of its points, so searches prune by the
+// distance to a box rather than to a splitting plane; a point is always found
+// whatever way the splits fell. Coordinates are float: map coordinates are
+// local (tens to hundreds of metres), where float resolves ~10 µm.
+//
+// Queries are const and may run in parallel with each other, not with changes.
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace forestinv::odometry {
+
+struct IkdTreeOptions {
+  // Rebuild a subtree when one child holds more than this fraction of its nodes
+  // (0.5 < alpha < 1; ikd-Tree's α_bal).
+  double balance_alpha = 0.7;
+  // Rebuild a subtree when more than this fraction of its nodes are deleted (α_del).
+  double delete_alpha = 0.5;
+  // Subtrees with fewer nodes are not rebuilt (a small subtree is cheap to search).
+  int min_rebuild_size = 16;
+};
+
+// An axis-aligned box [min, max): min inclusive, max exclusive, so voxels tile
+// space without sharing a point.
+struct IkdBox {
+  Eigen::Vector3f min = Eigen::Vector3f::Zero(), max = Eigen::Vector3f::Zero();
+  bool Contains(const Eigen::Vector3f& p) const {
+    return (p.array() >= min.array()).all() && (p.array() < max.array()).all();
+  }
+};
+
+struct IkdNeighbour {
+  Eigen::Vector3f point = Eigen::Vector3f::Zero();
+  uint32_t tag = 0;               // the caller's payload given at insertion
+  float squared_distance_m2 = 0;  // to the query
+};
+
+struct IkdTreeStats {
+  uint64_t rebuilds = 0;          // subtree rebuilds so far
+  uint64_t rebuilt_points = 0;    // points placed by those rebuilds
+};
+
+class IkdTree {
+ public:
+  explicit IkdTree(IkdTreeOptions options = {});
+
+  // Replaces the content with a balanced tree of `points` (tags: same size, or
+  // empty for tags 0..n-1).
+  void Build(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& tags = {});
+  void Insert(const Eigen::Vector3f& point, uint32_t tag);
+  // Insertion with on-tree voxel downsampling (ikd-Tree's "Add_Points with
+  // downsampling"): space is cut into cubes of voxel_m; a point goes in when
+  // its cube holds no point, or when it is nearer the cube's centre than every
+  // point the cube holds, which are then deleted. So each cube keeps one point,
+  // the most central one seen. Returns the number of points inserted.
+  size_t InsertDownsampled(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& tags,
+                           double voxel_m);
+  // Deletes every point inside `box`; returns how many were deleted.
+  size_t DeleteBox(const IkdBox& box);
+
+  // The k nearest points to `query` within max_distance_m, nearest first (ties
+  // in tree order). Fewer than k when the tree holds fewer within reach.
+  void KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeighbour>* out,
+                float max_distance_m = std::numeric_limits<float>::infinity()) const;
+  // Every point within radius_m of `query` (distance ≤ radius_m), in tree order.
+  void RadiusSearch(const Eigen::Vector3f& query, float radius_m, std::vector<IkdNeighbour>* out) const;
+  // Every point inside `box`, in tree order (squared_distance_m2 is 0).
+  void BoxSearch(const IkdBox& box, std::vector<IkdNeighbour>* out) const;
+
+  // Points not deleted.
+  size_t size() const;
+  // Nodes held, deleted ones not yet rebuilt away included.
+  size_t num_nodes() const;
+  // Longest root-to-leaf path (nodes); 0 when empty.
+  int Height() const;
+  // Every point not deleted, in tree order (squared_distance_m2 is 0).
+  std::vector<IkdNeighbour> Points() const;
+  const IkdTreeStats& stats() const { return stats_; }
+
+ private:
+  struct Node {
+    Eigen::Vector3f point;
+    Eigen::Vector3f box_min, box_max;  // of every node in the subtree, deleted ones included
+    uint32_t tag = 0;
+    int32_t left = -1, right = -1;
+    uint32_t size = 1;     // nodes in the subtree
+    uint32_t invalid = 0;  // deleted nodes in the subtree
+    uint8_t axis = 0;
+    bool deleted = false;       // this node's point
+    bool tree_deleted = false;  // the whole subtree; children may not carry the label yet
+  };
+
+  int32_t NewNode(const Eigen::Vector3f& point, uint32_t tag);
+  void PushDown(int32_t n);
+  void Update(int32_t n);  // size, invalid and box from the children
+  // Gathers the valid points of subtree n into points/tags and frees its nodes.
+  void Collect(int32_t n, std::vector<Eigen::Vector3f>* points, std::vector<uint32_t>* tags);
+  int32_t BuildRange(std::vector<Eigen::Vector3f>& points, std::vector<uint32_t>& tags,
+                     std::vector<uint32_t>& order, size_t begin, size_t end);
+  int32_t BuildFrom(std::vector<Eigen::Vector3f>& points, std::vector<uint32_t>& tags);
+  int32_t Rebuild(int32_t n, const Eigen::Vector3f* extra_point, uint32_t extra_tag);
+  bool NeedsRebuild(uint32_t size, uint32_t largest_child, uint32_t invalid) const;
+  int32_t InsertAt(int32_t n, const Eigen::Vector3f& point, uint32_t tag);
+  int32_t DeleteAt(int32_t n, const IkdBox& box, size_t* count);
+
+  uint32_t SizeOf(int32_t n) const { return n < 0 ? 0 : nodes_[n].size; }
+  uint32_t InvalidOf(int32_t n) const { return n < 0 ? 0 : nodes_[n].invalid; }
+  bool AllDeleted(int32_t n) const {
+    return nodes_[n].tree_deleted || nodes_[n].invalid == nodes_[n].size;
+  }
+  float BoxDistance2(int32_t n, const Eigen::Vector3f& q) const;
+  void KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best,
+                  float* bound2) const;
+  void RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const;
+  void BoxAt(int32_t n, const IkdBox& box, std::vector<IkdNeighbour>* out) const;
+  void PointsAt(int32_t n, std::vector<IkdNeighbour>* out) const;
+  int HeightAt(int32_t n) const;
+
+  IkdTreeOptions options_;
+  std::vector<Node> nodes_;
+  std::vector<int32_t> free_;  // reusable node slots
+  int32_t root_ = -1;
+  IkdTreeStats stats_;
+};
+
+}  // namespace forestinv::odometry

@@ -1,0 +1,212 @@
+// The incremental k-d tree against brute force: k-nearest, radius and box
+// searches after builds, inserts and box deletes; on-tree downsampling keeps
+// one point per voxel, the most central; rebuilds keep the tree shallow.
+#include "forestinv/odometry/ikd_tree.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+#include <tuple>
+
+namespace forestinv::odometry {
+namespace {
+
+struct Reference {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<uint32_t> tags;
+  std::vector<bool> alive;
+};
+
+std::vector<Eigen::Vector3f> RandomPoints(size_t n, float extent_m, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-extent_m, extent_m);
+  std::vector<Eigen::Vector3f> points(n);
+  for (auto& p : points) p = Eigen::Vector3f(u(rng), u(rng), 0.3f * u(rng));
+  return points;
+}
+
+// Squared distances of the k nearest living points, ascending.
+std::vector<float> BruteKnn(const Reference& ref, const Eigen::Vector3f& q, size_t k) {
+  std::vector<float> d;
+  for (size_t i = 0; i < ref.points.size(); ++i) {
+    if (ref.alive[i]) d.push_back((ref.points[i] - q).squaredNorm());
+  }
+  std::sort(d.begin(), d.end());
+  d.resize(std::min(k, d.size()));
+  return d;
+}
+
+std::set<uint32_t> BruteRadius(const Reference& ref, const Eigen::Vector3f& q, float r) {
+  std::set<uint32_t> out;
+  for (size_t i = 0; i < ref.points.size(); ++i) {
+    if (ref.alive[i] && (ref.points[i] - q).squaredNorm() <= r * r) out.insert(ref.tags[i]);
+  }
+  return out;
+}
+
+void ExpectMatchesBruteForce(const IkdTree& tree, const Reference& ref, uint32_t seed) {
+  size_t alive = 0;
+  for (bool a : ref.alive) alive += a ? 1 : 0;
+  ASSERT_EQ(tree.size(), alive);
+  const auto queries = RandomPoints(200, 12.0f, seed);
+  std::vector<IkdNeighbour> found;
+  for (const auto& q : queries) {
+    for (int k : {1, 5, 12}) {
+      tree.KNearest(q, k, &found);
+      const auto truth = BruteKnn(ref, q, static_cast<size_t>(k));
+      ASSERT_EQ(found.size(), truth.size());
+      for (size_t i = 0; i < truth.size(); ++i) {
+        EXPECT_FLOAT_EQ(found[i].squared_distance_m2, truth[i]);
+        EXPECT_FLOAT_EQ((found[i].point - q).squaredNorm(), found[i].squared_distance_m2);
+      }
+    }
+    tree.RadiusSearch(q, 1.5f, &found);
+    std::set<uint32_t> tags;
+    for (const auto& n : found) tags.insert(n.tag);
+    EXPECT_EQ(tags.size(), found.size());
+    EXPECT_EQ(tags, BruteRadius(ref, q, 1.5f));
+  }
+}
+
+TEST(IkdTree, BuildMatchesBruteForce) {
+  Reference ref;
+  ref.points = RandomPoints(3000, 10.0f, 1);
+  for (uint32_t i = 0; i < ref.points.size(); ++i) ref.tags.push_back(i);
+  ref.alive.assign(ref.points.size(), true);
+  IkdTree tree;
+  tree.Build(ref.points);
+  ExpectMatchesBruteForce(tree, ref, 2);
+  // A balanced build: height ⌈log2(n + 1)⌉.
+  EXPECT_EQ(tree.Height(), static_cast<int>(std::ceil(std::log2(ref.points.size() + 1.0))));
+}
+
+TEST(IkdTree, KNearestRespectsMaxDistance) {
+  IkdTree tree;
+  tree.Build({Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(3, 0, 0)});
+  std::vector<IkdNeighbour> found;
+  tree.KNearest(Eigen::Vector3f(0.1f, 0, 0), 3, &found, 1.0f);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0].tag, 0u);
+  EXPECT_EQ(found[1].tag, 1u);
+}
+
+// Inserts in sorted order (the worst case for a plain k-d tree), box deletes
+// of slabs, more inserts: the answers stay exact and the tree stays shallow.
+TEST(IkdTree, InsertsAndBoxDeletesMatchBruteForce) {
+  Reference ref;
+  IkdTree tree;
+  auto points = RandomPoints(6000, 10.0f, 3);
+  std::sort(points.begin(), points.end(),
+            [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.x() < b.x(); });
+  for (size_t i = 0; i < points.size(); ++i) {
+    tree.Insert(points[i], static_cast<uint32_t>(i));
+    ref.points.push_back(points[i]);
+    ref.tags.push_back(static_cast<uint32_t>(i));
+    ref.alive.push_back(true);
+  }
+  ExpectMatchesBruteForce(tree, ref, 4);
+  EXPECT_GT(tree.stats().rebuilds, 0u);
+  EXPECT_LE(tree.Height(), 2 * static_cast<int>(std::ceil(std::log2(points.size() + 1.0))));
+
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-10.0f, 10.0f);
+  for (int d = 0; d < 20; ++d) {
+    IkdBox box;
+    const Eigen::Vector3f c(u(rng), u(rng), 0.3f * u(rng));
+    const Eigen::Vector3f half(d % 4 == 0 ? 6.0f : 1.5f, 2.0f, 1.0f);
+    box.min = c - half;
+    box.max = c + half;
+    size_t expected = 0;
+    for (size_t i = 0; i < ref.points.size(); ++i) {
+      if (ref.alive[i] && box.Contains(ref.points[i])) {
+        ref.alive[i] = false;
+        ++expected;
+      }
+    }
+    EXPECT_EQ(tree.DeleteBox(box), expected);
+  }
+  ExpectMatchesBruteForce(tree, ref, 6);
+  // Deleted nodes are rebuilt away, not kept for ever.
+  EXPECT_LE(tree.num_nodes(), 2 * tree.size() + 16);
+
+  const auto more = RandomPoints(2000, 10.0f, 7);
+  for (size_t i = 0; i < more.size(); ++i) {
+    const uint32_t tag = static_cast<uint32_t>(ref.points.size());
+    tree.Insert(more[i], tag);
+    ref.points.push_back(more[i]);
+    ref.tags.push_back(tag);
+    ref.alive.push_back(true);
+  }
+  ExpectMatchesBruteForce(tree, ref, 8);
+  std::vector<IkdNeighbour> in_box;
+  IkdBox box{Eigen::Vector3f(-2, -2, -1), Eigen::Vector3f(3, 1, 1)};
+  tree.BoxSearch(box, &in_box);
+  size_t expected = 0;
+  for (size_t i = 0; i < ref.points.size(); ++i) expected += ref.alive[i] && box.Contains(ref.points[i]) ? 1 : 0;
+  EXPECT_EQ(in_box.size(), expected);
+  for (const auto& n : in_box) EXPECT_TRUE(box.Contains(n.point));
+}
+
+TEST(IkdTree, DeletingEverythingEmptiesTheTree) {
+  IkdTree tree;
+  tree.Build(RandomPoints(500, 5.0f, 9));
+  EXPECT_EQ(tree.DeleteBox({Eigen::Vector3f::Constant(-100), Eigen::Vector3f::Constant(100)}), 500u);
+  EXPECT_EQ(tree.size(), 0u);
+  EXPECT_EQ(tree.num_nodes(), 0u);
+  std::vector<IkdNeighbour> found;
+  tree.KNearest(Eigen::Vector3f::Zero(), 5, &found);
+  EXPECT_TRUE(found.empty());
+  tree.Insert(Eigen::Vector3f(1, 2, 3), 7);
+  tree.KNearest(Eigen::Vector3f::Zero(), 5, &found);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].tag, 7u);
+}
+
+// Each voxel ends with exactly one point: the most central of the points offered to it.
+TEST(IkdTree, InsertDownsampledKeepsTheMostCentralPointPerVoxel) {
+  const double voxel = 0.5;
+  IkdTree tree;
+  std::map<std::tuple<int, int, int>, std::pair<float, uint32_t>> best;  // voxel → (distance², tag)
+  for (uint32_t batch = 0; batch < 4; ++batch) {
+    const auto points = RandomPoints(3000, 4.0f, 20 + batch);
+    std::vector<uint32_t> tags(points.size());
+    for (size_t i = 0; i < points.size(); ++i) {
+      tags[i] = batch * 10000 + static_cast<uint32_t>(i);
+      const Eigen::Vector3f v = (points[i] / voxel).array().floor();
+      const auto key = std::make_tuple(int(v.x()), int(v.y()), int(v.z()));
+      const Eigen::Vector3f centre = (v.array() + 0.5f).matrix() * float(voxel);
+      const float d2 = (points[i] - centre).squaredNorm();
+      auto it = best.find(key);
+      if (it == best.end() || d2 < it->second.first) best[key] = {d2, tags[i]};
+    }
+    tree.InsertDownsampled(points, tags, voxel);
+  }
+  const auto kept = tree.Points();
+  ASSERT_EQ(kept.size(), best.size());
+  std::set<uint32_t> kept_tags;
+  for (const auto& n : kept) kept_tags.insert(n.tag);
+  for (const auto& [key, value] : best) EXPECT_EQ(kept_tags.count(value.second), 1u);
+}
+
+// Same calls, same tree: every answer identical.
+TEST(IkdTree, Deterministic) {
+  IkdTree a, b;
+  const auto points = RandomPoints(4000, 8.0f, 30);
+  std::vector<uint32_t> tags(points.size());
+  for (uint32_t i = 0; i < tags.size(); ++i) tags[i] = i;
+  for (IkdTree* t : {&a, &b}) {
+    t->InsertDownsampled(points, tags, 0.2);
+    t->DeleteBox({Eigen::Vector3f(-2, -8, -8), Eigen::Vector3f(2, 8, 8)});
+  }
+  const auto pa = a.Points(), pb = b.Points();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (size_t i = 0; i < pa.size(); ++i) EXPECT_EQ(pa[i].tag, pb[i].tag);
+  EXPECT_EQ(a.Height(), b.Height());
+}
+
+}  // namespace
+}  // namespace forestinv::odometry
