@@ -1,0 +1,52 @@
+#include "forestinv/config/odometry_options.hpp"
+
+#include <cmath>
+
+namespace forestinv::config {
+
+namespace {
+
+bool Reject(std::string* why, const char* key, const char* rule) {
+  *why = std::string(key) + ": must be " + rule;
+  return false;
+}
+
+// Written as !(x > 0) elsewhere so NaN fails; this also rejects infinity.
+bool Positive(double x) { return x > 0 && std::isfinite(x); }
+
+}  // namespace
+
+bool OdometryOptions::Check(std::string* why) const {
+  if (!Positive(init_still_s)) return Reject(why, "init_still_s", "> 0");
+  if (!Positive(init_max_gyro_rad_s)) return Reject(why, "init_max_gyro_rad_s", "> 0");
+  if (!Positive(init_max_gyro_rms_rad_s)) return Reject(why, "init_max_gyro_rms_rad_s", "> 0");
+  if (!Positive(init_max_accel_rms_m_s2)) return Reject(why, "init_max_accel_rms_m_s2", "> 0");
+  if (!Positive(gyro_noise_rad_s_sqrt_hz)) return Reject(why, "gyro_noise_rad_s_sqrt_hz", "> 0");
+  if (!Positive(accel_noise_m_s2_sqrt_hz)) return Reject(why, "accel_noise_m_s2_sqrt_hz", "> 0");
+  if (!Positive(gyro_bias_walk_rad_s2_sqrt_hz)) return Reject(why, "gyro_bias_walk_rad_s2_sqrt_hz", "> 0");
+  if (!Positive(accel_bias_walk_m_s3_sqrt_hz)) return Reject(why, "accel_bias_walk_m_s3_sqrt_hz", "> 0");
+  if (!Positive(gyro_bias_prior_rad_s)) return Reject(why, "gyro_bias_prior_rad_s", "> 0");
+  if (!Positive(accel_bias_prior_m_s2)) return Reject(why, "accel_bias_prior_m_s2", "> 0");
+  if (!(min_range_m >= 0) || !std::isfinite(min_range_m)) return Reject(why, "min_range_m", ">= 0");
+  if (!(max_range_m > min_range_m)) return Reject(why, "max_range_m", "> min_range_m");
+  if (!Positive(scan_voxel_m)) return Reject(why, "scan_voxel_m", "> 0");
+  // Three points make a plane; more than 20 is a wide neighbourhood, not a local plane.
+  if (plane_neighbours < 3 || plane_neighbours > 20) return Reject(why, "plane_neighbours", "in [3, 20]");
+  if (!Positive(plane_max_neighbour_distance_m)) return Reject(why, "plane_max_neighbour_distance_m", "> 0");
+  if (!Positive(plane_max_thickness_m)) return Reject(why, "plane_max_thickness_m", "> 0");
+  if (!Positive(point_noise_m)) return Reject(why, "point_noise_m", "> 0");
+  if (!Positive(max_residual_m)) return Reject(why, "max_residual_m", "> 0");
+  if (max_iterations < 1 || max_iterations > 50) return Reject(why, "max_iterations", "in [1, 50]");
+  if (!Positive(converge_translation_m)) return Reject(why, "converge_translation_m", "> 0");
+  if (!Positive(converge_rotation_deg)) return Reject(why, "converge_rotation_deg", "> 0");
+  if (!Positive(map_voxel_m)) return Reject(why, "map_voxel_m", "> 0");
+  if (!(map_radius_m >= 0) || !std::isfinite(map_radius_m)) return Reject(why, "map_radius_m", ">= 0");
+  if (!Positive(output_voxel_m)) return Reject(why, "output_voxel_m", "> 0");
+  if (!(keyframe_distance_m >= 0) || !std::isfinite(keyframe_distance_m)) {
+    return Reject(why, "keyframe_distance_m", ">= 0");
+  }
+  if (!(keyframe_angle_deg >= 0 && keyframe_angle_deg <= 180)) return Reject(why, "keyframe_angle_deg", "in [0, 180]");
+  return true;
+}
+
+}  // namespace forestinv::config

@@ -1,0 +1,101 @@
+#pragma once
+// LiDAR-inertial odometry (config section "odometry"): IMU initialisation,
+// the error-state Kalman filter's noise model, scan-to-map registration
+// against the incremental k-d tree map, keyframes and the output map.
+#include <string>
+
+namespace forestinv::config {
+
+struct OdometryOptions {
+  // --- Initialisation from the still interval at the start of the log ---
+  // IMU time averaged at the start for gravity and gyro bias (s); the platform
+  // must stand still for at least this long.
+  double init_still_s = 1.0;
+  // The interval counts as still when the mean gyro rate is below this (rad/s:
+  // above any gyro bias, below any turn)...
+  double init_max_gyro_rad_s = 0.05;
+  // ...and the gyro and accelerometer samples scatter around their means by less
+  // than these RMS values (rad/s, m/s²: noise passes, motion does not).
+  double init_max_gyro_rms_rad_s = 0.02;
+  double init_max_accel_rms_m_s2 = 0.15;
+
+  // --- IMU noise model (continuous-time densities, as Kalibr's) ---
+  double gyro_noise_rad_s_sqrt_hz = 5e-4;
+  double accel_noise_m_s2_sqrt_hz = 6e-3;
+  double gyro_bias_walk_rad_s2_sqrt_hz = 5e-5;
+  double accel_bias_walk_m_s3_sqrt_hz = 1e-3;
+  // Prior 1-sigma of the biases after initialisation.
+  double gyro_bias_prior_rad_s = 0.003;
+  double accel_bias_prior_m_s2 = 0.05;
+
+  // --- Scan preparation ---
+  // Points nearer or farther than these from the LiDAR are not registered (m).
+  double min_range_m = 0.5;
+  double max_range_m = 60.0;
+  // Voxel size of the scan downsampling before registration (m).
+  double scan_voxel_m = 0.2;
+
+  // --- Scan-to-map registration (iterated error-state Kalman filter) ---
+  // Map neighbours per point for the local plane (FAST-LIO2 uses 5).
+  int plane_neighbours = 5;
+  // A plane is used only when its farthest neighbour is within this (m)...
+  double plane_max_neighbour_distance_m = 1.5;
+  // ...and every neighbour lies within this of the fitted plane (m).
+  double plane_max_thickness_m = 0.1;
+  // 1-sigma of a point-to-plane residual (m): range noise plus plane roughness.
+  double point_noise_m = 0.03;
+  // Residuals beyond this (m) are outliers and dropped.
+  double max_residual_m = 0.3;
+  // Filter iterations per scan, at most; it stops when the update is below
+  // converge_translation_m and converge_rotation_deg.
+  int max_iterations = 5;
+  double converge_translation_m = 1e-3;
+  double converge_rotation_deg = 0.01;
+
+  // --- Map ---
+  // On-tree voxel downsampling of the registration map (m).
+  double map_voxel_m = 0.2;
+  // Map points farther than this from the platform (along x or y) are deleted
+  // from the registration map (m); 0 keeps everything.
+  double map_radius_m = 0.0;
+  // Voxel size of the output map (m): one point per voxel, the first one seen.
+  double output_voxel_m = 0.05;
+
+  // --- Keyframes ---
+  double keyframe_distance_m = 1.0;
+  double keyframe_angle_deg = 10.0;
+
+  template <class V>
+  void Visit(V& v) {
+    v("init_still_s", init_still_s, "IMU time at the start averaged for gravity and gyro bias (s)");
+    v("init_max_gyro_rad_s", init_max_gyro_rad_s, "still when the mean gyro rate is below this (rad/s)");
+    v("init_max_gyro_rms_rad_s", init_max_gyro_rms_rad_s, "... and gyro scatter below this RMS (rad/s)");
+    v("init_max_accel_rms_m_s2", init_max_accel_rms_m_s2, "... and accelerometer scatter below this RMS (m/s2)");
+    v("gyro_noise_rad_s_sqrt_hz", gyro_noise_rad_s_sqrt_hz, "gyro white noise density");
+    v("accel_noise_m_s2_sqrt_hz", accel_noise_m_s2_sqrt_hz, "accelerometer white noise density");
+    v("gyro_bias_walk_rad_s2_sqrt_hz", gyro_bias_walk_rad_s2_sqrt_hz, "gyro bias random walk");
+    v("accel_bias_walk_m_s3_sqrt_hz", accel_bias_walk_m_s3_sqrt_hz, "accelerometer bias random walk");
+    v("gyro_bias_prior_rad_s", gyro_bias_prior_rad_s, "prior 1-sigma of the gyro bias (rad/s)");
+    v("accel_bias_prior_m_s2", accel_bias_prior_m_s2, "prior 1-sigma of the accelerometer bias (m/s2)");
+    v("min_range_m", min_range_m, "points nearer than this are not registered (m)");
+    v("max_range_m", max_range_m, "points farther than this are not registered (m)");
+    v("scan_voxel_m", scan_voxel_m, "voxel size of the scan downsampling for registration (m)");
+    v("plane_neighbours", plane_neighbours, "map neighbours per point for its local plane");
+    v("plane_max_neighbour_distance_m", plane_max_neighbour_distance_m,
+      "use a plane only when its farthest neighbour is within this (m)");
+    v("plane_max_thickness_m", plane_max_thickness_m, "... and every neighbour within this of the plane (m)");
+    v("point_noise_m", point_noise_m, "1-sigma point-to-plane residual (m)");
+    v("max_residual_m", max_residual_m, "residuals beyond this are outliers (m)");
+    v("max_iterations", max_iterations, "filter iterations per scan, at most");
+    v("converge_translation_m", converge_translation_m, "stop iterating below this update (m)");
+    v("converge_rotation_deg", converge_rotation_deg, "... and this rotation update (deg)");
+    v("map_voxel_m", map_voxel_m, "on-tree voxel downsampling of the registration map (m)");
+    v("map_radius_m", map_radius_m, "delete map points farther than this from the platform (m); 0 keeps all");
+    v("output_voxel_m", output_voxel_m, "voxel size of the output map (m)");
+    v("keyframe_distance_m", keyframe_distance_m, "new keyframe after this distance (m)");
+    v("keyframe_angle_deg", keyframe_angle_deg, "... or this rotation (deg)");
+  }
+  bool Check(std::string* why) const;
+};
+
+}  // namespace forestinv::config
