@@ -37,7 +37,7 @@ class ToyStage : public Stage {
       : name_(std::move(name)), input_(std::move(input)), param_key_(std::move(param_key)) {}
   std::string_view Name() const override { return name_; }
   std::string_view Description() const override { return "toy stage"; }
-  std::vector<std::string> Inputs() const override { return {input_}; }
+  std::vector<std::string> Inputs(InputKind /*kind*/) const override { return {input_}; }
   std::vector<std::string> Outputs() const override { return {name_ + "/out.txt"}; }
   nlohmann::json Params(const config::Config& config) const override {
     return {{param_key_, config.ToJson()["input"][param_key_]}};

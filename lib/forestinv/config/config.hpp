@@ -11,15 +11,19 @@
 #include "forestinv/config/fit_dbh_options.hpp"
 #include "forestinv/config/general_options.hpp"
 #include "forestinv/config/input_options.hpp"
+#include "forestinv/config/report_options.hpp"
+#include "forestinv/config/segment_options.hpp"
 
 namespace forestinv::config {
 
 struct Config {
   GeneralOptions general;
   InputOptions input;
+  SegmentOptions segment;
   DemOptions dem;
   ClusterOptions cluster;
   FitDbhOptions fit_dbh;
+  ReportOptions report;
 
   // Calls v(section_name, options) for every section, in a fixed order. Stage
   // issues add their section here.
@@ -27,9 +31,11 @@ struct Config {
   void VisitSections(V&& v) {
     v("general", general);
     v("input", input);
+    v("segment", segment);
     v("dem", dem);
     v("cluster", cluster);
     v("fit_dbh", fit_dbh);
+    v("report", report);
   }
   template <class V>
   void VisitSections(V&& v) const {

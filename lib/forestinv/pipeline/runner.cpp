@@ -71,6 +71,7 @@ class RunState {
   WorkDir work_;
   Manifest manifest_;
   std::set<std::string> regenerated_;  // outputs that this run (re)writes
+  InputKind kind_ = InputKind::kSurveyLog;
 };
 
 Fingerprint RunState::InputFingerprint(const std::string& input, const std::string& log_path) const {
@@ -89,7 +90,7 @@ std::string RunState::StaleReason(const Stage& stage, const std::string& log_pat
   }
   const nlohmann::json params = stage.Params(config_);
   if (ParamsHash(params) != r.params_hash) return "params changed: " + ChangedParams(r.params, params);
-  for (const auto& input : stage.Inputs()) {
+  for (const auto& input : stage.Inputs(kind_)) {
     if (regenerated_.count(input) != 0) return "input " + input + " regenerated";
     const auto rec = r.inputs.find(input);
     const std::string shown = input == kLogInput ? "survey log" : "input " + input;
@@ -111,7 +112,7 @@ std::string RunState::StaleReason(const Stage& stage, const std::string& log_pat
 void RunState::RunOne(const Stage& stage, const std::string& log_path) {
   const std::string name(stage.Name());
   // Inputs must exist before anything is touched; a missing one names its producer.
-  for (const auto& input : stage.Inputs()) {
+  for (const auto& input : stage.Inputs(kind_)) {
     if (input == kLogInput) {
       if (log_path.empty()) {
         throw Error(name + ": no survey log; give one (forestinv run LOG --work " + work_.root() + ")");
@@ -134,7 +135,7 @@ void RunState::RunOne(const Stage& stage, const std::string& log_path) {
   record.params_hash = ParamsHash(record.params);
   record.started_at = NowIso8601();
   record.threads = threads;
-  for (const auto& input : stage.Inputs()) record.inputs[input] = InputFingerprint(input, log_path);
+  for (const auto& input : stage.Inputs(kind_)) record.inputs[input] = InputFingerprint(input, log_path);
   // Keep the previous record's outputs: they are still the ones on disk.
   if (auto prev = manifest_.stages.find(name); prev != manifest_.stages.end()) {
     record.outputs = prev->second.outputs;
@@ -150,6 +151,7 @@ void RunState::RunOne(const Stage& stage, const std::string& log_path) {
   context.work_dir = work_.root();
   context.out_dir = work_.PrepareTempStageDir(name);
   context.log_path = log_path;
+  context.input_kind = kind_;
   context.threads = threads;
   StageResult result;
   try {
@@ -213,10 +215,17 @@ RunReport RunState::Execute() {
     manifest_.Save(work_.ManifestPath());
   }
 
+  kind_ = log_path.empty() ? InputKind::kSurveyLog : InputKindOf(log_path);
   RunReport report;
   for (size_t i = first; i <= last; ++i) {
     const Stage& stage = *stages_[i];
     StagePlan plan{std::string(stage.Name()), false, ""};
+    if (!stage.AppliesTo(kind_)) {
+      plan.reason = std::string("not needed for a ") + InputKindName(kind_);
+      report.plan.push_back(plan);
+      spdlog::info("{}: {}, skipped", plan.name, plan.reason);
+      continue;
+    }
     plan.reason = StaleReason(stage, log_path);
     plan.will_run = !plan.reason.empty();
     if (!plan.will_run) plan.reason = "up to date";

@@ -2,7 +2,17 @@
 
 #include <filesystem>
 
+#include "forestinv/io/cloud_file.hpp"
+
 namespace forestinv::pipeline {
+
+InputKind InputKindOf(const std::string& log_path) {
+  return io::IsPointCloudFile(log_path) ? InputKind::kMap : InputKind::kSurveyLog;
+}
+
+const char* InputKindName(InputKind kind) {
+  return kind == InputKind::kMap ? "point-cloud map" : "survey log";
+}
 
 std::string StageContext::InputPath(const std::string& relative) const {
   if (relative == kLogInput) return log_path;

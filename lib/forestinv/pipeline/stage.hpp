@@ -16,11 +16,20 @@ namespace forestinv::pipeline {
 // Stands for the survey log (or input map) in Stage::Inputs().
 inline constexpr const char* kLogInput = "@log";
 
+// What the pipeline was given: a survey log (ROS bag, scan folder) or a
+// point-cloud map (LAS/PCD/PLY from a TLS scanner or another SLAM system).
+// Map input skips odometry: the map is the segment stage's input.
+enum class InputKind { kSurveyLog, kMap };
+// By the path's extension (io::IsPointCloudFile); does not open the file.
+InputKind InputKindOf(const std::string& log_path);
+const char* InputKindName(InputKind kind);  // "survey log" / "point-cloud map"
+
 struct StageContext {
   const config::Config* config = nullptr;
   std::string work_dir;  // read inputs here: work_dir/<input>
   std::string out_dir;   // write outputs here: out_dir/<output relative to the stage folder>
   std::string log_path;  // the survey log (resolved path), for stages that read kLogInput
+  InputKind input_kind = InputKind::kSurveyLog;
   int threads = 1;       // resolved from general.threads (0 = all cores)
 
   std::string InputPath(const std::string& relative) const;   // work_dir/relative
@@ -37,8 +46,15 @@ class Stage {
   virtual ~Stage() = default;
   virtual std::string_view Name() const = 0;         // CLI subcommand and folder name
   virtual std::string_view Description() const = 0;  // its --help line
-  // Paths relative to the work dir ("odometry/trajectory.tum"), or kLogInput.
-  virtual std::vector<std::string> Inputs() const = 0;
+  // Paths relative to the work dir ("odometry/trajectory.tum"), or kLogInput,
+  // for this kind of pipeline input.
+  virtual std::vector<std::string> Inputs(InputKind kind) const = 0;
+  // False when the stage has nothing to do for this kind of input (odometry
+  // on a map); the runner then skips it and says why.
+  virtual bool AppliesTo(InputKind kind) const {
+    (void)kind;
+    return true;
+  }
   // Paths relative to the work dir, all inside the stage's own folder
   // ("fit-dbh/trees.csv").
   virtual std::vector<std::string> Outputs() const = 0;
