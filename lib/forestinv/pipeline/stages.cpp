@@ -3,6 +3,7 @@
 #include "forestinv/pipeline/stages/cluster_stage.hpp"
 #include "forestinv/pipeline/stages/fit_dbh_stage.hpp"
 #include "forestinv/pipeline/stages/normalize_dem_stage.hpp"
+#include "forestinv/pipeline/stages/report_stage.hpp"
 #include "forestinv/pipeline/stages/segment_stage.hpp"
 
 namespace forestinv::pipeline {
@@ -16,6 +17,7 @@ StageList MakeStages() {
   stages.push_back(MakeNormalizeDemStage());
   stages.push_back(MakeClusterStage());
   stages.push_back(MakeFitDbhStage());
+  stages.push_back(MakeReportStage());
   return stages;
 }
 
