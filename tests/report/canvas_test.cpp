@@ -70,6 +70,17 @@ TEST(CanvasTest, GreyImageScalesAndMarksNodata) {
   EXPECT_THROW(c.GreyImage({1, 2, 3}, 2, 2, 0, 0, 4, 4, kBlue), Error);
 }
 
+TEST(CanvasTest, NodataDoesNotDarkenTheEdgeOfTheData) {
+  // Left pixel nodata, right 200: scaled ×10, the right half is 200 to its
+  // edge (a plain bilinear scaling would blend it towards 0 there).
+  Canvas c(20, 10, kWhite);
+  c.GreyImage({0, 200}, 2, 1, 0, 0, 20, 10, kBlue);
+  const RgbImage im = c.Image();
+  EXPECT_EQ(im.At(9, 5), kBlue);
+  EXPECT_EQ(im.At(10, 5), (Rgb{200, 200, 200}));
+  EXPECT_EQ(im.At(19, 5), (Rgb{200, 200, 200}));
+}
+
 TEST(CanvasTest, BadInputThrows) {
   EXPECT_THROW(Canvas(0, 10, kWhite), Error);
   EXPECT_THROW(DecodePng({1, 2, 3}), Error);

@@ -95,6 +95,26 @@ TEST(StemMapTest, TreesAndHillshadeWhereTheGeoreferenceSays) {
   EXPECT_EQ(StemMapPng(rows, d.raster, d.shade, {}, 1000), png);  // deterministic
 }
 
+// Dark pixels in a box right of a tree's circle, where its label goes.
+int LabelInk(const RgbImage& im, const MapFrame& f, const TreeRow& t) {
+  const int x0 = static_cast<int>(f.PixelX(t.x_m) + StemMapRadiusPx(t.dbh_cm, 1000) + 2);
+  const int y0 = static_cast<int>(f.PixelY(t.y_m));
+  int ink = 0;
+  for (int y = y0 - 6; y <= y0 + 6; ++y) {
+    for (int x = x0; x < x0 + 20; ++x) ink += im.At(x, y).r < 100;
+  }
+  return ink;
+}
+
+TEST(StemMapTest, FlaggedTreesCarryTheirId) {
+  const Dem d;
+  const std::vector<TreeRow> rows{Tree(1, 130, 475, 20), Tree(42, 170, 475, 20, "poor_fit")};
+  const RgbImage im = DecodePng(StemMapPng(rows, d.raster, d.shade, {}, 1000));
+  const MapFrame f = StemMapFrame(rows, d.raster, {}, 1000);
+  EXPECT_EQ(LabelInk(im, f, rows[0]), 0);
+  EXPECT_GT(LabelInk(im, f, rows[1]), 10);
+}
+
 TEST(StemMapTest, PlotOutlineIsDrawn) {
   const Dem d;
   const std::vector<V> polygon{V(120, 455), V(180, 455), V(180, 495), V(120, 495)};

@@ -125,8 +125,13 @@ void Canvas::GreyImage(const std::vector<uint8_t>& grey, int grey_width, int gre
                 std::to_string(grey_height) + " pixels");
   }
   const cv::Mat src(grey_height, grey_width, CV_8UC1, const_cast<uint8_t*>(grey.data()));
+  // Nodata pixels next to data take their brightest neighbour before the
+  // bilinear scaling, so the edge of the data is not blended towards black.
+  cv::Mat filled = src.clone(), grown;
+  cv::dilate(src, grown, cv::Mat::ones(3, 3, CV_8U));
+  grown.copyTo(filled, src == 0);
   cv::Mat scaled, mask;
-  cv::resize(src, scaled, cv::Size(w, h), 0, 0, cv::INTER_LINEAR);
+  cv::resize(filled, scaled, cv::Size(w, h), 0, 0, cv::INTER_LINEAR);
   cv::resize(src, mask, cv::Size(w, h), 0, 0, cv::INTER_NEAREST);
   cv::Mat bgr;
   cv::cvtColor(scaled, bgr, cv::COLOR_GRAY2BGR);

@@ -98,7 +98,7 @@ std::vector<uint8_t> DbhHistogramPng(const PlotStats& stats, const ChartSize& si
   } else {
     x_ticks = NiceTicks(x_lo, x_hi, 10);
   }
-  std::vector<double> y_ticks = NiceTicks(0, max_count, 6);
+  std::vector<double> y_ticks = NiceTicks(0, max_count, 8);
   // Counts are whole: no ticks between them.
   if (y_ticks.size() > 1 && y_ticks[1] - y_ticks[0] < 1) y_ticks = NiceTicks(0, std::max(max_count, 2), 3);
   const std::string title = fmt::format("DBH classes ({} trees, {:g} cm classes)", stats.n_trees,

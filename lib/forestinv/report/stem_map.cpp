@@ -160,6 +160,15 @@ std::vector<uint8_t> StemMapPng(const std::vector<TreeRow>& rows, const Raster& 
     c.Circle(x, y, radius, q == TreeQuality::kOk ? kOk : kFlagged, true);
     c.Circle(x, y, radius, kInk, false);
   }
+  // Flagged and failed trees carry their tree_id, to be found from the
+  // report's table; labels last, so no circle covers them.
+  for (const TreeRow* r : order) {
+    const TreeQuality q = ClassifyTree(*r);
+    if (q == TreeQuality::kOk || !std::isfinite(r->x_m) || !std::isfinite(r->y_m)) continue;
+    const double radius = q == TreeQuality::kFailed ? 4 : StemMapRadiusPx(r->dbh_cm, size_px);
+    c.Text(std::to_string(r->tree_id), f.PixelX(r->x_m) + radius + 2, f.PixelY(r->y_m) + kLabelPx / 2 - 1,
+           kLabelPx - 1, kInk);
+  }
   c.Line(0, f.height_px, c.Width(), f.height_px, kInk);
   DrawLegend(c, f, f.height_px, n_ok, n_flagged, n_failed);
   DrawScaleBar(c, f, f.height_px);

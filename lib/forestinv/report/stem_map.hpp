@@ -8,7 +8,8 @@
 // and the plot polygon, with a margin. Circle radius grows in proportion to
 // DBH (StemMapRadiusPx; exaggerated, not to the map's scale, or a 30 cm stem
 // on a 50 m plot would be a dot), green for "ok", orange for flagged trees;
-// failed trees (no DBH) are red crosses. Same inputs, same bytes.
+// failed trees (no DBH) are red crosses; flagged and failed trees are
+// labelled with their tree_id. Same inputs, same bytes.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
