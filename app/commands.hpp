@@ -7,6 +7,7 @@ namespace forestinv::app {
 
 void AddInfoCommand(CLI::App* app, int* exit_code);
 void AddSimulateCommand(CLI::App* app, int* exit_code);
+void AddEvaluateCommand(CLI::App* app, int* exit_code);
 // `run` and one subcommand per registered stage; nothing when no stage exists.
 void AddPipelineCommands(CLI::App* app, int* exit_code);
 

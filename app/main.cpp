@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   forestinv::app::AddInfoCommand(&app, &exit_code);
   forestinv::app::AddPipelineCommands(&app, &exit_code);
   forestinv::app::AddSimulateCommand(&app, &exit_code);
+  forestinv::app::AddEvaluateCommand(&app, &exit_code);
 
   try {
     app.parse(argc, argv);

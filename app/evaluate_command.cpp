@@ -1,0 +1,308 @@
+// `forestinv evaluate inventory|trajectory`: outputs against ground truth.
+// Reading the files and printing are here; the figures come from eval/.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "forestinv/core/error.hpp"
+#include "forestinv/eval/inventory_match.hpp"
+#include "forestinv/eval/trajectory_metrics.hpp"
+#include "forestinv/io/csv_reader.hpp"
+#include "forestinv/io/csv_writer.hpp"
+#include "forestinv/io/tum.hpp"
+
+namespace forestinv::app {
+namespace {
+
+struct InventoryArgs {
+  std::string trees_path, truth_path, matches_path;
+  eval::InventoryMatchOptions options;
+  bool json = false;
+};
+
+struct TrajectoryArgs {
+  std::string estimate_path, truth_path;
+  eval::TrajectoryEvalOptions options;
+  double max_time_gap_s = 0.1;
+  bool no_align = false;
+  bool json = false;
+};
+
+// Trees from a trees.csv (ours) or the simulator's truth trees.csv: both have
+// tree_id, x_m, y_m, dbh_cm; height_m, quality and visible_fraction are used
+// when present.
+std::vector<eval::EstimatedTree> ReadEstimatedTrees(const std::string& path) {
+  const io::CsvTable t = io::CsvTable::Read(path);
+  const auto id = t.Integers("tree_id");
+  const auto x = t.Doubles("x_m"), y = t.Doubles("y_m"), dbh = t.Doubles("dbh_cm");
+  const auto height = t.DoublesOr("height_m", std::nan(""));
+  const auto quality = t.HasColumn("quality") ? t.Strings("quality") : std::vector<std::string>(t.NumRows(), "ok");
+  std::vector<eval::EstimatedTree> trees(t.NumRows());
+  for (size_t r = 0; r < trees.size(); ++r) {
+    trees[r] = {id[r], x[r], y[r], dbh[r], height[r], quality[r]};
+  }
+  return trees;
+}
+
+std::vector<eval::TruthTree> ReadTruthTrees(const std::string& path) {
+  const io::CsvTable t = io::CsvTable::Read(path);
+  const auto id = t.Integers("tree_id");
+  const auto x = t.Doubles("x_m"), y = t.Doubles("y_m"), dbh = t.Doubles("dbh_cm");
+  const auto height = t.DoublesOr("height_m", std::nan(""));
+  const auto visible = t.DoublesOr("visible_fraction", std::nan(""));
+  std::vector<eval::TruthTree> trees(t.NumRows());
+  for (size_t r = 0; r < trees.size(); ++r) {
+    if (!std::isfinite(x[r]) || !std::isfinite(y[r])) {
+      throw Error(path + ":" + std::to_string(t.LineOf(r)) + ": truth tree without a position");
+    }
+    trees[r] = {id[r], x[r], y[r], dbh[r], height[r], visible[r]};
+  }
+  return trees;
+}
+
+std::string IdList(const std::vector<int64_t>& ids) {
+  std::string out;
+  for (size_t k = 0; k < ids.size() && k < 20; ++k) out += (k ? ", " : "") + std::to_string(ids[k]);
+  if (ids.size() > 20) out += fmt::format(", … ({} more)", ids.size() - 20);
+  return out;
+}
+
+void WriteMatches(const std::string& path, const std::vector<eval::EstimatedTree>& est,
+                  const std::vector<eval::TruthTree>& truth, const eval::InventoryMatchResult& r) {
+  io::CsvWriter csv(path, {"tree_id", "truth_id", "status", "distance_m", "dbh_cm", "truth_dbh_cm",
+                           "dbh_error_cm", "height_error_m"});
+  const double nan = std::nan("");
+  for (const auto& m : r.matches) {
+    csv.Add(est[m.estimate_index].tree_id).Add(truth[m.truth_index].tree_id);
+    csv.Add(m.kind == eval::MatchKind::kTruePositive ? "matched" : "ignored").Add(m.distance_m, 3);
+    csv.Add(est[m.estimate_index].dbh_cm, 2).Add(truth[m.truth_index].dbh_cm, 2).Add(m.dbh_error_cm, 2);
+    csv.Add(m.height_error_m, 2);
+    csv.EndRow();
+  }
+  for (int t : r.missed_truth) {
+    csv.Add("").Add(truth[t].tree_id).Add("missed").Add(nan, 3).Add(nan, 2).Add(truth[t].dbh_cm, 2);
+    csv.Add(nan, 2).Add(nan, 2);
+    csv.EndRow();
+  }
+  for (int e : r.false_positive_estimates) {
+    csv.Add(est[e].tree_id).Add("").Add("false_positive").Add(nan, 3).Add(est[e].dbh_cm, 2).Add(nan, 2);
+    csv.Add(nan, 2).Add(nan, 2);
+    csv.EndRow();
+  }
+  csv.Close();
+}
+
+int RunInventory(const InventoryArgs& a) {
+  const auto est = ReadEstimatedTrees(a.trees_path);
+  const auto truth = ReadTruthTrees(a.truth_path);
+  const eval::InventoryMatchResult r = eval::MatchInventory(est, truth, a.options);
+  const eval::InventoryMetrics& m = r.metrics;
+  std::vector<int64_t> missed, false_pos;
+  for (int t : r.missed_truth) missed.push_back(truth[t].tree_id);
+  for (int e : r.false_positive_estimates) false_pos.push_back(est[e].tree_id);
+  if (!a.matches_path.empty()) WriteMatches(a.matches_path, est, truth, r);
+  if (a.json) {
+    nlohmann::json j;
+    j["trees"] = a.trees_path;
+    j["truth"] = a.truth_path;
+    j["options"] = {{"radius_m", a.options.radius_m},
+                    {"min_dbh_cm", a.options.min_dbh_cm},
+                    {"min_visible_fraction", a.options.min_visible_fraction},
+                    {"max_dbh_difference_cm", std::isfinite(a.options.max_dbh_difference_cm)
+                                                  ? nlohmann::json(a.options.max_dbh_difference_cm)
+                                                  : nlohmann::json(nullptr)},
+                    {"dbh_from_ok_only", a.options.dbh_from_ok_only}};
+    j["estimated_trees"] = est.size();
+    j["truth_trees"] = truth.size();
+    j["metrics"] = {{"num_truth", m.num_truth},
+                    {"num_estimated", m.num_estimated},
+                    {"true_positives", m.true_positives},
+                    {"false_positives", m.false_positives},
+                    {"false_negatives", m.false_negatives},
+                    {"ignored_estimates", m.ignored_estimates},
+                    {"recall", m.recall},
+                    {"precision", m.precision},
+                    {"f1", m.f1},
+                    {"position_rmse_m", m.position_rmse_m},
+                    {"num_dbh_pairs", m.num_dbh_pairs},
+                    {"dbh_rmse_cm", m.dbh_rmse_cm},
+                    {"dbh_bias_cm", m.dbh_bias_cm},
+                    {"dbh_mad_cm", m.dbh_mad_cm},
+                    {"dbh_relative_accuracy_pct", m.dbh_relative_accuracy_pct},
+                    {"num_height_pairs", m.num_height_pairs},
+                    {"height_rmse_m", m.height_rmse_m},
+                    {"height_bias_m", m.height_bias_m}};
+    j["missed_truth_ids"] = missed;
+    j["false_positive_ids"] = false_pos;
+    nlohmann::json matches = nlohmann::json::array();
+    for (const auto& p : r.matches) {
+      matches.push_back({{"tree_id", est[p.estimate_index].tree_id},
+                         {"truth_id", truth[p.truth_index].tree_id},
+                         {"counted", p.kind == eval::MatchKind::kTruePositive},
+                         {"distance_m", p.distance_m},
+                         {"dbh_error_cm", p.dbh_error_cm},
+                         {"height_error_m", p.height_error_m}});
+    }
+    j["matches"] = matches;
+    std::cout << j.dump(2) << "\n";  // NaN is written as null
+    return 0;
+  }
+  std::string out = fmt::format("inventory: {} estimated trees ({}) vs {} truth trees ({})\n", est.size(),
+                                a.trees_path, truth.size(), a.truth_path);
+  out += fmt::format("  matched within {:.2f} m; truth counted from DBH >= {:.1f} cm", a.options.radius_m,
+                     a.options.min_dbh_cm);
+  if (a.options.min_visible_fraction > 0) out += fmt::format(", visible >= {:.2f}", a.options.min_visible_fraction);
+  if (std::isfinite(a.options.max_dbh_difference_cm)) {
+    out += fmt::format(", |DBH difference| <= {:.1f} cm", a.options.max_dbh_difference_cm);
+  }
+  out += "\n\ndetection\n";
+  out += fmt::format("  {:<26}{:>10}\n", "truth trees counted", m.num_truth);
+  out += fmt::format("  {:<26}{:>10}\n", "true positives", m.true_positives);
+  out += fmt::format("  {:<26}{:>10}\n", "false positives", m.false_positives);
+  out += fmt::format("  {:<26}{:>10}\n", "missed (false negatives)", m.false_negatives);
+  out += fmt::format("  {:<26}{:>10}\n", "ignored estimates", m.ignored_estimates);
+  out += fmt::format("  {:<26}{:>10.3f}\n", "recall", m.recall);
+  out += fmt::format("  {:<26}{:>10.3f}\n", "precision", m.precision);
+  out += fmt::format("  {:<26}{:>10.3f}\n", "F1", m.f1);
+  out += fmt::format("  {:<26}{:>10.3f} m\n", "position RMSE", m.position_rmse_m);
+  out += fmt::format("\nDBH ({} pairs)\n", m.num_dbh_pairs);
+  out += fmt::format("  {:<26}{:>10.2f} cm\n", "RMSE", m.dbh_rmse_cm);
+  out += fmt::format("  {:<26}{:>10.2f} cm\n", "bias (estimate - truth)", m.dbh_bias_cm);
+  out += fmt::format("  {:<26}{:>10.2f} cm\n", "mean absolute deviation", m.dbh_mad_cm);
+  out += fmt::format("  {:<26}{:>10.2f} %\n", "mean relative accuracy", m.dbh_relative_accuracy_pct);
+  out += fmt::format("\nheight ({} pairs)\n", m.num_height_pairs);
+  out += fmt::format("  {:<26}{:>10.2f} m\n", "RMSE", m.height_rmse_m);
+  out += fmt::format("  {:<26}{:>10.2f} m\n", "bias (estimate - truth)", m.height_bias_m);
+  if (!missed.empty()) out += "\nmissed truth trees: " + IdList(missed) + "\n";
+  if (!false_pos.empty()) out += (missed.empty() ? "\n" : "") + std::string("false positives: ") + IdList(false_pos) + "\n";
+  std::cout << out;
+  return 0;
+}
+
+std::vector<eval::TimedPose> ReadPoses(const std::string& path) {
+  std::vector<eval::TimedPose> poses;
+  for (const io::StampedPose& p : io::ReadTum(path)) poses.push_back({p.stamp_ns, p.world_from_body});
+  if (poses.empty()) throw Error(path + ": no poses");
+  return poses;
+}
+
+nlohmann::json StatsJson(const eval::ErrorStats& s) {
+  return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
+          {"std", s.stddev},  {"min", s.min},   {"max", s.max}};
+}
+
+std::string StatsRow(const std::string& name, const eval::ErrorStats& s, int decimals) {
+  return fmt::format("  {:<22}{:>10.{}f}{:>10.{}f}{:>10.{}f}{:>10.{}f}{:>10.{}f}{:>10.{}f}\n", name, s.rmse, decimals,
+                     s.mean, decimals, s.median, decimals, s.stddev, decimals, s.min, decimals, s.max, decimals);
+}
+
+int RunTrajectory(TrajectoryArgs a) {
+  a.options.max_time_gap_ns = static_cast<int64_t>(std::llround(a.max_time_gap_s * 1e9));
+  a.options.align = !a.no_align;
+  const auto est = ReadPoses(a.estimate_path);
+  const auto truth = ReadPoses(a.truth_path);
+  const eval::TrajectoryMetrics m = eval::EvaluateTrajectory(est, truth, a.options);
+  const Eigen::Vector3d t = m.alignment.truth_from_estimate.translation();
+  const double rot_deg = Eigen::AngleAxisd(m.alignment.truth_from_estimate.linear()).angle() * 180 / M_PI;
+  if (a.json) {
+    nlohmann::json j;
+    j["estimate"] = a.estimate_path;
+    j["truth"] = a.truth_path;
+    j["estimate_poses"] = m.num_estimate_poses;
+    j["truth_poses"] = m.num_truth_poses;
+    j["associated_poses"] = m.num_associated;
+    j["alignment"] = {{"type", !a.options.align ? "none" : a.options.align_scale ? "sim3" : "se3"},
+                      {"translation_m", {t.x(), t.y(), t.z()}},
+                      {"rotation_deg", rot_deg},
+                      {"scale", m.alignment.scale}};
+    j["ate_translation_m"] = StatsJson(m.ate_translation_m);
+    j["ate_rotation_deg"] = StatsJson(m.ate_rotation_deg);
+    j["path_length_m"] = m.path_length_m;
+    j["rpe"] = {{"segment_m", a.options.rpe_segment_m},
+                {"segments", m.rpe_segments},
+                {"translation_pct", m.rpe_translation_pct},
+                {"rotation_deg_per_100m", m.rpe_rotation_deg_per_100m},
+                {"translation_m", StatsJson(m.rpe_translation_m)}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::string out = fmt::format("trajectory: {} estimate poses ({}) vs {} truth poses ({}), {} associated\n",
+                                m.num_estimate_poses, a.estimate_path, m.num_truth_poses, a.truth_path,
+                                m.num_associated);
+  if (a.options.align) {
+    out += fmt::format("  aligned ({}): translation ({:.3f}, {:.3f}, {:.3f}) m, rotation {:.3f} deg, scale {:.5f}\n",
+                       a.options.align_scale ? "Sim(3)" : "SE(3)", t.x(), t.y(), t.z(), rot_deg, m.alignment.scale);
+  } else {
+    out += "  not aligned\n";
+  }
+  out += fmt::format("\n  {:<22}{:>10}{:>10}{:>10}{:>10}{:>10}{:>10}\n", "ATE", "rmse", "mean", "median", "std",
+                     "min", "max");
+  out += StatsRow("translation (m)", m.ate_translation_m, 4);
+  out += StatsRow("rotation (deg)", m.ate_rotation_deg, 3);
+  out += fmt::format("\n  path length {:.1f} m\n", m.path_length_m);
+  if (m.rpe_segments == 0) {
+    out += fmt::format("  RPE: no stretch of {:.1f} m in the truth path\n", a.options.rpe_segment_m);
+  } else {
+    out += fmt::format("  RPE over {:.1f} m ({} stretches): translation {:.3f} %, rotation {:.3f} deg/100 m, "
+                       "rmse {:.4f} m\n",
+                       a.options.rpe_segment_m, m.rpe_segments, m.rpe_translation_pct, m.rpe_rotation_deg_per_100m,
+                       m.rpe_translation_m.rmse);
+  }
+  std::cout << out;
+  return 0;
+}
+
+}  // namespace
+
+void AddEvaluateCommand(CLI::App* app, int* exit_code) {
+  CLI::App* cmd = app->add_subcommand("evaluate", "Compare outputs with ground truth (inventory, trajectory)");
+  cmd->require_subcommand(1);
+
+  auto inv = std::make_shared<InventoryArgs>();
+  CLI::App* i = cmd->add_subcommand(
+      "inventory", "Match trees to truth trees by position (optimal, within a radius): detection recall, "
+                   "precision and F1; DBH RMSE, bias, mean absolute deviation, mean relative accuracy; height");
+  i->add_option("--trees", inv->trees_path, "trees.csv from the report stage")->required();
+  i->add_option("--truth", inv->truth_path, "Truth trees.csv (e.g. from `simulate`)")->required();
+  i->add_option("--radius-m", inv->options.radius_m, "Largest distance of a matched pair (m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  i->add_option("--min-dbh-cm", inv->options.min_dbh_cm, "Truth trees thinner than this are not counted (cm)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  i->add_option("--min-visible", inv->options.min_visible_fraction,
+                "Truth trees whose visible_fraction is below this are not counted (0..1)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  i->add_option("--max-dbh-diff-cm", inv->options.max_dbh_difference_cm,
+                "Also require |DBH difference| <= this for a match (cm; default: position only)")
+      ->check(CLI::PositiveNumber);
+  i->add_flag("--ok-only", inv->options.dbh_from_ok_only, "DBH errors only from trees with quality ok");
+  i->add_option("--matches", inv->matches_path, "Write the per-tree match list to this CSV");
+  i->add_flag("--json", inv->json, "Print JSON instead of text");
+  i->callback([inv, exit_code] { *exit_code = RunInventory(*inv); });
+
+  auto traj = std::make_shared<TrajectoryArgs>();
+  CLI::App* t = cmd->add_subcommand(
+      "trajectory", "ATE (Umeyama-aligned, like evo) and RPE per metre travelled of a TUM trajectory against "
+                    "the truth");
+  t->add_option("--estimate", traj->estimate_path, "Estimated trajectory (TUM)")->required();
+  t->add_option("--truth", traj->truth_path, "Truth trajectory (TUM), interpolated at the estimate's stamps")
+      ->required();
+  t->add_option("--rpe-segment-m", traj->options.rpe_segment_m, "Path length of one RPE stretch (m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  t->add_option("--max-gap-s", traj->max_time_gap_s, "Largest truth gap to interpolate across (s)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  t->add_flag("--scale", traj->options.align_scale, "Align with scale (Sim(3)) instead of SE(3)");
+  t->add_flag("--no-align", traj->no_align, "Compare in the given frames, no alignment");
+  t->add_flag("--json", traj->json, "Print JSON instead of text");
+  t->callback([traj, exit_code] { *exit_code = RunTrajectory(*traj); });
+}
+
+}  // namespace forestinv::app
