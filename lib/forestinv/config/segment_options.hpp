@@ -1,0 +1,98 @@
+#pragma once
+// How a point-cloud map gets its semantic labels (config section "segment"):
+// from labels already in the cloud, or from the geometric segmenter — ground
+// by cell minima and a robust local surface, trunk by the verticality of local
+// PCA in a height band and vertical continuity, the rest foliage or other.
+#include <string>
+
+namespace forestinv::config {
+
+struct SegmentOptions {
+  // "auto": the cloud's own labels when it has a `label` field or a LAS
+  // classification with real classes in it, else geometric; "geometric"; "labels"
+  // (an error when the cloud has none).
+  std::string method = "auto";
+
+  // --- Ground ---
+  // Side of the square cells whose lowest points seed the ground (m): small
+  // enough that most cells hold a bare-ground return, large enough that few are empty.
+  double ground_cell_size_m = 0.5;
+  // Radius of the local plane fitted through the cells' lowest points (m): wider
+  // than the largest rock or shrub that hides the ground, narrow enough to follow
+  // undulations.
+  double ground_window_m = 2.0;
+  // A cell's lowest point is ground when it lies at most this far above the local
+  // plane (m); logs, rocks and shrub bottoms sit higher.
+  double ground_seed_tolerance_m = 0.15;
+  // ...and at most this far below it (m): lower ones are noise under the ground.
+  double ground_below_tolerance_m = 0.5;
+  // Points up to this height above the ground surface are ground (m): micro-relief,
+  // litter and range noise.
+  double ground_max_height_m = 0.12;
+
+  // --- Local PCA ---
+  // Side of the voxels whose moments the local PCA sums (m).
+  double voxel_size_m = 0.08;
+  // Radius of the PCA neighbourhood (m): the voxels whose centres lie this close
+  // to a voxel's centre. About a stem's radius: a patch of bark is a curved
+  // surface, a patch of foliage a scatter.
+  double pca_radius_m = 0.2;
+  // Neighbourhoods with fewer points give no features (the voxel is not trunk).
+  int pca_min_points = 8;
+
+  // --- Trunk ---
+  // Height band above the ground (m) where trunk seeds are looked for.
+  double trunk_min_height_m = 0.3;
+  double trunk_max_height_m = 6.0;
+  // Largest angle between a bark patch's surface normal and the horizontal (deg),
+  // or between a thin stem's line and the vertical.
+  double trunk_max_tilt_deg = 20.0;
+  // Largest scatter λ3 / (λ1 + λ2 + λ3) of a bark patch: foliage is volumetric.
+  double trunk_max_scatter = 0.06;
+  // A connected set of trunk voxels is kept when it spans at least this height (m):
+  // branch-free stem sections are long and vertical, leaves that happen to be
+  // vertical are isolated.
+  double trunk_min_span_m = 1.0;
+  // ...and holds at least this many points.
+  int trunk_min_points = 30;
+  // Kept trunk grows into neighbouring voxels whose normal is within this angle
+  // of the horizontal (deg), up to trunk_grow_steps voxels away, and below
+  // trunk_max_height_m + trunk_grow_above_m: the bark beside knots and branch
+  // collars.
+  double trunk_grow_tilt_deg = 35.0;
+  int trunk_grow_steps = 3;
+  double trunk_grow_above_m = 2.0;
+
+  // --- Other ---
+  // Points above the ground and below this height (m) in smooth, non-vertical
+  // surfaces (scatter below other_max_scatter) are other: logs and rocks.
+  double other_max_height_m = 1.0;
+  double other_max_scatter = 0.03;
+
+  template <class V>
+  void Visit(V& v) {
+    v("method", method, "auto | geometric | labels (auto: the cloud's labels when it has them)");
+    v("ground_cell_size_m", ground_cell_size_m, "cell size of the lowest-point ground seeds (m)");
+    v("ground_window_m", ground_window_m, "radius of the local ground plane fit (m)");
+    v("ground_seed_tolerance_m", ground_seed_tolerance_m, "a cell's lowest point above the local plane by more is not ground (m)");
+    v("ground_below_tolerance_m", ground_below_tolerance_m, "a cell's lowest point below the local plane by more is noise (m)");
+    v("ground_max_height_m", ground_max_height_m, "points up to this height above the ground surface are ground (m)");
+    v("voxel_size_m", voxel_size_m, "voxel size of the local PCA (m)");
+    v("pca_radius_m", pca_radius_m, "radius of the local PCA neighbourhood (m)");
+    v("pca_min_points", pca_min_points, "fewest points in a PCA neighbourhood");
+    v("trunk_min_height_m", trunk_min_height_m, "lowest height above ground of trunk seeds (m)");
+    v("trunk_max_height_m", trunk_max_height_m, "highest height above ground of trunk seeds (m)");
+    v("trunk_max_tilt_deg", trunk_max_tilt_deg, "largest tilt of a bark patch from vertical (deg)");
+    v("trunk_max_scatter", trunk_max_scatter, "largest scatter l3/(l1+l2+l3) of a bark patch");
+    v("trunk_min_span_m", trunk_min_span_m, "smallest height span of a kept trunk piece (m)");
+    v("trunk_min_points", trunk_min_points, "fewest points of a kept trunk piece");
+    v("trunk_grow_tilt_deg", trunk_grow_tilt_deg, "largest tilt of voxels trunk grows into (deg)");
+    v("trunk_grow_steps", trunk_grow_steps, "voxels trunk grows by");
+    v("trunk_grow_above_m", trunk_grow_above_m, "trunk grows up to this far above trunk_max_height_m (m)");
+    v("other_max_height_m", other_max_height_m, "highest point of logs and rocks above ground (m)");
+    v("other_max_scatter", other_max_scatter, "largest scatter of a log or rock surface patch");
+  }
+  bool Check(std::string* why) const;
+};
+
+}  // namespace forestinv::config

@@ -1,0 +1,123 @@
+// The geometric segmenter on simulated surveys' truth maps, scored against the
+// simulator's labels (SemanticKITTI IoU), and its heights above the
+// provisional ground against the true DEM.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "forestinv/config/sectioned_config.hpp"
+#include "forestinv/core/semantic_class.hpp"
+#include "forestinv/eval/segmentation_metrics.hpp"
+#include "forestinv/io/cloud_file.hpp"
+#include "forestinv/io/geotiff.hpp"
+#include "forestinv/pipeline/simulate.hpp"
+#include "forestinv/segment/geometric_segmenter.hpp"
+#include "support/test_support.hpp"
+
+namespace forestinv::segment {
+namespace {
+
+using ::forestinv::testing::ScratchDir;
+
+struct Survey {
+  const char* name;
+  const char* preset;
+  std::vector<std::string> overrides;
+};
+const Survey kSurveys[] = {
+    {"DemoSmall", "demo-small",
+     {"scene.margin_m=4", "platform.duration_s=12", "platform.still_start_s=1", "sensor.points_per_second=60000",
+      "run.threads=2"}},
+    {"Slope20Deg", "slope-20deg",
+     {"scene.plot_size_x_m=16", "scene.plot_size_y_m=16", "scene.margin_m=4", "platform.duration_s=12",
+      "platform.still_start_s=1", "sensor.points_per_second=60000", "run.threads=2"}},
+    {"DenseConiferUnderstory", "dense-conifer-understory",
+     {"scene.plot_size_x_m=16", "scene.plot_size_y_m=16", "scene.margin_m=4", "platform.duration_s=12",
+      "platform.still_start_s=1", "sensor.points_per_second=60000", "run.threads=2"}},
+};
+
+struct SurveyData {
+  PointCloud map;
+  std::vector<uint8_t> truth;
+  std::vector<double> true_height_m;  // z − true DEM
+};
+
+const SurveyData& Data(int which) {
+  static SurveyData data[std::size(kSurveys)];
+  static bool done[std::size(kSurveys)] = {};
+  if (!done[which]) {
+    const Survey& survey = kSurveys[which];
+    const ScratchDir dir;
+    const auto start = std::chrono::steady_clock::now();
+    std::string sim = (dir.path() / "sim").string();
+    // FORESTINV_SEG_SIM_CACHE keeps the simulated surveys between runs while tuning.
+    if (const char* cache = std::getenv("FORESTINV_SEG_SIM_CACHE")) sim = std::string(cache) + "/" + survey.name;
+    if (!std::filesystem::exists(sim + "/truth_map.pcd")) {
+      pipeline::Simulate(
+          config::ResolveSections<config::SimConfig>(pipeline::FindSimPreset(survey.preset), survey.overrides), sim,
+          true);
+    }
+    SurveyData& d = data[which];
+    d.map = io::ReadPointCloud(sim + "/truth_map.pcd");
+    const Raster dem = io::ReadGeoTiff(sim + "/dem.tif");
+    const auto& label = d.map.Field("label");
+    d.truth.resize(d.map.size());
+    d.true_height_m.resize(d.map.size());
+    for (size_t i = 0; i < d.map.size(); ++i) {
+      d.truth[i] = static_cast<uint8_t>(label[i]);
+      d.true_height_m[i] = d.map.xyz[i].z() - dem.Sample(d.map.xyz[i].x(), d.map.xyz[i].y());
+    }
+    d.map.RemoveField("label");  // the segmenter must not see the answer
+    d.map.RemoveField("tree_id");
+    std::printf("%s: simulated %zu points in %.1f s\n", survey.name, d.map.size(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    done[which] = true;
+  }
+  return data[which];
+}
+
+class GeometricSegmenterSurveyTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(GeometricSegmenterSurveyTest, IoUAgainstTruth) {
+  const SurveyData& data = Data(GetParam());
+  SegmentStats stats;
+  std::vector<float> h;
+  const auto labels = SegmentGeometric(data.map, config::SegmentOptions(), &stats, &h);
+  const eval::SegmentationMetrics m = eval::EvaluateSegmentation(data.truth, labels);
+  std::printf("%s: %.3f s (%.2f M points/s), voxels %zu, trunk seeds %zu, pieces %zu kept %zu, grown %zu\n%s",
+              kSurveys[GetParam()].name, stats.elapsed_s, stats.points / stats.elapsed_s / 1e6, stats.voxels,
+              stats.trunk_seed_voxels, stats.trunk_pieces, stats.trunk_pieces_kept, stats.trunk_grown_voxels,
+              m.Format().c_str());
+  for (int t = 1; t < kNumSemanticClasses; ++t) {
+    std::printf("truth %-8s:", SemanticClassName(static_cast<SemanticClass>(t)));
+    for (int p = 0; p < kNumSemanticClasses; ++p) std::printf(" %9lld", static_cast<long long>(m.confusion[t][p]));
+    std::printf("\n");
+  }
+  // Height above the provisional ground vs the true DEM, on true ground points.
+  double sum = 0, sum_sq = 0;
+  int64_t n = 0;
+  for (size_t i = 0; i < h.size(); ++i) {
+    if (data.truth[i] != static_cast<uint8_t>(SemanticClass::kGround) || !std::isfinite(h[i])) continue;
+    const double e = h[i] - data.true_height_m[i];
+    sum += e;
+    sum_sq += e * e;
+    ++n;
+  }
+  std::printf("ground height error on true ground: bias %+.3f m, RMS %.3f m over %lld points\n", sum / n,
+              std::sqrt(sum_sq / n), static_cast<long long>(n));
+}
+
+INSTANTIATE_TEST_SUITE_P(Surveys, GeometricSegmenterSurveyTest,
+                         ::testing::Range(0, static_cast<int>(std::size(kSurveys))),
+                         [](const ::testing::TestParamInfo<int>& param) { return kSurveys[param.param].name; });
+
+}  // namespace
+}  // namespace forestinv::segment
