@@ -69,8 +69,8 @@ const report::ReportInputs& Inputs() {
       }
       r.trees.push_back(t);
     }
-    r.run_info["Timings (s)"] = {{"odometry", 41.2}, {"segment", 12.5}, {"normalize-dem", 1.1},
-                                 {"cluster", 0.8}, {"fit-dbh", 1.9}};
+    r.run_info["Timings (s)"] = {
+        {"odometry", 41.2}, {"segment", 12.5}, {"normalize-dem", 1.1}, {"cluster", 0.8}, {"fit-dbh", 1.9}};
     return r;
   }();
   return in;
@@ -95,7 +95,8 @@ void WriteIfAsked(const report::ReportProducts& p) {
 }
 
 void BM_BuildReport(benchmark::State& state) {
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(state.range(0)));
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                              static_cast<size_t>(state.range(0)));
   const report::ReportInputs& in = Inputs();
   const forestinv::config::ReportOptions options;
   report::ReportProducts p;
@@ -122,8 +123,9 @@ BENCHMARK(BM_StemMap)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond)->UseR
 
 void BM_Charts(benchmark::State& state) {
   const report::ReportInputs& in = Inputs();
-  const report::PlotStats stats = report::ComputePlotStats(
-      in.trees, report::ResolvePlotArea({}, report::CoverageCorners(in.dem)), forestinv::config::ReportOptions{});
+  const report::PlotStats stats =
+      report::ComputePlotStats(in.trees, report::ResolvePlotArea({}, report::CoverageCorners(in.dem)),
+                               forestinv::config::ReportOptions{});
   for (auto _ : state) {
     benchmark::DoNotOptimize(report::DbhHistogramPng(stats));
     benchmark::DoNotOptimize(report::HeightDbhScatterPng(in.trees));
@@ -134,8 +136,9 @@ BENCHMARK(BM_Charts)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_TablesAndStats(benchmark::State& state) {
   const report::ReportInputs& in = Inputs();
   for (auto _ : state) {
-    const report::PlotStats stats = report::ComputePlotStats(
-        in.trees, report::ResolvePlotArea({}, report::CoverageCorners(in.dem)), forestinv::config::ReportOptions{});
+    const report::PlotStats stats =
+        report::ComputePlotStats(in.trees, report::ResolvePlotArea({}, report::CoverageCorners(in.dem)),
+                                 forestinv::config::ReportOptions{});
     benchmark::DoNotOptimize(report::TreesCsv(in.trees));
     benchmark::DoNotOptimize(report::TreesGeoJson(in.trees));
     benchmark::DoNotOptimize(report::PlotSummaryJson(stats));

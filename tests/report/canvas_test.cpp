@@ -19,12 +19,12 @@ TEST(CanvasTest, ShapesLandWhereDrawn) {
   c.Rect(10, 5, 20, 15, kRed, true);
   c.Circle(45, 25, 6, kBlue, true);
   const RgbImage im = c.Image();
-  EXPECT_EQ(im.At(15, 10), kRed);       // inside the rectangle (x, y)
-  EXPECT_EQ(im.At(10, 5), kRed);        // its corner pixel
-  EXPECT_EQ(im.At(21, 10), kWhite);     // beside it
-  EXPECT_EQ(im.At(45, 25), kBlue);      // the circle's centre
-  EXPECT_EQ(im.At(45, 21), kBlue);      // 4 px up, inside r = 6
-  EXPECT_EQ(im.At(45, 33), kWhite);     // 8 px down, outside
+  EXPECT_EQ(im.At(15, 10), kRed);    // inside the rectangle (x, y)
+  EXPECT_EQ(im.At(10, 5), kRed);     // its corner pixel
+  EXPECT_EQ(im.At(21, 10), kWhite);  // beside it
+  EXPECT_EQ(im.At(45, 25), kBlue);   // the circle's centre
+  EXPECT_EQ(im.At(45, 21), kBlue);   // 4 px up, inside r = 6
+  EXPECT_EQ(im.At(45, 33), kWhite);  // 8 px down, outside
   EXPECT_EQ(im.At(0, 0), kWhite);
 }
 

@@ -54,9 +54,9 @@ TEST(ChartsTest, HistogramBarsHaveTheirCounts) {
   // x axis 10 … 20 cm (the class limits), y axis 0 … 2 trees.
   const int left_bar_x = static_cast<int>(FrameX(12.5, 10, 20));
   const int right_bar_x = static_cast<int>(FrameX(17.5, 10, 20)) + 20;  // beside its count label
-  EXPECT_EQ(im.At(left_bar_x, static_cast<int>(FrameY(1.5, 0, 2))), chart_style::kBar);    // 2 trees: up to 2
-  EXPECT_EQ(im.At(right_bar_x, static_cast<int>(FrameY(0.5, 0, 2))), chart_style::kBar);   // 1 tree: up to 1
-  EXPECT_EQ(im.At(right_bar_x, static_cast<int>(FrameY(1.5, 0, 2))), chart_style::kWhite); // not higher
+  EXPECT_EQ(im.At(left_bar_x, static_cast<int>(FrameY(1.5, 0, 2))), chart_style::kBar);   // 2 trees: up to 2
+  EXPECT_EQ(im.At(right_bar_x, static_cast<int>(FrameY(0.5, 0, 2))), chart_style::kBar);  // 1 tree: up to 1
+  EXPECT_EQ(im.At(right_bar_x, static_cast<int>(FrameY(1.5, 0, 2))), chart_style::kWhite);  // not higher
   EXPECT_EQ(DbhHistogramPng(s), DbhHistogramPng(s));
 }
 
@@ -85,10 +85,12 @@ TEST(ChartsTest, ScatterPlacesTreesByDbhAndHeight) {
                                   Tree(4, NAN, 9, "few_points"), Tree(5, 12, NAN)};
   const RgbImage im = DecodePng(HeightDbhScatterPng(rows));
   ASSERT_EQ(im.width, 640);
-  const int x1 = static_cast<int>(std::lround(FrameX(25, 0, 40))), y1 = static_cast<int>(std::lround(FrameY(13, 0, 20)));
+  const int x1 = static_cast<int>(std::lround(FrameX(25, 0, 40))),
+            y1 = static_cast<int>(std::lround(FrameY(13, 0, 20)));
   EXPECT_EQ(im.At(x1, y1), chart_style::kOk);
   // The flagged tree is a hollow orange ring: orange near, not at, its centre.
-  const int x3 = static_cast<int>(std::lround(FrameX(32, 0, 40))), y3 = static_cast<int>(std::lround(FrameY(7, 0, 20)));
+  const int x3 = static_cast<int>(std::lround(FrameX(32, 0, 40))),
+            y3 = static_cast<int>(std::lround(FrameY(7, 0, 20)));
   EXPECT_LT(NearestColour(im, x3, y3, 5, chart_style::kFlagged), 30 * 30);
   EXPECT_GT(NearestColour(im, x3, y3, 0, chart_style::kFlagged), 100 * 100);
   // Nothing green where no tree is: at 20 cm, 16 m.

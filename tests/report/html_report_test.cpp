@@ -39,7 +39,8 @@ HtmlReportInput Input() {
   in.dbh_histogram_png = b.Png();
   in.height_dbh_png = {};  // left out
   in.run_info["Timings (s)"] = {{"odometry", 41.25}, {"fit-dbh", 2.5}};
-  in.run_info["Settings"] = {{"cluster", {{"eps_m", 0.12}, {"min_points", 6}}}, {"input", {{"topic", "/points"}}}};
+  in.run_info["Settings"] = {{"cluster", {{"eps_m", 0.12}, {"min_points", 6}}},
+                             {"input", {{"topic", "/points"}}}};
   return in;
 }
 
@@ -74,7 +75,8 @@ TEST(HtmlReportTest, FiguresTablesAndEscaping) {
   EXPECT_NE(html.find("<div class=\"v\">2</div><div class=\"l\">stems / ha"), std::string::npos);
   EXPECT_NE(html.find("<div class=\"v\">0.1</div><div class=\"l\">basal area"), std::string::npos);
   EXPECT_NE(html.find("<div class=\"v\">27.6</div><div class=\"l\">quadratic mean DBH"), std::string::npos);
-  EXPECT_NE(html.find("<div class=\"v\">1.000</div><div class=\"l\">plot area (ha, boundary)"), std::string::npos);
+  EXPECT_NE(html.find("<div class=\"v\">1.000</div><div class=\"l\">plot area (ha, boundary)"),
+            std::string::npos);
   // The flagged and the failed tree with their (escaped) reasons; not the ok one.
   EXPECT_NE(html.find("Flagged and failed trees (2)"), std::string::npos);
   EXPECT_NE(html.find("inliers span 95 deg &lt;min 120&gt;"), std::string::npos);

@@ -117,8 +117,8 @@ TEST(PlotStatsTest, ClassWidthAndLimits) {
   // 2.5 cm classes; 7.5 is a limit, 7.49 is not.
   config::ReportOptions options;
   options.dbh_class_width_cm = 2.5;
-  const PlotStats s =
-      ComputePlotStats({Tree(1, 1, 1, 7.49, 8), Tree(2, 2, 2, 7.5, 8), Tree(3, 3, 3, 12.4, 9)}, Plot(), options);
+  const PlotStats s = ComputePlotStats(
+      {Tree(1, 1, 1, 7.49, 8), Tree(2, 2, 2, 7.5, 8), Tree(3, 3, 3, 12.4, 9)}, Plot(), options);
   // Classes [5, 7.5), [7.5, 10), [10, 12.5).
   ASSERT_EQ(s.dbh_classes.size(), 3u);
   EXPECT_DOUBLE_EQ(s.dbh_classes[0].lower_cm, 5.0);
@@ -162,7 +162,8 @@ TEST(PlotStatsTest, SummaryCsvBytes) {
             "class_lower_cm;class_upper_cm;count;stems_per_ha;basal_area_m2_per_ha\n"
             "10,0;15,0;1;10,0;0,079\n");  // π/4 · 0.1² m² / 0.1 ha = 0.0785 m²/ha
   const PlotStats empty = ComputePlotStats({}, ResolvePlotArea({}, {}), config::ReportOptions{});
-  EXPECT_EQ(PlotSummaryCsv(empty).substr(PlotSummaryCsv(empty).find('\n') + 1), "0.0,none,0,0,0,0,0,0,,,,,,,,,0\n");
+  EXPECT_EQ(PlotSummaryCsv(empty).substr(PlotSummaryCsv(empty).find('\n') + 1),
+            "0.0,none,0,0,0,0,0,0,,,,,,,,,0\n");
 }
 
 TEST(PlotStatsTest, SummaryJson) {

@@ -66,7 +66,8 @@ TEST(ReportOptionsTest, JsonRoundTripAndStrictKeys) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()), "report.dbh_class_widht_cm: unknown key");
   }
-  EXPECT_THROW(FromJson(nlohmann::json{{"boundary_xy_m", {{0, 0}, {1, 0}, {0, 1}}}}, "report.", &back), Error);
+  EXPECT_THROW(FromJson(nlohmann::json{{"boundary_xy_m", {{0, 0}, {1, 0}, {0, 1}}}}, "report.", &back),
+               Error);
   EXPECT_THROW(FromJson(nlohmann::json{{"csv_decimal_comma", 1}}, "report.", &back), Error);
   EXPECT_THROW(FromJson(nlohmann::json{{"dbh_class_width_cm", -2}}, "report.", &back), Error);
   EXPECT_EQ(KeyHelp<ReportOptions>("report.").size(), 9u);

@@ -11,7 +11,9 @@
 namespace forestinv::report {
 namespace {
 
-size_t Lines(const std::string& text) { return static_cast<size_t>(std::count(text.begin(), text.end(), '\n')); }
+size_t Lines(const std::string& text) {
+  return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+}
 
 // A 40 × 40 m DEM (80 × 80 cells of 0.5 m, origin (0, 40)) and 30 trees on a
 // 5 m grid inside it, every fifth flagged, one failed.

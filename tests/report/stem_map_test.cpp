@@ -82,7 +82,8 @@ TEST(StemMapTest, TreesAndHillshadeWhereTheGeoreferenceSays) {
   EXPECT_EQ(px(150, 475), chart_style::kOk);
   // 40 cm: radius 10 px; 7 px east still green, 13 px east not.
   EXPECT_EQ(im.At(static_cast<int>(f.PixelX(150)) + 7, static_cast<int>(f.PixelY(475))), chart_style::kOk);
-  EXPECT_EQ(im.At(static_cast<int>(f.PixelX(150)) + 13, static_cast<int>(f.PixelY(475))), (Rgb{180, 180, 180}));
+  EXPECT_EQ(im.At(static_cast<int>(f.PixelX(150)) + 13, static_cast<int>(f.PixelY(475))),
+            (Rgb{180, 180, 180}));
   EXPECT_EQ(px(130, 460), chart_style::kFlagged);
   // The failed tree is a red cross: red at its centre.
   const Rgb failed = px(170, 490);

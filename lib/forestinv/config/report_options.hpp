@@ -39,8 +39,7 @@ struct ReportOptions {
   void Visit(V& v) {
     v("dbh_class_width_cm", dbh_class_width_cm, "width of the DBH classes (cm)");
     v("min_dbh_cm", min_dbh_cm, "trees thinner than this are left out of the plot statistics (cm)");
-    v("count_flagged_trees", count_flagged_trees,
-      "flagged trees (with a DBH) count in the plot statistics");
+    v("count_flagged_trees", count_flagged_trees, "flagged trees (with a DBH) count in the plot statistics");
     v("boundary_xy_m", boundary_xy_m,
       "plot boundary x0, y0, x1, y1, ... (m, map frame); empty = convex hull of the ground coverage");
     v("csv_decimal_comma", csv_decimal_comma, "tables with ';' separators and decimal commas");

@@ -80,8 +80,10 @@ void Canvas::Line(double x0, double y0, double x1, double y1, Rgb colour, int th
 void Canvas::Rect(double x0, double y0, double x1, double y1, Rgb colour, bool filled, int thickness) {
   if (filled) {
     // Whole pixels, so bars and boxes have crisp edges.
-    const int c0 = static_cast<int>(std::lround(std::min(x0, x1))), c1 = static_cast<int>(std::lround(std::max(x0, x1)));
-    const int r0 = static_cast<int>(std::lround(std::min(y0, y1))), r1 = static_cast<int>(std::lround(std::max(y0, y1)));
+    const int c0 = static_cast<int>(std::lround(std::min(x0, x1))),
+              c1 = static_cast<int>(std::lround(std::max(x0, x1)));
+    const int r0 = static_cast<int>(std::lround(std::min(y0, y1))),
+              r1 = static_cast<int>(std::lround(std::max(y0, y1)));
     cv::rectangle(impl_->bgr, cv::Point(c0, r0), cv::Point(c1, r1), Bgr(colour), cv::FILLED, cv::LINE_8);
   } else {
     cv::rectangle(impl_->bgr, Fixed(x0, y0), Fixed(x1, y1), Bgr(colour), thickness, cv::LINE_AA, kShift);
@@ -113,16 +115,17 @@ double Canvas::TextWidth(const std::string& text, double height_px) const {
 void Canvas::Text(const std::string& text, double x, double y, double height_px, Rgb colour, Align align) {
   const double w = TextWidth(text, height_px);
   const double left = align == Align::kLeft ? x : align == Align::kCentre ? x - w / 2 : x - w;
-  cv::putText(impl_->bgr, Ascii(text), cv::Point(static_cast<int>(std::lround(left)), static_cast<int>(std::lround(y))),
-              kFont, FontScale(height_px), Bgr(colour), FontThickness(height_px), cv::LINE_AA);
+  cv::putText(impl_->bgr, Ascii(text),
+              cv::Point(static_cast<int>(std::lround(left)), static_cast<int>(std::lround(y))), kFont,
+              FontScale(height_px), Bgr(colour), FontThickness(height_px), cv::LINE_AA);
 }
 
-void Canvas::GreyImage(const std::vector<uint8_t>& grey, int grey_width, int grey_height, int x, int y, int w, int h,
-                       Rgb nodata) {
+void Canvas::GreyImage(const std::vector<uint8_t>& grey, int grey_width, int grey_height, int x, int y, int w,
+                       int h, Rgb nodata) {
   if (grey_width <= 0 || grey_height <= 0 || w <= 0 || h <= 0) return;
   if (grey.size() != static_cast<size_t>(grey_width) * grey_height) {
-    throw Error("grey image of " + std::to_string(grey.size()) + " bytes for " + std::to_string(grey_width) + "x" +
-                std::to_string(grey_height) + " pixels");
+    throw Error("grey image of " + std::to_string(grey.size()) + " bytes for " + std::to_string(grey_width) +
+                "x" + std::to_string(grey_height) + " pixels");
   }
   const cv::Mat src(grey_height, grey_width, CV_8UC1, const_cast<uint8_t*>(grey.data()));
   // Nodata pixels next to data take their brightest neighbour before the
@@ -155,9 +158,10 @@ RgbImage Canvas::Image() const {
 std::vector<uint8_t> Canvas::Png() const { return EncodePng(Image()); }
 
 std::vector<uint8_t> EncodePng(const RgbImage& image) {
-  if (image.width <= 0 || image.height <= 0 || image.rgb.size() != 3 * static_cast<size_t>(image.width) * image.height) {
-    throw Error("PNG of " + std::to_string(image.width) + "x" + std::to_string(image.height) + " pixels from " +
-                std::to_string(image.rgb.size()) + " bytes");
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgb.size() != 3 * static_cast<size_t>(image.width) * image.height) {
+    throw Error("PNG of " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                " pixels from " + std::to_string(image.rgb.size()) + " bytes");
   }
   const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
   cv::Mat bgr;

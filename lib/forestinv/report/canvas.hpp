@@ -47,14 +47,15 @@ class Canvas {
   // Text with its baseline at y, its left end, centre or right end at x;
   // `height_px` is the height of a capital letter. Characters outside ASCII
   // are drawn as '?'.
-  void Text(const std::string& text, double x, double y, double height_px, Rgb colour, Align align = Align::kLeft);
+  void Text(const std::string& text, double x, double y, double height_px, Rgb colour,
+            Align align = Align::kLeft);
   // Width of Text(text, ..., height_px) in pixels.
   double TextWidth(const std::string& text, double height_px) const;
   // A grey image (row-major, 1 byte a pixel) scaled bilinearly into the
   // rectangle [x, x + w) × [y, y + h) of whole pixels; pixels that are 0
   // (nodata) in the nearest source pixel are painted `nodata`.
-  void GreyImage(const std::vector<uint8_t>& grey, int grey_width, int grey_height, int x, int y, int w, int h,
-                 Rgb nodata);
+  void GreyImage(const std::vector<uint8_t>& grey, int grey_width, int grey_height, int x, int y, int w,
+                 int h, Rgb nodata);
   RgbImage Image() const;
   std::vector<uint8_t> Png() const;
 

@@ -26,7 +26,13 @@ struct Frame {
 // title; returns the frame that maps data to pixels.
 Frame DrawAxes(Canvas& c, const std::string& title, const std::string& x_title, const std::string& y_title,
                const std::vector<double>& x_ticks, const std::vector<double>& y_ticks) {
-  Frame f{62, 36, c.Width() - 18.0, c.Height() - 46.0, x_ticks.front(), x_ticks.back(), y_ticks.front(),
+  Frame f{62,
+          36,
+          c.Width() - 18.0,
+          c.Height() - 46.0,
+          x_ticks.front(),
+          x_ticks.back(),
+          y_ticks.front(),
           y_ticks.back()};
   const double x_step = x_ticks.size() > 1 ? x_ticks[1] - x_ticks[0] : 1;
   const double y_step = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1;
@@ -47,7 +53,8 @@ Frame DrawAxes(Canvas& c, const std::string& title, const std::string& x_title, 
 }
 
 void NoData(Canvas& c, const Frame& f) {
-  c.Text("no trees", (f.left_px + f.right_px) / 2, (f.top_px + f.bottom_px) / 2, kTitlePx, kInk, Align::kCentre);
+  c.Text("no trees", (f.left_px + f.right_px) / 2, (f.top_px + f.bottom_px) / 2, kTitlePx, kInk,
+         Align::kCentre);
 }
 
 }  // namespace
@@ -75,7 +82,8 @@ std::vector<double> NiceTicks(double lo, double hi, int max_ticks) {
 
 std::string TickLabel(double value, double step) {
   int decimals = 0;
-  while (decimals < 6 && std::abs(step * std::pow(10.0, decimals) - std::round(step * std::pow(10.0, decimals))) > 1e-6) {
+  while (decimals < 6 &&
+         std::abs(step * std::pow(10.0, decimals) - std::round(step * std::pow(10.0, decimals))) > 1e-6) {
     ++decimals;
   }
   std::string s = fmt::format("{:.{}f}", value, decimals);
@@ -101,15 +109,15 @@ std::vector<uint8_t> DbhHistogramPng(const PlotStats& stats, const ChartSize& si
   std::vector<double> y_ticks = NiceTicks(0, max_count, 8);
   // Counts are whole: no ticks between them.
   if (y_ticks.size() > 1 && y_ticks[1] - y_ticks[0] < 1) y_ticks = NiceTicks(0, std::max(max_count, 2), 3);
-  const std::string title = fmt::format("DBH classes ({} trees, {:g} cm classes)", stats.n_trees,
-                                        stats.dbh_class_width_cm);
+  const std::string title =
+      fmt::format("DBH classes ({} trees, {:g} cm classes)", stats.n_trees, stats.dbh_class_width_cm);
   const Frame f = DrawAxes(c, title, "DBH (cm)", "trees", x_ticks, y_ticks);
   if (classes.empty()) NoData(c, f);
   for (const DbhClass& k : classes) {
     if (k.count == 0) continue;
     c.Rect(f.X(k.lower_cm) + 1, f.Y(k.count), f.X(k.upper_cm) - 1, f.bottom_px - 1, kBar, true);
-    c.Text(std::to_string(k.count), (f.X(k.lower_cm) + f.X(k.upper_cm)) / 2, f.Y(k.count) - 4, kLabelPx - 1, kInk,
-           Align::kCentre);
+    c.Text(std::to_string(k.count), (f.X(k.lower_cm) + f.X(k.upper_cm)) / 2, f.Y(k.count) - 4, kLabelPx - 1,
+           kInk, Align::kCentre);
   }
   return c.Png();
 }
@@ -127,8 +135,8 @@ std::vector<uint8_t> HeightDbhScatterPng(const std::vector<TreeRow>& rows, const
   }
   const std::vector<double> x_ticks = NiceTicks(0, shown.empty() ? 50 : max_dbh, 8);
   const std::vector<double> y_ticks = NiceTicks(0, shown.empty() ? 30 : max_height, 7);
-  const Frame f = DrawAxes(c, fmt::format("Height over DBH ({} trees)", shown.size()), "DBH (cm)", "height (m)",
-                           x_ticks, y_ticks);
+  const Frame f = DrawAxes(c, fmt::format("Height over DBH ({} trees)", shown.size()), "DBH (cm)",
+                           "height (m)", x_ticks, y_ticks);
   if (shown.empty()) NoData(c, f);
   // Flagged trees last, so they stay visible over the ok ones.
   for (const bool flagged : {false, true}) {

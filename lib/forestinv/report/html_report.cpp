@@ -11,7 +11,9 @@ namespace forestinv::report {
 
 namespace {
 
-constexpr char kStyle[] = R"(body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,Arial,sans-serif;margin:2em auto;max-width:1100px;padding:0 1em;color:#212121;line-height:1.4}
+constexpr char kStyle[] =
+    R"(body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,Arial,sans-serif;margin:2em auto;
+max-width:1100px;padding:0 1em;color:#212121;line-height:1.4}
 h1{margin-bottom:0.1em}h2{margin-top:1.6em;border-bottom:1px solid #ccc;padding-bottom:0.2em}
 .sub{color:#666;margin-top:0}
 .figures{display:flex;flex-wrap:wrap;gap:0.8em;margin:1em 0}
@@ -31,7 +33,8 @@ std::string Num(double value, int decimals) {
 }
 
 void Figure(std::string* html, const std::string& value, const std::string& label) {
-  *html += "<div class=\"figure\"><div class=\"v\">" + value + "</div><div class=\"l\">" + label + "</div></div>\n";
+  *html += "<div class=\"figure\"><div class=\"v\">" + value + "</div><div class=\"l\">" + label +
+           "</div></div>\n";
 }
 
 void Image(std::string* html, const std::vector<uint8_t>& png, const std::string& alt) {
@@ -72,8 +75,10 @@ void Headline(std::string* html, const PlotStats& s) {
   Figure(html, Num(s.area.area_m2 / 1e4, 3), "plot area (ha, " + HtmlEscape(s.area.source) + ")");
   *html += "</div>\n";
   *html += fmt::format(
-      "<p class=\"note\">Counted: trees with a valid DBH that are not failed{}, inside the plot. Not counted: {} "
-      "failed, {} flagged (excluded by setting), {} below the minimum DBH, {} outside the plot. {} of the counted "
+      "<p class=\"note\">Counted: trees with a valid DBH that are not failed{}, inside the plot. Not "
+      "counted: {} "
+      "failed, {} flagged (excluded by setting), {} below the minimum DBH, {} outside the plot. {} of the "
+      "counted "
       "trees are flagged; {} have a height. Plot area {} m&sup2; ({}).</p>\n",
       s.n_flagged_excluded > 0 ? " or flagged" : "", s.n_failed, s.n_flagged_excluded, s.n_below_min_dbh,
       s.n_outside_plot, s.n_flagged_counted, s.n_with_height, Num(s.area.area_m2, 1),
@@ -91,9 +96,11 @@ void FlaggedTable(std::string* html, const std::vector<TreeRow>& trees) {
     ++n;
     rows += fmt::format(
         "<tr><td class=\"n\">{}</td><td class=\"{}\">{}</td><td>{}</td><td class=\"n\">{}</td><td "
-        "class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td></tr>\n",
+        "class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td "
+        "class=\"n\">{}</td><td>{}</td></tr>\n",
         r.tree_id, TreeQualityName(q), TreeQualityName(q), HtmlEscape(r.quality), Num(r.dbh_cm, 1),
-        Num(r.height_m, 1), Num(r.arc_coverage_deg, 0), Num(r.x_m, 2), Num(r.y_m, 2), HtmlEscape(r.quality_reason));
+        Num(r.height_m, 1), Num(r.arc_coverage_deg, 0), Num(r.x_m, 2), Num(r.y_m, 2),
+        HtmlEscape(r.quality_reason));
   }
   *html += fmt::format("<h2>Flagged and failed trees ({})</h2>\n", n);
   if (n == 0) {
@@ -101,7 +108,8 @@ void FlaggedTable(std::string* html, const std::vector<TreeRow>& trees) {
     return;
   }
   *html +=
-      "<table>\n<tr><th>tree_id</th><th>class</th><th>quality</th><th>DBH (cm)</th><th>height (m)</th><th>arc "
+      "<table>\n<tr><th>tree_id</th><th>class</th><th>quality</th><th>DBH (cm)</th><th>height "
+      "(m)</th><th>arc "
       "(deg)</th><th>x (m)</th><th>y (m)</th><th>reason</th></tr>\n" +
       rows + "</table>\n";
 }
@@ -112,16 +120,19 @@ void ClassTable(std::string* html, const PlotStats& s) {
     *html += "<p>No trees counted.</p>\n";
     return;
   }
-  *html += "<table>\n<tr><th>DBH from (cm)</th><th>to (cm)</th><th>trees</th><th>stems / ha</th><th>basal area "
-           "m&sup2; / ha</th></tr>\n";
+  *html +=
+      "<table>\n<tr><th>DBH from (cm)</th><th>to (cm)</th><th>trees</th><th>stems / ha</th><th>basal area "
+      "m&sup2; / ha</th></tr>\n";
   for (const DbhClass& c : s.dbh_classes) {
     *html += fmt::format(
         "<tr><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td "
         "class=\"n\">{}</td></tr>\n",
-        Num(c.lower_cm, 1), Num(c.upper_cm, 1), c.count, Num(c.stems_per_ha, 1), Num(c.basal_area_m2_per_ha, 2));
+        Num(c.lower_cm, 1), Num(c.upper_cm, 1), c.count, Num(c.stems_per_ha, 1),
+        Num(c.basal_area_m2_per_ha, 2));
   }
   *html += fmt::format(
-      "<tr><th colspan=\"2\">all</th><th class=\"n\">{}</th><th class=\"n\">{}</th><th class=\"n\">{}</th></tr>\n"
+      "<tr><th colspan=\"2\">all</th><th class=\"n\">{}</th><th class=\"n\">{}</th><th "
+      "class=\"n\">{}</th></tr>\n"
       "</table>\n",
       s.n_trees, Num(s.stems_per_ha, 1), Num(s.basal_area_m2_per_ha, 2));
 }
@@ -158,12 +169,23 @@ std::string HtmlEscape(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -178,8 +200,9 @@ std::string HtmlReport(const HtmlReportInput& in) {
   Headline(&html, in.stats);
   html += "<h2>Stem map</h2>\n";
   Image(&html, in.stem_map_png, "Stem map: trees over the DEM hillshade, circle size by DBH");
-  html += "<p class=\"note\">Green: fit ok; orange: flagged (DBH less certain); red cross: failed (no DBH). "
-          "Circle size grows with DBH (not to map scale). Blue outline: the plot area.</p>\n";
+  html +=
+      "<p class=\"note\">Green: fit ok; orange: flagged (DBH less certain); red cross: failed (no DBH). "
+      "Circle size grows with DBH (not to map scale). Blue outline: the plot area.</p>\n";
   html += "<h2>Diameter and height</h2>\n";
   Image(&html, in.dbh_histogram_png, "Histogram of trees per DBH class");
   Image(&html, in.height_dbh_png, "Tree height over DBH");

@@ -27,8 +27,9 @@ double SignedArea(const std::vector<Eigen::Vector2d>& polygon) {
 }  // namespace
 
 std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
-  points.erase(std::remove_if(points.begin(), points.end(), [](const Eigen::Vector2d& p) { return !p.allFinite(); }),
-               points.end());
+  points.erase(
+      std::remove_if(points.begin(), points.end(), [](const Eigen::Vector2d& p) { return !p.allFinite(); }),
+      points.end());
   std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -99,7 +100,8 @@ std::vector<Eigen::Vector2d> CoverageCorners(const Raster& raster) {
   return corners;
 }
 
-PlotArea ResolvePlotArea(const std::vector<double>& boundary_xy_m, const std::vector<Eigen::Vector2d>& coverage_m) {
+PlotArea ResolvePlotArea(const std::vector<double>& boundary_xy_m,
+                         const std::vector<Eigen::Vector2d>& coverage_m) {
   PlotArea area;
   if (!boundary_xy_m.empty()) {
     if (boundary_xy_m.size() % 2 != 0 || boundary_xy_m.size() < 6) {

@@ -37,6 +37,7 @@ std::vector<Eigen::Vector2d> CoverageCorners(const Raster& raster);
 // The configured boundary (x0, y0, x1, y1, ...; oriented counter-clockwise)
 // when it is not empty, else the convex hull of `coverage_m`. Throws Error for
 // a boundary with an odd count or fewer than three vertices.
-PlotArea ResolvePlotArea(const std::vector<double>& boundary_xy_m, const std::vector<Eigen::Vector2d>& coverage_m);
+PlotArea ResolvePlotArea(const std::vector<double>& boundary_xy_m,
+                         const std::vector<Eigen::Vector2d>& coverage_m);
 
 }  // namespace forestinv::report

@@ -91,7 +91,8 @@ PlotStats ComputePlotStats(const std::vector<TreeRow>& rows, const PlotArea& are
       c.upper_cm = (k + 1) * options.dbh_class_width_cm;
     }
     for (const TreeRow* r : counted) {
-      DbhClass& c = s.dbh_classes[static_cast<size_t>(ClassIndex(r->dbh_cm, options.dbh_class_width_cm) - first)];
+      DbhClass& c =
+          s.dbh_classes[static_cast<size_t>(ClassIndex(r->dbh_cm, options.dbh_class_width_cm) - first)];
       ++c.count;
       c.basal_area_m2_per_ha += BasalAreaM2(r->dbh_cm);
     }
@@ -130,9 +131,14 @@ std::string PlotSummaryCsv(const PlotStats& s, bool decimal_comma) {
 }
 
 std::string DbhClassesCsv(const PlotStats& s, bool decimal_comma) {
-  CsvText csv({"class_lower_cm", "class_upper_cm", "count", "stems_per_ha", "basal_area_m2_per_ha"}, decimal_comma);
+  CsvText csv({"class_lower_cm", "class_upper_cm", "count", "stems_per_ha", "basal_area_m2_per_ha"},
+              decimal_comma);
   for (const DbhClass& c : s.dbh_classes) {
-    csv.Add(c.lower_cm, 1).Add(c.upper_cm, 1).Add(c.count).Add(c.stems_per_ha, 1).Add(c.basal_area_m2_per_ha, 3);
+    csv.Add(c.lower_cm, 1)
+        .Add(c.upper_cm, 1)
+        .Add(c.count)
+        .Add(c.stems_per_ha, 1)
+        .Add(c.basal_area_m2_per_ha, 3);
     csv.EndRow();
   }
   return csv.Text();

@@ -6,7 +6,8 @@
 // Which trees count: a tree counts when it has a valid DBH and is not failed
 // (ClassifyTree ≠ kFailed), its DBH is at least min_dbh_cm, it stands inside
 // the plot polygon (edge included; every tree counts when the area has no
-// polygon), and, when count_flagged_trees is off, its quality is "ok". Heights enter only from counted trees with a finite height.
+// polygon), and, when count_flagged_trees is off, its quality is "ok". Heights enter only from counted trees
+// with a finite height.
 //
 // With n counted trees of DBH d_i (cm), basal area g_i = π/4·(d_i/100)² (m²)
 // and height h_i, on A m² (A/10⁴ ha):
@@ -41,13 +42,13 @@ struct PlotStats {
   // Rows given, and why the others did not count (each row in one group, in
   // this order of tests).
   int n_rows = 0;
-  int n_failed = 0;          // no valid DBH, or quality "failed"
+  int n_failed = 0;            // no valid DBH, or quality "failed"
   int n_flagged_excluded = 0;  // flagged while count_flagged_trees is off
   int n_below_min_dbh = 0;
   int n_outside_plot = 0;
-  int n_trees = 0;           // counted
+  int n_trees = 0;            // counted
   int n_flagged_counted = 0;  // of n_trees, flagged ones
-  int n_with_height = 0;     // of n_trees, with a finite height
+  int n_with_height = 0;      // of n_trees, with a finite height
   double stems_per_ha = kNaN;
   double basal_area_m2_per_ha = kNaN;
   double qmd_cm = kNaN;

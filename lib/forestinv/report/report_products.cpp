@@ -19,7 +19,8 @@ ReportProducts BuildReport(const ReportInputs& in, const config::ReportOptions& 
   out.stats = ComputePlotStats(in.trees, area, options);
   tbb::parallel_invoke(
       [&] {
-        out.stem_map_png = StemMapPng(in.trees, in.dem, in.hillshade, area.polygon_m, options.map_image_size_px);
+        out.stem_map_png =
+            StemMapPng(in.trees, in.dem, in.hillshade, area.polygon_m, options.map_image_size_px);
       },
       [&] { out.dbh_histogram_png = DbhHistogramPng(out.stats); },
       [&] { out.height_dbh_png = HeightDbhScatterPng(in.trees); },

@@ -107,12 +107,13 @@ MapFrame StemMapFrame(const std::vector<TreeRow>& rows, const Raster& dem,
 }
 
 std::vector<uint8_t> StemMapPng(const std::vector<TreeRow>& rows, const Raster& dem,
-                                const dem::HillshadeImage& hillshade, const std::vector<Eigen::Vector2d>& polygon_m,
-                                int size_px) {
+                                const dem::HillshadeImage& hillshade,
+                                const std::vector<Eigen::Vector2d>& polygon_m, int size_px) {
   const bool has_shade = hillshade.width > 0 && hillshade.height > 0;
   if (has_shade && (hillshade.width != dem.width || hillshade.height != dem.height)) {
-    throw Error("stem map: hillshade of " + std::to_string(hillshade.width) + "x" + std::to_string(hillshade.height) +
-                " cells for a DEM of " + std::to_string(dem.width) + "x" + std::to_string(dem.height));
+    throw Error("stem map: hillshade of " + std::to_string(hillshade.width) + "x" +
+                std::to_string(hillshade.height) + " cells for a DEM of " + std::to_string(dem.width) + "x" +
+                std::to_string(dem.height));
   }
   if (size_px < 100) throw Error("stem map: size_px " + std::to_string(size_px) + " (at least 100)");
   const MapFrame f = StemMapFrame(rows, dem, polygon_m, size_px);

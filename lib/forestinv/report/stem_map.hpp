@@ -40,11 +40,11 @@ MapFrame StemMapFrame(const std::vector<TreeRow>& rows, const Raster& dem,
 double StemMapRadiusPx(double dbh_cm, int size_px);
 
 // The image is MapFrame's width (at least 720 px, the legend's) and its
-// height plus a 44 px strip below the map with the scale bar and legend. `hillshade` must be the hillshade of `dem` (same width and height) or empty
-// (no DEM: a plain background); Error otherwise. `polygon_m` (the plot area)
-// is outlined when it has three or more vertices.
+// height plus a 44 px strip below the map with the scale bar and legend. `hillshade` must be the hillshade of
+// `dem` (same width and height) or empty (no DEM: a plain background); Error otherwise. `polygon_m` (the plot
+// area) is outlined when it has three or more vertices.
 std::vector<uint8_t> StemMapPng(const std::vector<TreeRow>& rows, const Raster& dem,
-                                const dem::HillshadeImage& hillshade, const std::vector<Eigen::Vector2d>& polygon_m,
-                                int size_px);
+                                const dem::HillshadeImage& hillshade,
+                                const std::vector<Eigen::Vector2d>& polygon_m, int size_px);
 
 }  // namespace forestinv::report

@@ -85,8 +85,9 @@ std::string TreesGeoJson(const std::vector<TreeRow>& rows, const std::string& cr
     nlohmann::ordered_json f;
     f["type"] = "Feature";
     if (std::isfinite(r.x_m) && std::isfinite(r.y_m)) {
-      f["geometry"] = {{"type", "Point"},
-                       {"coordinates", {Rounded(r.x_m, kPositionDecimals), Rounded(r.y_m, kPositionDecimals)}}};
+      f["geometry"] = {
+          {"type", "Point"},
+          {"coordinates", {Rounded(r.x_m, kPositionDecimals), Rounded(r.y_m, kPositionDecimals)}}};
     } else {
       f["geometry"] = nullptr;
     }

@@ -16,16 +16,16 @@ namespace forestinv::report {
 struct TreeRow {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   int tree_id = -1;
-  double x_m = kNaN, y_m = kNaN;  // stem centre at breast height, map frame
-  double z_base_m = kNaN;         // ground at the stem base
-  double dbh_cm = kNaN;           // diameter at breast height
-  double height_m = kNaN;         // tree height above the ground
-  double basal_area_m2 = kNaN;    // π/4 · DBH², the stem's cross-section at breast height
-  double fit_rmse_cm = kNaN;      // circle/section fit RMSE of the inliers
-  double arc_coverage_deg = kNaN; // angle of the stem's circumference seen
-  int n_points = 0;               // points in the DBH slices used
-  std::string quality;            // "ok", or a flag ("partial_arc", "poor_fit", ... "failed")
-  std::string quality_reason;     // the figures behind the flag, for people
+  double x_m = kNaN, y_m = kNaN;   // stem centre at breast height, map frame
+  double z_base_m = kNaN;          // ground at the stem base
+  double dbh_cm = kNaN;            // diameter at breast height
+  double height_m = kNaN;          // tree height above the ground
+  double basal_area_m2 = kNaN;     // π/4 · DBH², the stem's cross-section at breast height
+  double fit_rmse_cm = kNaN;       // circle/section fit RMSE of the inliers
+  double arc_coverage_deg = kNaN;  // angle of the stem's circumference seen
+  int n_points = 0;                // points in the DBH slices used
+  std::string quality;             // "ok", or a flag ("partial_arc", "poor_fit", ... "failed")
+  std::string quality_reason;      // the figures behind the flag, for people
 };
 
 // How a row counts: kOk ("ok"); kFailed, no usable DBH (DBH not finite or
