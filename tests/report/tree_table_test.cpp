@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -115,6 +116,16 @@ TEST(TreeTableTest, GeoJsonPointsWithAttributes) {
   EXPECT_EQ(good["properties"]["n_points"], 812);
   EXPECT_EQ(good["properties"]["quality"], "ok");
   EXPECT_EQ(good["properties"].size(), 13u);  // the 12 CSV columns and quality_class
+}
+
+TEST(TreeTableTest, GeoJsonHasOneFeatureALine) {
+  const std::string text = TreesGeoJson({GoodTree(), FailedTree()});
+  EXPECT_EQ(
+      text.rfind("{\"type\":\"FeatureCollection\",\"features\":[\n{\"type\":\"Feature\",\"geometry\":null,",
+                 0),
+      0u);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4);
+  EXPECT_EQ(text.substr(text.size() - 4), "\n]}\n");
 }
 
 TEST(TreeTableTest, GeoJsonWithoutCrsAndTrees) {

@@ -80,7 +80,14 @@ std::string TreesCsv(const std::vector<TreeRow>& rows, bool decimal_comma) {
 }
 
 std::string TreesGeoJson(const std::vector<TreeRow>& rows, const std::string& crs_name) {
-  nlohmann::ordered_json features = nlohmann::ordered_json::array();
+  // One feature a line: small, and a diff between runs shows the trees that changed.
+  std::string out = "{\"type\":\"FeatureCollection\",";
+  if (!crs_name.empty()) {
+    const nlohmann::ordered_json crs = {{"type", "name"}, {"properties", {{"name", crs_name}}}};
+    out += "\"crs\":" + crs.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + ",";
+  }
+  out += "\"features\":[";
+  bool first = true;
   for (const TreeRow& r : SortedByTreeId(rows)) {
     nlohmann::ordered_json f;
     f["type"] = "Feature";
@@ -105,14 +112,12 @@ std::string TreesGeoJson(const std::vector<TreeRow>& rows, const std::string& cr
     p["quality"] = r.quality;
     p["quality_reason"] = r.quality_reason;
     p["quality_class"] = TreeQualityName(ClassifyTree(r));
-    features.push_back(std::move(f));
+    // Invalid UTF-8 in a reason becomes U+FFFD instead of an exception.
+    out += (first ? "\n" : ",\n") + f.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+    first = false;
   }
-  nlohmann::ordered_json out;
-  out["type"] = "FeatureCollection";
-  if (!crs_name.empty()) out["crs"] = {{"type", "name"}, {"properties", {{"name", crs_name}}}};
-  out["features"] = std::move(features);
-  // Invalid UTF-8 in a reason becomes U+FFFD instead of an exception.
-  return out.dump(1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+  out += "\n]}\n";
+  return out;
 }
 
 }  // namespace forestinv::report

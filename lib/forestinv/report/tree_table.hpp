@@ -55,6 +55,7 @@ std::string TreesCsv(const std::vector<TreeRow>& rows, bool decimal_comma = fals
 // when unknown. A non-empty crs_name is written as the legacy (2008) GeoJSON
 // "crs" member that QGIS reads; RFC 7946 itself assumes WGS 84 longitude and
 // latitude, which a local or projected map frame is not.
+// One feature a line.
 std::string TreesGeoJson(const std::vector<TreeRow>& rows, const std::string& crs_name = "");
 
 }  // namespace forestinv::report
