@@ -54,7 +54,7 @@ PlotStats ComputePlotStats(const std::vector<TreeRow>& rows, const PlotArea& are
   s.n_trees = static_cast<int>(counted.size());
   const double area_ha = area.area_m2 / kM2PerHa;
   const bool per_ha = area_ha > 0;
-  double sum_d = 0, sum_d2 = 0, sum_g = 0, sum_h = 0, sum_gh = 0, sum_g_h = 0;
+  double sum_d = 0, sum_d2 = 0, sum_g = 0, sum_h = 0, sum_gh = 0, sum_g_with_height = 0;
   for (const TreeRow* r : counted) {
     const double g = BasalAreaM2(r->dbh_cm);
     sum_d += r->dbh_cm;
@@ -66,7 +66,7 @@ PlotStats ComputePlotStats(const std::vector<TreeRow>& rows, const PlotArea& are
       ++s.n_with_height;
       sum_h += r->height_m;
       sum_gh += g * r->height_m;
-      sum_g_h += g;
+      sum_g_with_height += g;
     }
   }
   if (per_ha) {
@@ -79,7 +79,7 @@ PlotStats ComputePlotStats(const std::vector<TreeRow>& rows, const PlotArea& are
   }
   if (s.n_with_height > 0) {
     s.mean_height_m = sum_h / s.n_with_height;
-    s.lorey_height_m = sum_gh / sum_g_h;
+    s.lorey_height_m = sum_gh / sum_g_with_height;
   }
   if (s.n_trees > 0) {
     const int first = ClassIndex(s.min_dbh_cm, options.dbh_class_width_cm);
