@@ -96,6 +96,8 @@ TEST_P(GeometricSegmenterSurveyTest, IoUAgainstTruth) {
               kSurveys[GetParam()].name, stats.elapsed_s, stats.points / stats.elapsed_s / 1e6, stats.voxels,
               stats.trunk_seed_voxels, stats.trunk_pieces, stats.trunk_pieces_kept, stats.trunk_grown_voxels,
               m.Format().c_str());
+  std::printf("steps: ground %.3f s, voxels %.3f s, features %.3f s, trunk %.3f s, labels %.3f s\n", stats.ground_s,
+              stats.voxels_s, stats.features_s, stats.trunk_s, stats.labels_s);
   for (int t = 1; t < kNumSemanticClasses; ++t) {
     std::printf("truth %-8s:", SemanticClassName(static_cast<SemanticClass>(t)));
     for (int p = 0; p < kNumSemanticClasses; ++p) std::printf(" %9lld", static_cast<long long>(m.confusion[t][p]));

@@ -36,6 +36,7 @@ bool SegmentOptions::Check(std::string* why) const {
     return Reject(why, "pca_radius_m", "between voxel_size_m and 6 * voxel_size_m");
   }
   if (pca_min_points < 3) return Reject(why, "pca_min_points", ">= 3");
+  if (fine_scale_min_points < 0) return Reject(why, "fine_scale_min_points", ">= 0");
   if (!(trunk_min_height_m >= ground_max_height_m) || !std::isfinite(trunk_min_height_m)) {
     return Reject(why, "trunk_min_height_m", ">= ground_max_height_m");
   }

@@ -39,6 +39,10 @@ struct SegmentOptions {
   double pca_radius_m = 0.2;
   // Neighbourhoods with fewer points give no features (the voxel is not trunk).
   int pca_min_points = 8;
+  // Voxels whose neighbourhood holds at least this many points are judged again
+  // at half the voxel size and radius (dense TLS: a stem thinner than the PCA
+  // ball is a tube in it, neither surface nor line); 0 turns that off.
+  int fine_scale_min_points = 64;
 
   // --- Trunk ---
   // Height band above the ground (m) where trunk seeds are looked for.
@@ -80,6 +84,8 @@ struct SegmentOptions {
     v("voxel_size_m", voxel_size_m, "voxel size of the local PCA (m)");
     v("pca_radius_m", pca_radius_m, "radius of the local PCA neighbourhood (m)");
     v("pca_min_points", pca_min_points, "fewest points in a PCA neighbourhood");
+    v("fine_scale_min_points", fine_scale_min_points,
+      "neighbourhoods this dense are judged again at half the scale (0 = never)");
     v("trunk_min_height_m", trunk_min_height_m, "lowest height above ground of trunk seeds (m)");
     v("trunk_max_height_m", trunk_max_height_m, "highest height above ground of trunk seeds (m)");
     v("trunk_max_tilt_deg", trunk_max_tilt_deg, "largest tilt of a bark patch from vertical (deg)");

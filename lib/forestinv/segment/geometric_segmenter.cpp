@@ -9,6 +9,7 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
+#include "forestinv/segment/bark_voxels.hpp"
 #include "forestinv/segment/ground_filter.hpp"
 #include "forestinv/segment/trunk_voxels.hpp"
 #include "forestinv/segment/voxel_features.hpp"
@@ -23,6 +24,14 @@ constexpr uint8_t kTrunk = static_cast<uint8_t>(SemanticClass::kTrunk);
 constexpr uint8_t kFoliage = static_cast<uint8_t>(SemanticClass::kFoliage);
 constexpr uint8_t kOther = static_cast<uint8_t>(SemanticClass::kOther);
 
+// Seconds since `*since`, which moves on to now.
+double Lap(std::chrono::steady_clock::time_point* since) {
+  const auto now = std::chrono::steady_clock::now();
+  const double s = std::chrono::duration<double>(now - *since).count();
+  *since = now;
+  return s;
+}
+
 }  // namespace
 
 std::vector<uint8_t> SegmentGeometric(const PointCloud& map, const config::SegmentOptions& options,
@@ -35,13 +44,17 @@ std::vector<uint8_t> SegmentGeometric(const PointCloud& map, const config::Segme
   SegmentStats local;
   local.points = n;
   if (n > 0) {
+    auto lap = start;
     GroundFilterResult ground = FilterGround(map.xyz, options);
+    local.ground_s = Lap(&lap);
     const std::vector<float>& h = ground.height_above_ground_m;
     local.ground_cells = ground.ground_cells;
     local.seed_cells = ground.seed_cells;
 
     const VoxelGrid grid(map.xyz, options.voxel_size_m);
+    local.voxels_s = Lap(&lap);
     const std::vector<VoxelFeatures> features = ComputeVoxelFeatures(grid, options.pca_radius_m, options.pca_min_points);
+    local.features_s = Lap(&lap);
     std::vector<float> voxel_h(grid.num_voxels());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, grid.num_voxels(), 4096), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t v = r.begin(); v != r.end(); ++v) {
@@ -49,7 +62,10 @@ std::vector<uint8_t> SegmentGeometric(const PointCloud& map, const config::Segme
         voxel_h[v] = static_cast<float>(m.z() - ground.surface.HeightAt(m.x(), m.y()));
       }
     });
-    const TrunkVoxels trunk = FindTrunkVoxels(grid, features, voxel_h, options);
+    const BarkVoxels bark = FindBarkVoxels(map.xyz, grid, features, options);
+    local.fine_voxels = bark.fine_voxels;
+    const TrunkVoxels trunk = FindTrunkVoxels(grid, bark.flags, voxel_h, options);
+    local.trunk_s = Lap(&lap);
     local.voxels = grid.num_voxels();
     local.trunk_seed_voxels = trunk.seed_voxels;
     local.trunk_pieces = trunk.pieces;
@@ -75,6 +91,7 @@ std::vector<uint8_t> SegmentGeometric(const PointCloud& map, const config::Segme
         }
       }
     });
+    local.labels_s = Lap(&lap);
     if (height_above_ground_m) *height_above_ground_m = std::move(ground.height_above_ground_m);
   } else if (height_above_ground_m) {
     height_above_ground_m->clear();

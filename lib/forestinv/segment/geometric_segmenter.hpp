@@ -24,8 +24,11 @@ struct SegmentStats {
   size_t class_points[5] = {};  // by SemanticClass value
   size_t ground_cells = 0, seed_cells = 0;
   size_t voxels = 0;
+  size_t fine_voxels = 0;  // dense voxels judged again at the fine scale
   size_t trunk_seed_voxels = 0, trunk_pieces = 0, trunk_pieces_kept = 0, trunk_grown_voxels = 0;
   double elapsed_s = 0;
+  // Wall-clock time of each step (s).
+  double ground_s = 0, voxels_s = 0, features_s = 0, trunk_s = 0, labels_s = 0;
 };
 
 // One SemanticClass value per point of `map`. Throws Error when the options

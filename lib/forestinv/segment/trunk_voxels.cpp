@@ -10,8 +10,6 @@ namespace forestinv::segment {
 
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
-
 // Union–find over voxel numbers; the root of a set is its smallest member, so
 // the partition and its labels depend only on the input.
 class DisjointSets {
@@ -43,14 +41,7 @@ class DisjointSets {
 
 }  // namespace
 
-bool IsBarkLike(const VoxelFeatures& f, double tilt_deg, double max_scatter) {
-  if (!f.valid() || f.scatter > max_scatter) return false;
-  const double sin_tilt = std::sin(tilt_deg * kDegToRad);
-  if (f.linear()) return f.axis_z >= std::cos(tilt_deg * kDegToRad);
-  return f.normal_z <= sin_tilt;
-}
-
-TrunkVoxels FindTrunkVoxels(const VoxelGrid& grid, const std::vector<VoxelFeatures>& features,
+TrunkVoxels FindTrunkVoxels(const VoxelGrid& grid, const std::vector<uint8_t>& bark,
                             const std::vector<float>& voxel_height_m, const config::SegmentOptions& options) {
   const size_t nv = grid.num_voxels();
   TrunkVoxels out;
@@ -59,8 +50,7 @@ TrunkVoxels FindTrunkVoxels(const VoxelGrid& grid, const std::vector<VoxelFeatur
   tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 4096), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t v = r.begin(); v != r.end(); ++v) {
       const double h = voxel_height_m[v];
-      seed[v] = h >= options.trunk_min_height_m && h <= options.trunk_max_height_m &&
-                IsBarkLike(features[v], options.trunk_max_tilt_deg, options.trunk_max_scatter);
+      seed[v] = h >= options.trunk_min_height_m && h <= options.trunk_max_height_m && (bark[v] & kBarkSeed);
     }
   });
 
@@ -105,7 +95,6 @@ TrunkVoxels FindTrunkVoxels(const VoxelGrid& grid, const std::vector<VoxelFeatur
   // one only, so the order of the frontier does not matter).
   const double grow_lo = options.ground_max_height_m;
   const double grow_hi = options.trunk_max_height_m + options.trunk_grow_above_m;
-  const double grow_scatter = std::min(1.0 / 3, 2 * options.trunk_max_scatter);
   for (int step = 0; step < options.trunk_grow_steps && !frontier.empty(); ++step) {
     std::vector<uint32_t> next;
     for (uint32_t v : frontier) {
@@ -113,7 +102,7 @@ TrunkVoxels FindTrunkVoxels(const VoxelGrid& grid, const std::vector<VoxelFeatur
         if (out.is_trunk[u]) return;
         const double h = voxel_height_m[u];
         if (!(h >= grow_lo && h <= grow_hi)) return;
-        if (IsBarkLike(features[u], options.trunk_grow_tilt_deg, grow_scatter)) next.push_back(static_cast<uint32_t>(u));
+        if (bark[u] & kBarkGrow) next.push_back(static_cast<uint32_t>(u));
       });
     }
     std::sort(next.begin(), next.end());

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "forestinv/config/segment_options.hpp"
-#include "forestinv/segment/voxel_features.hpp"
+#include "forestinv/segment/bark_voxels.hpp"
 #include "forestinv/segment/voxel_grid.hpp"
 
 namespace forestinv::segment {
@@ -24,13 +24,9 @@ struct TrunkVoxels {
   size_t grown_voxels = 0;        // voxels added by growing
 };
 
-// True when a voxel's features look like bark with the surface normal within
-// tilt_deg of horizontal (and, for a line, the line within tilt_deg of vertical)
-// and scatter at most max_scatter.
-bool IsBarkLike(const VoxelFeatures& f, double tilt_deg, double max_scatter);
-
+// bark: per voxel, kBarkSeed | kBarkGrow flags (bark_voxels.hpp);
 // voxel_height_m: each voxel's height above ground (NaN when unknown).
-TrunkVoxels FindTrunkVoxels(const VoxelGrid& grid, const std::vector<VoxelFeatures>& features,
+TrunkVoxels FindTrunkVoxels(const VoxelGrid& grid, const std::vector<uint8_t>& bark,
                             const std::vector<float>& voxel_height_m, const config::SegmentOptions& options);
 
 }  // namespace forestinv::segment
