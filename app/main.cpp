@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/logging.hpp"
+#include "huge_pages.hpp"
 
 namespace {
 
@@ -14,6 +15,7 @@ constexpr int kExitError = 1;
 }  // namespace
 
 int main(int argc, char** argv) {
+  forestinv::app::ReexecWithHugePages(argc, argv);
   CLI::App app{
       "forestinv — turns a recorded forest survey (LiDAR + IMU log) into a map and a per-tree "
       "inventory.\nRun `forestinv <command> --help` for a command's options."};

@@ -8,7 +8,7 @@ forestinv_module(io
   PUBLIC forestinv_config
   PRIVATE ${rosbag_storage_LIBRARIES} ${roscpp_serialization_LIBRARIES} ${rostime_LIBRARIES}
           ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES} BZip2::BZip2 GDAL::GDAL
-          opencv_core opencv_imgproc opencv_imgcodecs)
+          opencv_core opencv_imgproc opencv_imgcodecs TBB::tbb)
 target_include_directories(forestinv_io SYSTEM PRIVATE
   ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 

@@ -11,6 +11,7 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/io/cloud_file.hpp"
+#include "forestinv/io/pcd_binary.hpp"
 
 namespace forestinv::io {
 namespace {
@@ -80,6 +81,8 @@ char PcdTypeLetter(FieldType type) {
 
 PointCloud ReadPcd(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such file");
+  PointCloud fast;
+  if (ReadBinaryPcd(path, &fast)) return fast;
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
