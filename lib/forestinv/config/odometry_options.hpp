@@ -24,8 +24,9 @@ struct OdometryOptions {
   double accel_noise_m_s2_sqrt_hz = 6e-3;
   double gyro_bias_walk_rad_s2_sqrt_hz = 5e-5;
   double accel_bias_walk_m_s3_sqrt_hz = 1e-3;
-  // Prior 1-sigma of the biases after initialisation.
-  double gyro_bias_prior_rad_s = 0.003;
+  // Prior 1-sigma of the biases after initialisation (for the gyro a floor: the
+  // still interval's standard error is used when larger).
+  double gyro_bias_prior_rad_s = 2e-4;
   double accel_bias_prior_m_s2 = 0.05;
 
   // --- Scan preparation ---

@@ -1,0 +1,275 @@
+#include "forestinv/odometry/lidar_inertial_odometry.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+
+#include "forestinv/core/error.hpp"
+#include "forestinv/odometry/deskew.hpp"
+#include "forestinv/odometry/ikd_tree.hpp"
+#include "forestinv/odometry/imu_propagation.hpp"
+#include "forestinv/odometry/scan_registration.hpp"
+#include "forestinv/odometry/voxel_grid.hpp"
+
+namespace forestinv::odometry {
+
+namespace {
+
+Eigen::Isometry3d Pose(const NavState& x) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = x.world_from_body;
+  t.translation() = x.position_m;
+  return t;
+}
+
+PoseSample SampleOf(const NavState& x) {
+  PoseSample s;
+  s.stamp_ns = x.stamp_ns;
+  s.world_from_body = x.world_from_body;
+  s.position_m = x.position_m;
+  s.velocity_m_s = x.velocity_m_s;
+  return s;
+}
+
+class Odometry {
+ public:
+  Odometry(const config::OdometryOptions& options, const Eigen::Isometry3d& imu_from_lidar)
+      : o_(options), imu_from_lidar_(imu_from_lidar), noise_(ImuNoise::FromOptions(options)),
+        init_(options), output_map_(options.output_voxel_m) {}
+
+  void Add(io::LogMessage& message) {
+    if (message.kind == io::LogMessage::Kind::kImu) {
+      if (!initialised_) {
+        if (init_.Add(message.imu)) {
+          Initialise(message.imu);
+          MapStillScans();
+        }
+        return;
+      }
+      imu_.push_back(message.imu);
+    } else if (message.kind == io::LogMessage::Kind::kScan) {
+      if (!initialised_) {
+        // Kept: if the interval proves still, these scans were taken at the initial pose.
+        still_scans_.push_back(std::move(message.scan));
+        return;
+      }
+      if (message.scan.stamp_ns < x_.stamp_ns) {
+        ++result_.scans_before_init;
+        return;
+      }
+      scans_.push_back(std::move(message.scan));
+    }
+    while (!scans_.empty() && !imu_.empty() && imu_.back().stamp_ns >= ScanEndStamp(scans_.front())) {
+      ProcessFront();
+    }
+  }
+
+  OdometryResult Finish() {
+    while (!scans_.empty()) ProcessFront();
+    result_.init = init_.Result();
+    result_.map = output_map_.ToCloud();
+    return std::move(result_);
+  }
+
+  OdometryProgress progress;
+
+ private:
+  void Initialise(const ImuSample& last) {
+    const ImuInit& init = init_.Result();
+    x_.stamp_ns = init.stamp_ns;
+    x_.world_from_body = init.world_from_body;
+    x_.gyro_bias_rad_s = init.gyro_bias_rad_s;
+    gravity_ = Eigen::Vector3d(0, 0, -init.gravity_m_s2);
+    p_.setZero();
+    p_.block<3, 3>(kPos, kPos).diagonal().setConstant(1e-8);
+    p_.block<3, 3>(kVel, kVel).diagonal().setConstant(1e-6);
+    // Roll and pitch carry the accelerometer bias's tilt (b_a / g); yaw is the map's choice.
+    const double tilt = o_.accel_bias_prior_m_s2 / init.gravity_m_s2;
+    p_.block<3, 3>(kRot, kRot).diagonal() << tilt * tilt, tilt * tilt, 1e-8;
+    // The still interval measured the gyro bias to its standard error; the
+    // option is a floor (the bias also wanders).
+    const double bg_sigma = std::max(o_.gyro_bias_prior_rad_s,
+                                     init.gyro_rms_rad_s / std::sqrt(static_cast<double>(init.num_samples)));
+    p_.block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(bg_sigma * bg_sigma);
+    p_.block<3, 3>(kAccelBias, kAccelBias).diagonal().setConstant(o_.accel_bias_prior_m_s2 * o_.accel_bias_prior_m_s2);
+    last_imu_ = last;
+    initialised_ = true;
+  }
+
+  // The scans taken during the still interval: the platform stood at the
+  // initial pose, so they go into the map as they are, without registration.
+  // A dense first map (a second of a MID360's rosette instead of one sweep)
+  // keeps the first registrations from pulling the state — one sparse sweep's
+  // planes are biased, and the filter would read that bias as a gyro bias.
+  void MapStillScans() {
+    const int64_t first_imu = init_.FirstStamp();
+    for (Scan& scan : still_scans_) {
+      if (scan.stamp_ns < first_imu) {
+        ++result_.scans_before_init;
+      } else if (ScanEndStamp(scan) <= x_.stamp_ns) {
+        ProcessScan(scan, /*still=*/true);
+      } else {
+        scans_.push_back(std::move(scan));
+      }
+    }
+    still_scans_.clear();
+  }
+
+  // Propagates to end_ns through the buffered IMU samples, recording the poses.
+  void PropagateTo(int64_t end_ns, std::vector<PoseSample>* samples) {
+    samples->assign(1, SampleOf(x_));
+    auto step = [&](const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, int64_t to_ns) {
+      samples->back().rates = Propagate(gyro, accel, to_ns, gravity_, noise_, &x_, &p_);
+      samples->push_back(SampleOf(x_));
+      samples->back().rates = samples->at(samples->size() - 2).rates;
+    };
+    while (!imu_.empty() && imu_.front().stamp_ns <= end_ns) {
+      const ImuSample s = imu_.front();
+      imu_.pop_front();
+      if (s.stamp_ns > x_.stamp_ns) {
+        // Mean of the step's two samples: second-order accurate for smooth motion.
+        step(0.5 * (last_imu_.gyro_rad_s + s.gyro_rad_s), 0.5 * (last_imu_.accel_m_s2 + s.accel_m_s2), s.stamp_ns);
+      }
+      last_imu_ = s;
+    }
+    if (end_ns > x_.stamp_ns) step(last_imu_.gyro_rad_s, last_imu_.accel_m_s2, end_ns);
+  }
+
+  void ProcessFront() {
+    const Scan scan = std::move(scans_.front());
+    scans_.pop_front();
+    ProcessScan(scan, /*still=*/false);
+  }
+
+  void ProcessScan(const Scan& scan, bool still) {
+    const auto t0 = std::chrono::steady_clock::now();
+    int64_t end_ns = ScanEndStamp(scan);
+    std::vector<PoseSample> samples;
+    if (still) {
+      samples.assign(1, SampleOf(x_));  // zero rates: the initial pose at any time
+    } else {
+      end_ns = std::max(end_ns, x_.stamp_ns);
+      PropagateTo(end_ns, &samples);
+    }
+    const std::vector<Eigen::Vector3d> body = DeskewScan(scan, samples, imu_from_lidar_, end_ns);
+
+    ScanDiagnostics d;
+    d.scan_index = static_cast<uint32_t>(result_.trajectory.size());
+    d.stamp_ns = end_ns;
+    d.raw_points = scan.cloud.size();
+    std::vector<Eigen::Vector3d> kept;
+    std::vector<double> kept_intensity;
+    const PointField* intensity = scan.cloud.FindField(fields::kIntensity);
+    kept.reserve(body.size());
+    for (size_t i = 0; i < body.size(); ++i) {
+      const double range = scan.cloud.xyz[i].norm();
+      if (!(range >= o_.min_range_m && range <= o_.max_range_m)) continue;
+      kept.push_back(body[i]);
+      if (intensity != nullptr) kept_intensity.push_back(intensity->values[i]);
+    }
+    const std::vector<Eigen::Vector3d> sparse = VoxelCentroids(kept, o_.scan_voxel_m);
+    d.registered_points = sparse.size();
+    if (!still && map_.size() > 0) {
+      const RegistrationResult r = RegisterScan(sparse, map_, o_, &x_, &p_);
+      d.inliers = r.num_inliers;
+      d.rms_residual_m = r.rms_residual_m;
+      d.degeneracy = r.degeneracy;
+      d.iterations = r.iterations;
+      d.converged = r.converged;
+    }
+    const Eigen::Isometry3d world_from_body = Pose(x_);
+    std::vector<Eigen::Vector3f> world(sparse.size());
+    for (size_t i = 0; i < sparse.size(); ++i) world[i] = (world_from_body * sparse[i]).cast<float>();
+    map_.InsertDownsampled(world, std::vector<uint32_t>(world.size(), d.scan_index), o_.map_voxel_m);
+    TrimMap();
+    for (auto& p : kept) p = world_from_body * p;
+    output_map_.Add(kept, kept_intensity, d.scan_index);
+
+    if (!result_.trajectory.empty()) {
+      result_.distance_m += (world_from_body.translation() - result_.trajectory.back().world_from_body.translation()).norm();
+    }
+    result_.trajectory.push_back({end_ns, world_from_body});
+    AddKeyframe(d.scan_index, end_ns, world_from_body);
+    d.map_points = map_.size();
+    d.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    result_.diagnostics.push_back(d);
+    if (progress) progress(result_.diagnostics.size());
+  }
+
+  // Keeps the registration map to a square of map_radius_m around the platform
+  // (checked when it has moved a quarter of that since the last trim).
+  void TrimMap() {
+    if (o_.map_radius_m <= 0) return;
+    const Eigen::Vector3d p = x_.position_m;
+    if (trimmed_once_ && (p - last_trim_).head<2>().norm() < 0.25 * o_.map_radius_m) return;
+    trimmed_once_ = true;
+    last_trim_ = p;
+    const float big = 1e7f, r = static_cast<float>(o_.map_radius_m);
+    const Eigen::Vector3f c = p.cast<float>();
+    for (int axis = 0; axis < 2; ++axis) {
+      IkdBox below{Eigen::Vector3f::Constant(-big), Eigen::Vector3f::Constant(big)};
+      IkdBox above = below;
+      below.max[axis] = c[axis] - r;
+      above.min[axis] = c[axis] + r;
+      map_.DeleteBox(below);
+      map_.DeleteBox(above);
+    }
+  }
+
+  void AddKeyframe(uint32_t scan_index, int64_t stamp_ns, const Eigen::Isometry3d& pose) {
+    if (!result_.keyframes.empty()) {
+      const Eigen::Isometry3d& last = result_.keyframes.back().world_from_body;
+      const double moved = (pose.translation() - last.translation()).norm();
+      const double turned = Eigen::AngleAxisd(last.linear().transpose() * pose.linear()).angle() * 180.0 / M_PI;
+      if (moved < o_.keyframe_distance_m && turned < o_.keyframe_angle_deg) return;
+    }
+    result_.keyframes.push_back({scan_index, stamp_ns, pose});
+  }
+
+  config::OdometryOptions o_;
+  Eigen::Isometry3d imu_from_lidar_;
+  ImuNoise noise_;
+  ImuInitializer init_;
+  bool initialised_ = false;
+  NavState x_;
+  Covariance15 p_ = Covariance15::Identity();
+  Eigen::Vector3d gravity_ = Eigen::Vector3d::Zero();
+  ImuSample last_imu_;
+  std::deque<ImuSample> imu_;
+  std::deque<Scan> scans_;
+  std::vector<Scan> still_scans_;
+  IkdTree map_;
+  VoxelMap output_map_;
+  bool trimmed_once_ = false;
+  Eigen::Vector3d last_trim_ = Eigen::Vector3d::Zero();
+  OdometryResult result_;
+};
+
+}  // namespace
+
+OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptions& options,
+                           const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress) {
+  std::string why;
+  if (!options.Check(&why)) throw Error("odometry." + why);
+  if (reader.Summary().imu_topic.empty()) {
+    throw Error("odometry: " + reader.Summary().path +
+                " has no IMU topic; LiDAR-only odometry is not implemented yet");
+  }
+  Odometry odometry(options, imu_from_lidar);
+  odometry.progress = progress;
+  io::LogMessage message;
+  bool any_imu = false;
+  while (reader.Next(&message)) {
+    any_imu = any_imu || message.kind == io::LogMessage::Kind::kImu;
+    odometry.Add(message);
+  }
+  if (!any_imu) throw Error("odometry: " + reader.Summary().path + " holds no IMU samples");
+  OdometryResult result = odometry.Finish();
+  if (result.trajectory.empty()) {
+    throw Error("odometry: " + reader.Summary().path + ": no scan after the IMU initialisation (" +
+                std::to_string(result.scans_before_init) + " scans before it)");
+  }
+  return result;
+}
+
+}  // namespace forestinv::odometry

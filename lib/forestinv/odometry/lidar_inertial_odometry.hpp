@@ -1,0 +1,67 @@
+#pragma once
+// LiDAR-inertial odometry over a whole survey log, front-end only: IMU
+// initialisation from the still start, per-IMU-sample propagation of the
+// error-state filter, per-point deskew, scan-to-map registration (iterated
+// ESKF, point-to-plane against the ikd-tree map), map insertion with on-tree
+// voxel downsampling. Scans are processed one by one in time order as soon as
+// the IMU covers them, deterministically: the same log gives the same output
+// on any thread count.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "forestinv/config/odometry_options.hpp"
+#include "forestinv/core/point_cloud.hpp"
+#include "forestinv/io/survey_reader.hpp"
+#include "forestinv/io/tum.hpp"
+#include "forestinv/odometry/imu_init.hpp"
+
+namespace forestinv::odometry {
+
+// What happened to one scan, for the diagnostics CSV.
+struct ScanDiagnostics {
+  uint32_t scan_index = 0;  // among the scans processed
+  int64_t stamp_ns = 0;     // end of the sweep: the pose's time
+  size_t raw_points = 0;
+  size_t registered_points = 0;  // after range cut and voxel downsampling
+  size_t inliers = 0;            // matched to a map plane
+  double rms_residual_m = 0;
+  double degeneracy = 0;  // smallest eigenvalue of the pose information (see RegistrationResult)
+  int iterations = 0;
+  bool converged = false;
+  double time_ms = 0;       // wall-clock time to process it
+  size_t map_points = 0;    // registration map size after inserting it
+};
+
+struct Keyframe {
+  uint32_t scan_index = 0;
+  int64_t stamp_ns = 0;
+  Eigen::Isometry3d world_from_body = Eigen::Isometry3d::Identity();
+};
+
+struct OdometryResult {
+  ImuInit init;
+  // Body (IMU) poses at the end of every processed scan, in the map frame: the
+  // body frame at initialisation, levelled (z up).
+  std::vector<io::StampedPose> trajectory;
+  std::vector<Keyframe> keyframes;
+  std::vector<ScanDiagnostics> diagnostics;
+  // Deskewed points placed with the estimated poses, one per output_voxel_m
+  // voxel, with "intensity" and "scan_index".
+  PointCloud map;
+  size_t scans_before_init = 0;  // scans skipped while the IMU initialised
+  double distance_m = 0;         // path length of the trajectory
+};
+
+// Called after each scan with the scans processed so far.
+using OdometryProgress = std::function<void(size_t scans_done)>;
+
+// Runs over the whole log. imu_from_lidar: the LiDAR pose in the IMU frame
+// (input.imu_from_lidar_xyz_qxyzw). Throws Error when the log has no IMU (a
+// LiDAR-only mode is not implemented yet), when it starts moving, or when no
+// scan follows the initialisation.
+OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptions& options,
+                           const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress = {});
+
+}  // namespace forestinv::odometry

@@ -1,0 +1,130 @@
+#include "forestinv/odometry/scan_registration.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "forestinv/odometry/so3.hpp"
+
+namespace forestinv::odometry {
+
+namespace {
+
+using Row6 = Eigen::Matrix<double, 1, 6>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+struct Match {
+  bool ok = false;
+  Row6 jacobian = Row6::Zero();  // d r / d(δp, δθ)
+  double residual_m = 0;
+};
+
+// The error-state index of pose component k (0–2 position, 3–5 rotation).
+int PoseIndex(int k) { return k < 3 ? kPos + k : kRot + (k - 3); }
+
+void MatchPoints(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
+                 const config::OdometryOptions& o, const NavState& x, std::vector<Match>* matches) {
+  const size_t k = static_cast<size_t>(o.plane_neighbours);
+  const float reach = static_cast<float>(o.plane_max_neighbour_distance_m);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points_body.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<IkdNeighbour> neighbours;
+    Plane plane;
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      Match& m = (*matches)[i];
+      m.ok = false;
+      const Eigen::Vector3d& p = points_body[i];
+      const Eigen::Vector3d q = x.world_from_body * p + x.position_m;
+      map.KNearest(q.cast<float>(), static_cast<int>(k), &neighbours, reach);
+      if (neighbours.size() < k || !FitPlane(neighbours, &plane)) continue;
+      if (plane.thickness_m > o.plane_max_thickness_m) continue;
+      const double res = plane.normal.dot(q) + plane.offset;
+      if (std::abs(res) > o.max_residual_m) continue;
+      m.ok = true;
+      m.residual_m = res;
+      m.jacobian.head<3>() = plane.normal.transpose();
+      // q(δθ) = R·Exp(δθ)·p + t ≈ R p − R [p]× δθ.
+      m.jacobian.tail<3>() = -plane.normal.transpose() * x.world_from_body * Skew(p);
+    }
+  });
+}
+
+}  // namespace
+
+bool FitPlane(const std::vector<IkdNeighbour>& points, Plane* plane) {
+  if (points.size() < 3) return false;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centroid += p.point.cast<double>();
+  centroid /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p.point.cast<double>() - centroid;
+    scatter += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  // Collinear points (second eigenvalue ~ 0) leave the normal's direction free.
+  if (!(eig.eigenvalues()(1) > 1e-10 * std::max(1.0, eig.eigenvalues()(2)))) return false;
+  plane->normal = eig.eigenvectors().col(0);
+  plane->offset = -plane->normal.dot(centroid);
+  plane->thickness_m = 0;
+  for (const auto& p : points) {
+    plane->thickness_m = std::max(plane->thickness_m, std::abs(plane->normal.dot(p.point.cast<double>()) + plane->offset));
+  }
+  return true;
+}
+
+RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
+                                const config::OdometryOptions& o, NavState* state, Covariance15* covariance) {
+  RegistrationResult result;
+  result.num_points = points_body.size();
+  const NavState prior = *state;
+  const Covariance15 prior_information = covariance->inverse();
+  const double weight = 1.0 / (o.point_noise_m * o.point_noise_m);
+  const double rotation_tol_rad = o.converge_rotation_deg * M_PI / 180.0;
+  std::vector<Match> matches(points_body.size());
+  Covariance15 information = prior_information;
+  bool have_update = false;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    MatchPoints(points_body, map, o, *state, &matches);
+    Matrix6 hth = Matrix6::Zero();
+    Vector6 htr = Vector6::Zero();
+    size_t inliers = 0;
+    double sum_sq = 0;
+    for (const Match& m : matches) {  // in point order: the same sums on any thread count
+      if (!m.ok) continue;
+      hth.noalias() += m.jacobian.transpose() * m.jacobian;
+      htr.noalias() += m.jacobian.transpose() * m.residual_m;
+      sum_sq += m.residual_m * m.residual_m;
+      ++inliers;
+    }
+    result.iterations = it + 1;
+    result.num_inliers = inliers;
+    result.rms_residual_m = inliers > 0 ? std::sqrt(sum_sq / static_cast<double>(inliers)) : 0.0;
+    // Six unknowns need six constraints; with fewer, keep the IMU prediction.
+    if (inliers < 6) break;
+    result.degeneracy = Eigen::SelfAdjointEigenSolver<Matrix6>(hth * weight, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    information = prior_information;
+    ErrorVector15 rhs = -prior_information * BoxMinus(*state, prior);
+    for (int a = 0; a < 6; ++a) {
+      rhs(PoseIndex(a)) -= weight * htr(a);
+      for (int b = 0; b < 6; ++b) information(PoseIndex(a), PoseIndex(b)) += weight * hth(a, b);
+    }
+    const ErrorVector15 delta = information.ldlt().solve(rhs);
+    *state = BoxPlus(*state, delta);
+    have_update = true;
+    if (delta.segment<3>(kPos).norm() < o.converge_translation_m &&
+        delta.segment<3>(kRot).norm() < rotation_tol_rad) {
+      result.converged = true;
+      break;
+    }
+  }
+  if (have_update) {
+    const Covariance15 posterior = information.inverse();
+    *covariance = 0.5 * (posterior + posterior.transpose());
+  }
+  return result;
+}
+
+}  // namespace forestinv::odometry

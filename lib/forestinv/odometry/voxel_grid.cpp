@@ -1,0 +1,62 @@
+#include "forestinv/odometry/voxel_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "forestinv/core/error.hpp"
+
+namespace forestinv::odometry {
+
+uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel_m) {
+  constexpr int64_t kOffset = int64_t{1} << 20;
+  constexpr int64_t kMask = (int64_t{1} << 21) - 1;
+  uint64_t key = 0;
+  for (int a = 0; a < 3; ++a) {
+    const int64_t v = static_cast<int64_t>(std::floor(p[a] / voxel_m)) + kOffset;
+    if (v < 0 || v > kMask) throw Error("odometry: a point lies too far from the origin for the voxel grid");
+    key = (key << 21) | static_cast<uint64_t>(v);
+  }
+  return key;
+}
+
+std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& points, double voxel_m) {
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
+  for (size_t i = 0; i < points.size(); ++i) keyed[i] = {VoxelKey(points[i], voxel_m), static_cast<uint32_t>(i)};
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<Eigen::Vector3d> out;
+  for (size_t i = 0; i < keyed.size();) {
+    size_t j = i;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (; j < keyed.size() && keyed[j].first == keyed[i].first; ++j) sum += points[keyed[j].second];
+    out.push_back(sum / static_cast<double>(j - i));
+    i = j;
+  }
+  return out;
+}
+
+VoxelMap::VoxelMap(double voxel_m) : voxel_m_(voxel_m) {
+  if (!(voxel_m > 0)) throw Error("odometry: output voxel size must be > 0");
+}
+
+void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
+                   uint32_t scan_index) {
+  for (size_t i = 0; i < points_world.size(); ++i) {
+    const auto [it, inserted] = index_.emplace(VoxelKey(points_world[i], voxel_m_), static_cast<uint32_t>(xyz_.size()));
+    if (!inserted) continue;
+    xyz_.push_back(points_world[i]);
+    intensity_.push_back(intensity.empty() ? 0.0f : static_cast<float>(intensity[i]));
+    scan_index_.push_back(scan_index);
+  }
+}
+
+PointCloud VoxelMap::ToCloud() const {
+  PointCloud cloud;
+  cloud.xyz = xyz_;
+  auto& intensity = cloud.AddField("intensity", FieldType::kFloat32);
+  auto& scan = cloud.AddField("scan_index", FieldType::kUInt32);
+  intensity.assign(intensity_.begin(), intensity_.end());
+  scan.assign(scan_index_.begin(), scan_index_.end());
+  return cloud;
+}
+
+}  // namespace forestinv::odometry

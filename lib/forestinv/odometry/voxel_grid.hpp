@@ -1,0 +1,43 @@
+#pragma once
+// Voxel grids for the odometry: the centroid downsampling of a scan before
+// registration (averaging a voxel's points also averages their range noise),
+// and the output map, which keeps the first point seen in each voxel with its
+// fields, so it stops growing once an area is mapped.
+#include <Eigen/Core>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "forestinv/core/point_cloud.hpp"
+
+namespace forestinv::odometry {
+
+// Packs a voxel's integer coordinates (each within ±2^20 voxels of the origin) into one key.
+uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel_m);
+
+// The centroid of each occupied voxel, ordered by voxel key: the result does
+// not depend on hashing, only on the points.
+std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& points, double voxel_m);
+
+// The output map: one point per voxel of voxel_m, the first added, with its
+// intensity and scan index.
+class VoxelMap {
+ public:
+  explicit VoxelMap(double voxel_m);
+  // Adds points (world frame) from scan `scan_index`; intensity may be empty.
+  void Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
+           uint32_t scan_index);
+  size_t size() const { return xyz_.size(); }
+  // Points in the order they entered, with fields "intensity" (float32) and
+  // "scan_index" (uint32).
+  PointCloud ToCloud() const;
+
+ private:
+  double voxel_m_;
+  std::unordered_map<uint64_t, uint32_t> index_;
+  std::vector<Eigen::Vector3d> xyz_;
+  std::vector<float> intensity_;
+  std::vector<uint32_t> scan_index_;
+};
+
+}  // namespace forestinv::odometry
