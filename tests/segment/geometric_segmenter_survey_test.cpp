@@ -27,21 +27,32 @@ namespace {
 
 using ::forestinv::testing::ScratchDir;
 
+// Lower bounds per survey: IoU of ground and trunk, mean IoU over ground, trunk
+// and foliage (the classes these small plots hold in numbers: "other", logs
+// and rocks, has 2–72 points in them), and the RMS of the height above the
+// provisional ground against the true DEM on true ground points (m, an upper bound).
+struct Bounds {
+  double ground_iou, trunk_iou, miou3, ground_rms_m;
+};
 struct Survey {
   const char* name;
   const char* preset;
   std::vector<std::string> overrides;
+  Bounds bounds;
 };
 const Survey kSurveys[] = {
     {"DemoSmall", "demo-small",
      {"scene.margin_m=4", "platform.duration_s=12", "platform.still_start_s=1", "sensor.points_per_second=60000",
-      "run.threads=2"}},
+      "run.threads=2"},
+     {0.95, 0.88, 0.92, 0.03}},
     {"Slope20Deg", "slope-20deg",
      {"scene.plot_size_x_m=16", "scene.plot_size_y_m=16", "scene.margin_m=4", "platform.duration_s=12",
-      "platform.still_start_s=1", "sensor.points_per_second=60000", "run.threads=2"}},
+      "platform.still_start_s=1", "sensor.points_per_second=60000", "run.threads=2"},
+     {0.95, 0.85, 0.91, 0.035}},
     {"DenseConiferUnderstory", "dense-conifer-understory",
      {"scene.plot_size_x_m=16", "scene.plot_size_y_m=16", "scene.margin_m=4", "platform.duration_s=12",
-      "platform.still_start_s=1", "sensor.points_per_second=60000", "run.threads=2"}},
+      "platform.still_start_s=1", "sensor.points_per_second=60000", "run.threads=2"},
+     {0.90, 0.91, 0.90, 0.03}},
 };
 
 struct SurveyData {
@@ -107,14 +118,43 @@ TEST_P(GeometricSegmenterSurveyTest, IoUAgainstTruth) {
   double sum = 0, sum_sq = 0;
   int64_t n = 0;
   for (size_t i = 0; i < h.size(); ++i) {
-    if (data.truth[i] != static_cast<uint8_t>(SemanticClass::kGround) || !std::isfinite(h[i])) continue;
+    if (data.truth[i] != static_cast<uint8_t>(SemanticClass::kGround) || !std::isfinite(h[i]) ||
+        !std::isfinite(data.true_height_m[i])) {
+      continue;  // the DEM raster ends a little short of the terrain mesh
+    }
     const double e = h[i] - data.true_height_m[i];
     sum += e;
     sum_sq += e * e;
     ++n;
   }
-  std::printf("ground height error on true ground: bias %+.3f m, RMS %.3f m over %lld points\n", sum / n,
-              std::sqrt(sum_sq / n), static_cast<long long>(n));
+  const double rms = std::sqrt(sum_sq / n);
+  std::printf("ground height error on true ground: bias %+.3f m, RMS %.3f m over %lld points\n", sum / n, rms,
+              static_cast<long long>(n));
+  const double miou3 = (m.iou[1] + m.iou[2] + m.iou[3]) / 3;
+  std::printf("mIoU over ground, trunk, foliage: %.3f\n", miou3);
+  const Bounds& b = kSurveys[GetParam()].bounds;
+  EXPECT_GE(m.iou[static_cast<int>(SemanticClass::kGround)], b.ground_iou);
+  EXPECT_GE(m.iou[static_cast<int>(SemanticClass::kTrunk)], b.trunk_iou);
+  EXPECT_GE(m.precision[static_cast<int>(SemanticClass::kTrunk)], 0.97);  // what clustering needs most
+  EXPECT_GE(miou3, b.miou3);
+  EXPECT_LE(rms, b.ground_rms_m);
+  EXPECT_GT(n, 10000);
+}
+
+TEST(GeometricSegmenterSurveyTest, IdenticalForOneAndTwoThreads) {
+  const SurveyData& data = Data(2);  // the densest clutter
+  std::vector<uint8_t> one, two;
+  std::vector<float> h1, h2;
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    one = SegmentGeometric(data.map, config::SegmentOptions(), nullptr, &h1);
+  }
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    two = SegmentGeometric(data.map, config::SegmentOptions(), nullptr, &h2);
+  }
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(h1, h2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Surveys, GeometricSegmenterSurveyTest,

@@ -1,0 +1,99 @@
+#include "forestinv/segment/map_labels.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "forestinv/core/error.hpp"
+#include "forestinv/core/semantic_class.hpp"
+#include "forestinv/io/las_classes.hpp"
+
+namespace forestinv::segment {
+
+namespace {
+
+// io/las_classes.hpp's mapping, on its constants. (SemanticFromLasClass itself
+// lives in forestinv_io, which this module does not link.)
+SemanticClass FromLasCode(int code) {
+  switch (code) {
+    case io::kLasNeverClassified:
+    case io::kLasUnclassified:
+      return SemanticClass::kUnlabelled;
+    case io::kLasGround:
+      return SemanticClass::kGround;
+    case io::kLasLowVegetation:
+    case io::kLasMediumVegetation:
+    case io::kLasHighVegetation:
+      return SemanticClass::kFoliage;
+    case io::kLasTrunk:
+      return SemanticClass::kTrunk;
+    default:
+      return SemanticClass::kOther;
+  }
+}
+
+}  // namespace
+
+const char* LabelSourceName(LabelSource source) {
+  switch (source) {
+    case LabelSource::kNone: return "none";
+    case LabelSource::kLabelField: return "label field";
+    case LabelSource::kClassification: return "LAS classification";
+  }
+  return "?";
+}
+
+LabelSource FindLabelSource(const PointCloud& cloud) {
+  if (cloud.HasField("label")) return LabelSource::kLabelField;
+  if (const PointField* cls = cloud.FindField("classification")) {
+    for (double v : cls->values) {
+      if (v != io::kLasNeverClassified && v != io::kLasUnclassified) return LabelSource::kClassification;
+    }
+  }
+  return LabelSource::kNone;
+}
+
+std::vector<uint8_t> LabelsFromCloud(const PointCloud& cloud, LabelSource source) {
+  std::vector<uint8_t> labels(cloud.size());
+  if (source == LabelSource::kLabelField) {
+    const std::vector<double>& values = cloud.Field("label");
+    for (size_t i = 0; i < labels.size(); ++i) {
+      const double v = values[i];
+      if (!(v >= 0 && v < kNumSemanticClasses) || v != std::floor(v)) {
+        throw Error("segment: point " + std::to_string(i) + " has label " + std::to_string(v) +
+                    ", not a class 0..4 (0 unlabelled, 1 ground, 2 trunk, 3 foliage, 4 other)");
+      }
+      labels[i] = static_cast<uint8_t>(v);
+    }
+  } else if (source == LabelSource::kClassification) {
+    const std::vector<double>& values = cloud.Field("classification");
+    for (size_t i = 0; i < labels.size(); ++i) {
+      labels[i] = static_cast<uint8_t>(FromLasCode(static_cast<int>(values[i])));
+    }
+  } else {
+    throw Error("segment: the cloud carries no labels (no label field, no LAS classification beyond 0 and 1)");
+  }
+  return labels;
+}
+
+MapLabels LabelMap(const PointCloud& map, const config::SegmentOptions& options) {
+  std::string why;
+  if (!options.Check(&why)) throw Error("segment." + why);
+  MapLabels out;
+  const LabelSource source = FindLabelSource(map);
+  if (options.method == "labels" || (options.method == "auto" && source != LabelSource::kNone)) {
+    if (source == LabelSource::kNone) {
+      throw Error(
+          "segment.method = labels, but the cloud has no label field and no LAS classification beyond 0 and 1; "
+          "use method auto or geometric");
+    }
+    out.method = "labels";
+    out.source = source;
+    out.labels = LabelsFromCloud(map, source);
+    return out;
+  }
+  out.method = "geometric";
+  out.labels = SegmentGeometric(map, options, &out.stats);
+  return out;
+}
+
+}  // namespace forestinv::segment
