@@ -1,5 +1,7 @@
 #include "forestinv/eval/trajectory_metrics.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -144,8 +146,9 @@ TrajectoryMetrics EvaluateTrajectory(const std::vector<TimedPose>& estimate, con
   m.num_associated = pairs.size();
   if (pairs.size() < 3) {
     throw Error("evaluate trajectory: only " + std::to_string(pairs.size()) + " of " +
-                std::to_string(estimate.size()) + " estimate poses fall within the truth's time span " +
-                "(are both files in the same clock?)");
+                std::to_string(estimate.size()) + " estimate poses have truth on both sides within " +
+                fmt::format("{:.3f}", options.max_time_gap_ns * 1e-9) +
+                " s (is the truth sparser than the time-gap limit, or in another clock?)");
   }
   if (options.align) {
     std::vector<Eigen::Vector3d> x, y;
