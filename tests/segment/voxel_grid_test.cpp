@@ -68,6 +68,28 @@ TEST(VoxelGridTest, NeighboursAreTheBallOfVoxelsAndFindAgrees) {
   EXPECT_EQ(grid.Find(100000, 0, 0), -1);
 }
 
+// Two clusters 600 m apart at 0.1 m: 36 M columns, beyond the dense table, so
+// the columns are hashed; the neighbours must be the same ball.
+TEST(VoxelGridTest, SparseWideMapsUseTheHashedColumns) {
+  auto points = RandomPoints(1500, 1.0, Eigen::Vector3d::Zero(), 4);
+  const auto far = RandomPoints(1500, 1.0, Eigen::Vector3d(600, 600, 3), 5);
+  points.insert(points.end(), far.begin(), far.end());
+  const VoxelGrid grid(points, 0.1);
+  for (size_t v = 0; v < grid.num_voxels(); v += 29) {
+    const Eigen::Vector3i c = grid.Cell(v);
+    std::set<size_t> got, want;
+    grid.ForEachNeighbour(v, 2, 6, [&](size_t u) { got.insert(u); });
+    for (size_t u = 0; u < grid.num_voxels(); ++u) {
+      if ((grid.Cell(u) - c).squaredNorm() <= 6) want.insert(u);
+    }
+    EXPECT_EQ(got, want) << "voxel " << v;
+  }
+  for (size_t i = 0; i < points.size(); i += 97) {
+    const uint32_t v = grid.voxel_of_point()[i];
+    EXPECT_LE((points[i] - grid.Centre(v)).cwiseAbs().maxCoeff(), 0.05 + 1e-6);
+  }
+}
+
 TEST(VoxelGridTest, SameLayoutForOneAndTwoThreads) {
   const auto points = RandomPoints(200000, 5.0, Eigen::Vector3d::Zero(), 3);
   std::vector<uint32_t> one, two;

@@ -65,7 +65,17 @@ class VoxelGrid {
   }
   static uint64_t ColumnKey(int64_t x, int64_t y) { return (static_cast<uint64_t>(x) << 21) | static_cast<uint64_t>(y); }
   // Voxels [first, last) of column (x, y), or an empty range.
-  std::pair<uint32_t, uint32_t> Column(int64_t x, int64_t y) const;
+  std::pair<uint32_t, uint32_t> Column(int64_t x, int64_t y) const {
+    if (!dense_columns_.empty()) {
+      const size_t c = static_cast<size_t>(x) * extent_.y() + y;
+      return {dense_columns_[c], dense_columns_[c + 1]};
+    }
+    return HashedColumn(x, y);
+  }
+  std::pair<uint32_t, uint32_t> HashedColumn(int64_t x, int64_t y) const;
+  // Sorts the points by (key, index): a counting sort by column, then by z within
+  // each column, when the columns fit a dense table; else a comparison sort.
+  void SortPoints(const std::vector<Eigen::Vector3d>& points, std::vector<uint64_t>* point_keys);
 
   double voxel_size_m_ = 1;
   Eigen::Vector3d origin_m_ = Eigen::Vector3d::Zero();  // minimum corner: cells are non-negative
@@ -75,6 +85,9 @@ class VoxelGrid {
   std::vector<uint32_t> point_order_;                    // input indices sorted by (key, index)
   std::vector<uint32_t> voxel_of_point_;
   std::vector<VoxelMoments> moments_;
+  // Column (x, y) → its voxels: a dense table [x · extent_y + y] of first voxels
+  // (one extra entry) when the box has at most kMaxDenseColumns columns, else a hash.
+  std::vector<uint32_t> dense_columns_;
   std::unordered_map<uint64_t, std::pair<uint32_t, uint32_t>> columns_;
 };
 
