@@ -7,8 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <iterator>
 #include <string>
 #include <vector>
@@ -68,14 +66,10 @@ const SurveyData& Data(int which) {
     const Survey& survey = kSurveys[which];
     const ScratchDir dir;
     const auto start = std::chrono::steady_clock::now();
-    std::string sim = (dir.path() / "sim").string();
-    // FORESTINV_SEG_SIM_CACHE keeps the simulated surveys between runs while tuning.
-    if (const char* cache = std::getenv("FORESTINV_SEG_SIM_CACHE")) sim = std::string(cache) + "/" + survey.name;
-    if (!std::filesystem::exists(sim + "/truth_map.pcd")) {
-      pipeline::Simulate(
-          config::ResolveSections<config::SimConfig>(pipeline::FindSimPreset(survey.preset), survey.overrides), sim,
-          true);
-    }
+    const std::string sim = (dir.path() / "sim").string();
+    pipeline::Simulate(
+        config::ResolveSections<config::SimConfig>(pipeline::FindSimPreset(survey.preset), survey.overrides), sim,
+        false);
     SurveyData& d = data[which];
     d.map = io::ReadPointCloud(sim + "/truth_map.pcd");
     const Raster dem = io::ReadGeoTiff(sim + "/dem.tif");
