@@ -9,10 +9,7 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 
-#include "forestinv/config/option_visitor.hpp"
 #include "forestinv/config/sectioned_config.hpp"
 #include "forestinv/core/error.hpp"
 #include "forestinv/pipeline/simulate.hpp"
@@ -52,22 +49,14 @@ OdometryResult RunOnSurvey(const std::string& survey, int threads) {
   tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
   const config::InputOptions input = SimInput();
   auto reader = io::OpenSurvey(survey + "/survey.bag", input);
-  config::OdometryOptions options;
-  if (const char* env = std::getenv("ODO_JSON")) config::FromJson(nlohmann::json::parse(env), "odometry.", &options);
-  return RunOdometry(*reader, options, ImuFromLidar(input));
+  return RunOdometry(*reader, config::OdometryOptions(), ImuFromLidar(input));
 }
 
 class OdometrySurveyTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new ::forestinv::testing::ScratchDir();
-    const char* keep = std::getenv("ODO_SURVEY");
-    if (keep != nullptr && std::filesystem::exists(std::string(keep) + "/survey.bag")) {
-      survey_ = keep;
-    } else {
-      survey_ = SimulateSurvey(*dir_, "loop", {});
-      if (keep != nullptr) std::filesystem::copy(survey_, keep);
-    }
+    survey_ = SimulateSurvey(*dir_, "loop", {});
     const auto t0 = std::chrono::steady_clock::now();
     result_ = new OdometryResult(RunOnSurvey(survey_, 2));
     elapsed_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -104,21 +93,7 @@ TEST_F(OdometrySurveyTest, TrajectoryAgainstTruth) {
       r.trajectory.size(), r.scans_before_init, r.distance_m, ate.rmse_m * 100, ate.mean_m * 100, ate.max_m * 100,
       ate.rotation_rmse_deg, ate.first_pose_aligned_max_m * 100, sum_ms / r.diagnostics.size(), max_ms, double(inliers) / r.diagnostics.size(),
       r.keyframes.size(), r.map.size(), elapsed_s_);
-  for (int shift_ms : {-50, -20, -10, -5, 0, 5, 10, 20, 50}) {
-    auto shifted = r.trajectory;
-    for (auto& p : shifted) p.stamp_ns += shift_ms * 1000000LL;
-    const testing::Ate a = testing::ComputeAte(shifted, truth);
-    std::printf("DEBUG shift %d ms: rot %.3f deg ate %.2f cm\n", shift_ms, a.rotation_rmse_deg, a.rmse_m * 100);
-  }
-  for (size_t i = 0; i < 40; i += 1) {
-    const auto t0 = testing::TruthAt(truth, r.trajectory[0].stamp_ns);
-    const auto ti = testing::TruthAt(truth, r.trajectory[i].stamp_ns);
-    const Eigen::Matrix3d tr = t0.linear().transpose() * ti.linear();
-    const Eigen::Matrix3d er = r.trajectory[0].world_from_body.linear().transpose() * r.trajectory[i].world_from_body.linear();
-    const Eigen::Vector3d e = Eigen::AngleAxisd(tr.transpose() * er).axis() * Eigen::AngleAxisd(tr.transpose() * er).angle() * 180 / M_PI;
-    std::printf("DEBUG %zu: t %.3f rot err %.3f %.3f %.3f deg, pos err %.2f cm, truth moved %.2f cm, inl %zu rms %.3f it %d\n", i, (r.trajectory[i].stamp_ns - truth[0].stamp_ns) * 1e-9, e.x(), e.y(), e.z(), ((r.trajectory[0].world_from_body.inverse() * r.trajectory[i].world_from_body).translation() - (t0.inverse() * ti).translation()).norm() * 100, (t0.inverse() * ti).translation().norm() * 100, r.diagnostics[i].inliers, r.diagnostics[i].rms_residual_m, r.diagnostics[i].iterations);
-  }
-  ASSERT_GE(r.trajectory.size(), 150u);
+  ASSERT_GE(r.trajectory.size(), 190u);
   EXPECT_GT(r.distance_m, 5.0);
   EXPECT_LE(ate.rmse_m, 0.02);
   EXPECT_LE(ate.max_m, 0.10);
@@ -151,6 +126,39 @@ TEST_F(OdometrySurveyTest, SameResultOnOneThread) {
     EXPECT_TRUE(one.trajectory[i].world_from_body.isApprox(result_->trajectory[i].world_from_body, 0)) << i;
   }
   EXPECT_EQ(one.map.size(), result_->map.size());
+}
+
+// A reader that starts a log late: as if the recording began mid-drive.
+class LateStart final : public io::SurveyReader {
+ public:
+  LateStart(std::unique_ptr<io::SurveyReader> inner, double skip_s) : inner_(std::move(inner)) {
+    skip_until_ns_ = inner_->Summary().start_ns + static_cast<int64_t>(skip_s * 1e9);
+  }
+  const io::LogSummary& Summary() const override { return inner_->Summary(); }
+  const io::ReadStats& Stats() const override { return inner_->Stats(); }
+  bool Next(io::LogMessage* message) override {
+    while (inner_->Next(message)) {
+      if (message->stamp_ns >= skip_until_ns_) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::unique_ptr<io::SurveyReader> inner_;
+  int64_t skip_until_ns_ = 0;
+};
+
+// A log that starts while the vehicle drives over bumps: no attitude can be
+// found from gravity, and the error says why.
+TEST_F(OdometrySurveyTest, ALogThatStartsMovingIsAClearError) {
+  const config::InputOptions input = SimInput();
+  LateStart reader(io::OpenSurvey(survey_ + "/survey.bag", input), 8.0);
+  try {
+    RunOdometry(reader, config::OdometryOptions(), ImuFromLidar(input));
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("starts moving"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

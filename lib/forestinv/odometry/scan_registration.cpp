@@ -104,7 +104,9 @@ RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body,
     result.rms_residual_m = inliers > 0 ? std::sqrt(sum_sq / static_cast<double>(inliers)) : 0.0;
     // Six unknowns need six constraints; with fewer, keep the IMU prediction.
     if (inliers < 6) break;
-    result.degeneracy = Eigen::SelfAdjointEigenSolver<Matrix6>(hth * weight, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    const Eigen::SelfAdjointEigenSolver<Matrix6> eig(hth * weight);
+    result.degeneracy = eig.eigenvalues()(0);
+    result.degenerate_direction = eig.eigenvectors().col(0);
     information = prior_information;
     ErrorVector15 rhs = -prior_information * BoxMinus(*state, prior);
     for (int a = 0; a < 6; ++a) {

@@ -29,6 +29,8 @@ struct RegistrationResult {
   // rotation in rad): small when the geometry leaves a direction unobserved
   // (open ground: horizontal translation; a corridor: along it).
   double degeneracy = 0;
+  // Its eigenvector (δp, δθ): the direction the scan constrains least.
+  Eigen::Matrix<double, 6, 1> degenerate_direction = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
 // A plane through points: unit normal n and offset d with n·x + d = 0.

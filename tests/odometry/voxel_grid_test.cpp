@@ -1,0 +1,58 @@
+// Voxel grids: centroids per voxel against a brute-force grouping; the output
+// map keeps the first point of each voxel with its fields.
+#include "forestinv/odometry/voxel_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <tuple>
+
+namespace forestinv::odometry {
+namespace {
+
+TEST(VoxelCentroids, MatchBruteForceGrouping) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-3, 3);
+  std::vector<Eigen::Vector3d> points(5000);
+  for (auto& p : points) p = Eigen::Vector3d(u(rng), u(rng), u(rng));
+  const double voxel = 0.5;
+  std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> groups;
+  for (const auto& p : points) {
+    auto& g = groups[{int(std::floor(p.x() / voxel)), int(std::floor(p.y() / voxel)), int(std::floor(p.z() / voxel))}];
+    if (g.second == 0) g.first.setZero();
+    g.first += p;
+    ++g.second;
+  }
+  const auto centroids = VoxelCentroids(points, voxel);
+  ASSERT_EQ(centroids.size(), groups.size());
+  for (const auto& c : centroids) {
+    const auto key = std::make_tuple(int(std::floor(c.x() / voxel)), int(std::floor(c.y() / voxel)),
+                                     int(std::floor(c.z() / voxel)));
+    ASSERT_EQ(groups.count(key), 1u);
+    EXPECT_LT((c - groups[key].first / groups[key].second).norm(), 1e-12);
+  }
+  // Input order does not matter.
+  std::vector<Eigen::Vector3d> reversed(points.rbegin(), points.rend());
+  const auto again = VoxelCentroids(reversed, voxel);
+  ASSERT_EQ(again.size(), centroids.size());
+  for (size_t i = 0; i < again.size(); ++i) EXPECT_LT((again[i] - centroids[i]).norm(), 1e-12);
+}
+
+TEST(VoxelMap, KeepsTheFirstPointPerVoxelWithItsFields) {
+  VoxelMap map(0.1);
+  map.Add({Eigen::Vector3d(0.01, 0.01, 0.01), Eigen::Vector3d(0.5, 0, 0)}, {10, 20}, 0);
+  map.Add({Eigen::Vector3d(0.05, 0.05, 0.05), Eigen::Vector3d(0.9, 0, 0)}, {30, 40}, 1);
+  const PointCloud cloud = map.ToCloud();
+  ASSERT_EQ(cloud.size(), 3u);
+  cloud.CheckConsistent();
+  EXPECT_EQ(cloud.xyz[0], Eigen::Vector3d(0.01, 0.01, 0.01));
+  EXPECT_EQ(cloud.Field("intensity")[0], 10);
+  EXPECT_EQ(cloud.Field("scan_index")[0], 0);
+  EXPECT_EQ(cloud.Field("intensity")[2], 40);
+  EXPECT_EQ(cloud.Field("scan_index")[2], 1);
+}
+
+}  // namespace
+}  // namespace forestinv::odometry
