@@ -40,7 +40,8 @@ std::vector<eval::EstimatedTree> ReadEstimatedTrees(const std::string& path) {
   const auto id = t.Integers("tree_id");
   const auto x = t.Doubles("x_m"), y = t.Doubles("y_m"), dbh = t.Doubles("dbh_cm");
   const auto height = t.DoublesOr("height_m", std::nan(""));
-  const auto quality = t.HasColumn("quality") ? t.Strings("quality") : std::vector<std::string>(t.NumRows(), "ok");
+  const auto quality =
+      t.HasColumn("quality") ? t.Strings("quality") : std::vector<std::string>(t.NumRows(), "ok");
   std::vector<eval::EstimatedTree> trees(t.NumRows());
   for (size_t r = 0; r < trees.size(); ++r) {
     trees[r] = {id[r], x[r], y[r], dbh[r], height[r], quality[r]};
@@ -155,7 +156,8 @@ int RunInventory(const InventoryArgs& a) {
                                 a.trees_path, truth.size(), a.truth_path);
   out += fmt::format("  matched within {:.2f} m; truth counted from DBH >= {:.1f} cm", a.options.radius_m,
                      a.options.min_dbh_cm);
-  if (a.options.min_visible_fraction > 0) out += fmt::format(", visible >= {:.2f}", a.options.min_visible_fraction);
+  if (a.options.min_visible_fraction > 0)
+    out += fmt::format(", visible >= {:.2f}", a.options.min_visible_fraction);
   if (std::isfinite(a.options.max_dbh_difference_cm)) {
     out += fmt::format(", |DBH difference| <= {:.1f} cm", a.options.max_dbh_difference_cm);
   }
@@ -178,7 +180,8 @@ int RunInventory(const InventoryArgs& a) {
   out += fmt::format("  {:<26}{:>10.2f} m\n", "RMSE", m.height_rmse_m);
   out += fmt::format("  {:<26}{:>10.2f} m\n", "bias (estimate - truth)", m.height_bias_m);
   if (!missed.empty()) out += "\nmissed truth trees: " + IdList(missed) + "\n";
-  if (!false_pos.empty()) out += (missed.empty() ? "\n" : "") + std::string("false positives: ") + IdList(false_pos) + "\n";
+  if (!false_pos.empty())
+    out += (missed.empty() ? "\n" : "") + std::string("false positives: ") + IdList(false_pos) + "\n";
   std::cout << out;
   return 0;
 }
@@ -196,8 +199,9 @@ nlohmann::json StatsJson(const eval::ErrorStats& s) {
 }
 
 std::string StatsRow(const std::string& name, const eval::ErrorStats& s, int decimals) {
-  return fmt::format("  {:<22}{:>10.{}f}{:>10.{}f}{:>10.{}f}{:>10.{}f}{:>10.{}f}{:>10.{}f}\n", name, s.rmse, decimals,
-                     s.mean, decimals, s.median, decimals, s.stddev, decimals, s.min, decimals, s.max, decimals);
+  return fmt::format("  {:<22}{:>10.{}f}{:>10.{}f}{:>10.{}f}{:>10.{}f}{:>10.{}f}{:>10.{}f}\n", name, s.rmse,
+                     decimals, s.mean, decimals, s.median, decimals, s.stddev, decimals, s.min, decimals,
+                     s.max, decimals);
 }
 
 int RunTrajectory(TrajectoryArgs a) {
@@ -215,7 +219,9 @@ int RunTrajectory(TrajectoryArgs a) {
     j["estimate_poses"] = m.num_estimate_poses;
     j["truth_poses"] = m.num_truth_poses;
     j["associated_poses"] = m.num_associated;
-    j["alignment"] = {{"type", !a.options.align ? "none" : a.options.align_scale ? "sim3" : "se3"},
+    j["alignment"] = {{"type", !a.options.align        ? "none"
+                               : a.options.align_scale ? "sim3"
+                                                       : "se3"},
                       {"translation_m", {t.x(), t.y(), t.z()}},
                       {"rotation_deg", rot_deg},
                       {"scale", m.alignment.scale}};
@@ -230,27 +236,29 @@ int RunTrajectory(TrajectoryArgs a) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::string out = fmt::format("trajectory: {} estimate poses ({}) vs {} truth poses ({}), {} associated\n",
-                                m.num_estimate_poses, a.estimate_path, m.num_truth_poses, a.truth_path,
-                                m.num_associated);
+  std::string out =
+      fmt::format("trajectory: {} estimate poses ({}) vs {} truth poses ({}), {} associated\n",
+                  m.num_estimate_poses, a.estimate_path, m.num_truth_poses, a.truth_path, m.num_associated);
   if (a.options.align) {
-    out += fmt::format("  aligned ({}): translation ({:.3f}, {:.3f}, {:.3f}) m, rotation {:.3f} deg, scale {:.5f}\n",
-                       a.options.align_scale ? "Sim(3)" : "SE(3)", t.x(), t.y(), t.z(), rot_deg, m.alignment.scale);
+    out += fmt::format(
+        "  aligned ({}): translation ({:.3f}, {:.3f}, {:.3f}) m, rotation {:.3f} deg, scale {:.5f}\n",
+        a.options.align_scale ? "Sim(3)" : "SE(3)", t.x(), t.y(), t.z(), rot_deg, m.alignment.scale);
   } else {
     out += "  not aligned\n";
   }
-  out += fmt::format("\n  {:<22}{:>10}{:>10}{:>10}{:>10}{:>10}{:>10}\n", "ATE", "rmse", "mean", "median", "std",
-                     "min", "max");
+  out += fmt::format("\n  {:<22}{:>10}{:>10}{:>10}{:>10}{:>10}{:>10}\n", "ATE", "rmse", "mean", "median",
+                     "std", "min", "max");
   out += StatsRow("translation (m)", m.ate_translation_m, 4);
   out += StatsRow("rotation (deg)", m.ate_rotation_deg, 3);
   out += fmt::format("\n  path length {:.1f} m\n", m.path_length_m);
   if (m.rpe_segments == 0) {
     out += fmt::format("  RPE: no stretch of {:.1f} m in the truth path\n", a.options.rpe_segment_m);
   } else {
-    out += fmt::format("  RPE over {:.1f} m ({} stretches): translation {:.3f} %, rotation {:.3f} deg/100 m, "
-                       "rmse {:.4f} m\n",
-                       a.options.rpe_segment_m, m.rpe_segments, m.rpe_translation_pct, m.rpe_rotation_deg_per_100m,
-                       m.rpe_translation_m.rmse);
+    out += fmt::format(
+        "  RPE over {:.1f} m ({} stretches): translation {:.3f} %, rotation {:.3f} deg/100 m, "
+        "rmse {:.4f} m\n",
+        a.options.rpe_segment_m, m.rpe_segments, m.rpe_translation_pct, m.rpe_rotation_deg_per_100m,
+        m.rpe_translation_m.rmse);
   }
   std::cout << out;
   return 0;
@@ -259,13 +267,15 @@ int RunTrajectory(TrajectoryArgs a) {
 }  // namespace
 
 void AddEvaluateCommand(CLI::App* app, int* exit_code) {
-  CLI::App* cmd = app->add_subcommand("evaluate", "Compare outputs with ground truth (inventory, trajectory)");
+  CLI::App* cmd =
+      app->add_subcommand("evaluate", "Compare outputs with ground truth (inventory, trajectory)");
   cmd->require_subcommand(1);
 
   auto inv = std::make_shared<InventoryArgs>();
   CLI::App* i = cmd->add_subcommand(
-      "inventory", "Match trees to truth trees by position (optimal, within a radius): detection recall, "
-                   "precision and F1; DBH RMSE, bias, mean absolute deviation, mean relative accuracy; height");
+      "inventory",
+      "Match trees to truth trees by position (optimal, within a radius): detection recall, "
+      "precision and F1; DBH RMSE, bias, mean absolute deviation, mean relative accuracy; height");
   i->add_option("--trees", inv->trees_path, "trees.csv from the report stage")->required();
   i->add_option("--truth", inv->truth_path, "Truth trees.csv (e.g. from `simulate`)")->required();
   i->add_option("--radius-m", inv->options.radius_m, "Largest distance of a matched pair (m)")
@@ -288,8 +298,9 @@ void AddEvaluateCommand(CLI::App* app, int* exit_code) {
 
   auto traj = std::make_shared<TrajectoryArgs>();
   CLI::App* t = cmd->add_subcommand(
-      "trajectory", "ATE (Umeyama-aligned, like evo) and RPE per metre travelled of a TUM trajectory against "
-                    "the truth");
+      "trajectory",
+      "ATE (Umeyama-aligned, like evo) and RPE per metre travelled of a TUM trajectory against "
+      "the truth");
   t->add_option("--estimate", traj->estimate_path, "Estimated trajectory (TUM)")->required();
   t->add_option("--truth", traj->truth_path, "Truth trajectory (TUM), interpolated at the estimate's stamps")
       ->required();

@@ -80,7 +80,8 @@ void BM_Ate100k(benchmark::State& state) {
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 0.02);
   std::vector<TimedPose> truth, est;
-  const Eigen::Isometry3d est_from_truth = Eigen::Translation3d(5, -3, 1) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ());
+  const Eigen::Isometry3d est_from_truth =
+      Eigen::Translation3d(5, -3, 1) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ());
   for (int k = 0; k < 100000; ++k) {
     const double t = k * 0.01;
     TimedPose p;

@@ -20,7 +20,8 @@ using ::testing::HasSubstr;
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
-void ExpectOneLineError(const testing::CommandResult& r, const std::string& path, const std::string& problem) {
+void ExpectOneLineError(const testing::CommandResult& r, const std::string& path,
+                        const std::string& problem) {
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr(path));
   EXPECT_THAT(r.output, HasSubstr(problem));
@@ -84,7 +85,8 @@ TEST_F(EvaluateInventoryTest, JsonVisibilityRadiusAndMatchList) {
   EXPECT_TRUE(j["matches"][2]["dbh_error_cm"].is_null());
 
   const std::string matches = dir_ / "matches.csv";
-  r = RunForestinv("--quiet evaluate inventory --json --radius-m 0.45 --matches " + Quote(matches) + " " + Args());
+  r = RunForestinv("--quiet evaluate inventory --json --radius-m 0.45 --matches " + Quote(matches) + " " +
+                   Args());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["metrics"]["true_positives"], 2);  // tree 10 is 0.5 m out
@@ -96,8 +98,9 @@ TEST_F(EvaluateInventoryTest, JsonVisibilityRadiusAndMatchList) {
 }
 
 TEST_F(EvaluateInventoryTest, BadFilesAreOneLineErrors) {
-  ExpectOneLineError(RunForestinv("evaluate inventory --trees /nonexistent/trees.csv --truth " + Quote(truth_)),
-                     "/nonexistent/trees.csv", "no such file");
+  ExpectOneLineError(
+      RunForestinv("evaluate inventory --trees /nonexistent/trees.csv --truth " + Quote(truth_)),
+      "/nonexistent/trees.csv", "no such file");
   const std::string bad = dir_ / "bad.csv";
   WriteFile(bad, "tree_id,x_m,y_m,dbh_cm\n1,0,0,20\n2,1,one,20\n");
   ExpectOneLineError(RunForestinv("evaluate inventory --trees " + Quote(bad) + " --truth " + Quote(truth_)),
@@ -110,8 +113,8 @@ TEST_F(EvaluateInventoryTest, BadFilesAreOneLineErrors) {
 
 // A TUM line for a pose with a yaw.
 std::string TumLine(double stamp_s, double x, double y, double z, double yaw_rad) {
-  return fmt::format("{:.9f} {:.9f} {:.9f} {:.9f} 0 0 {:.12f} {:.12f}\n", stamp_s, x, y, z, std::sin(yaw_rad / 2),
-                     std::cos(yaw_rad / 2));
+  return fmt::format("{:.9f} {:.9f} {:.9f} {:.9f} 0 0 {:.12f} {:.12f}\n", stamp_s, x, y, z,
+                     std::sin(yaw_rad / 2), std::cos(yaw_rad / 2));
 }
 
 TEST(EvaluateTrajectoryTest, ScaleDriftOnAStraightLineUnaligned) {
@@ -184,14 +187,18 @@ TEST(EvaluateTrajectoryTest, BadFilesAreOneLineErrors) {
   ScratchDir dir;
   WriteFile(dir / "t.tum", TumLine(0, 0, 0, 0, 0) + TumLine(1, 1, 0, 0, 0) + TumLine(2, 2, 1, 0, 0));
   WriteFile(dir / "bad.tum", TumLine(0, 0, 0, 0, 0) + "1.0 1 2 3\n");
-  WriteFile(dir / "later.tum", TumLine(100, 0, 0, 0, 0) + TumLine(101, 1, 0, 0, 0) + TumLine(102, 2, 1, 0, 0));
+  WriteFile(dir / "later.tum",
+            TumLine(100, 0, 0, 0, 0) + TumLine(101, 1, 0, 0, 0) + TumLine(102, 2, 1, 0, 0));
   const std::string good = Quote(dir / "t.tum");
-  ExpectOneLineError(RunForestinv("evaluate trajectory --estimate " + Quote(dir / "bad.tum") + " --truth " + good),
-                     dir / "bad.tum" + ":2", "expected 'stamp tx ty tz qx qy qz qw'");
-  ExpectOneLineError(RunForestinv("evaluate trajectory --estimate " + good + " --truth /nonexistent/truth.tum"),
-                     "/nonexistent/truth.tum", "no such file");
-  ExpectOneLineError(RunForestinv("evaluate trajectory --estimate " + Quote(dir / "later.tum") + " --truth " + good),
-                     "evaluate trajectory", "0 of 3 estimate poses");
+  ExpectOneLineError(
+      RunForestinv("evaluate trajectory --estimate " + Quote(dir / "bad.tum") + " --truth " + good),
+      dir / "bad.tum" + ":2", "expected 'stamp tx ty tz qx qy qz qw'");
+  ExpectOneLineError(
+      RunForestinv("evaluate trajectory --estimate " + good + " --truth /nonexistent/truth.tum"),
+      "/nonexistent/truth.tum", "no such file");
+  ExpectOneLineError(
+      RunForestinv("evaluate trajectory --estimate " + Quote(dir / "later.tum") + " --truth " + good),
+      "evaluate trajectory", "0 of 3 estimate poses");
 }
 
 }  // namespace

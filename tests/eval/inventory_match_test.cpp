@@ -24,7 +24,8 @@ TruthTree Truth(int64_t id, double x, double dbh, double height, double visible 
   return t;
 }
 
-EstimatedTree Estimate(int64_t id, double x, double y, double dbh, double height, std::string quality = "ok") {
+EstimatedTree Estimate(int64_t id, double x, double y, double dbh, double height,
+                       std::string quality = "ok") {
   EstimatedTree e;
   e.tree_id = id;
   e.x_m = x;
@@ -47,14 +48,14 @@ struct Fixture {
       Truth(5, 25, 15, kNaN),     // found by E7, whose DBH failed
   };
   std::vector<EstimatedTree> estimated = {
-      Estimate(100, 0.3, 0.4, 21, 16),                 // +1 cm, +1 m
-      Estimate(101, 5, 0.2, 29, 19),                   // −1 cm, −1 m
-      Estimate(102, 10.1, 0, 5.5, 4),                  // ignored (uncounted truth)
-      Estimate(103, 15, 0.1, 24, kNaN, "partial_arc"), // −1 cm, no height
-      Estimate(104, 30, 0, 10, 9),                     // false positive
-      Estimate(105, 40, 0, 4, 3),                      // unmatched but under 7 cm: ignored
+      Estimate(100, 0.3, 0.4, 21, 16),                      // +1 cm, +1 m
+      Estimate(101, 5, 0.2, 29, 19),                        // −1 cm, −1 m
+      Estimate(102, 10.1, 0, 5.5, 4),                       // ignored (uncounted truth)
+      Estimate(103, 15, 0.1, 24, kNaN, "partial_arc"),      // −1 cm, no height
+      Estimate(104, 30, 0, 10, 9),                          // false positive
+      Estimate(105, 40, 0, 4, 3),                           // unmatched but under 7 cm: ignored
       Estimate(106, 5.3, 0, kNaN, kNaN, "no_convergence"),  // loses T1 to E1: false positive
-      Estimate(107, 25, 0.1, 18, 12, "few_points"),    // detection yes, DBH error no
+      Estimate(107, 25, 0.1, 18, 12, "few_points"),         // detection yes, DBH error no
   };
 };
 

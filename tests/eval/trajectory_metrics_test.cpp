@@ -33,7 +33,8 @@ std::vector<TimedPose> Loop(int n) {
   std::vector<TimedPose> poses;
   for (int k = 0; k < n; ++k) {
     const double a = 2 * M_PI * k / n;
-    poses.push_back(Pose(k * kSecond / 10, Eigen::Vector3d(20 * std::cos(a), 20 * std::sin(a), 0.5 * std::sin(3 * a)),
+    poses.push_back(Pose(k * kSecond / 10,
+                         Eigen::Vector3d(20 * std::cos(a), 20 * std::sin(a), 0.5 * std::sin(3 * a)),
                          a + M_PI / 2));
   }
   return poses;
@@ -55,8 +56,10 @@ TEST(TrajectoryMetricsTest, ErrorStatsLikeNumpy) {
 TEST(TrajectoryMetricsTest, AssociationInterpolatesAndRespectsTheGap) {
   const std::vector<TimedPose> truth = {Pose(0, {0, 0, 0}, 0), Pose(kSecond, {1, 0, 0}, M_PI / 2),
                                         Pose(3 * kSecond, {3, 0, 0}, M_PI / 2)};
-  const std::vector<TimedPose> est = {Pose(-kSecond, Eigen::Vector3d::Zero()),       Pose(kSecond / 2, Eigen::Vector3d::Zero()), Pose(kSecond, Eigen::Vector3d::Zero()),
-                                      Pose(2 * kSecond, Eigen::Vector3d::Zero()), Pose(4 * kSecond, Eigen::Vector3d::Zero())};
+  const std::vector<TimedPose> est = {
+      Pose(-kSecond, Eigen::Vector3d::Zero()), Pose(kSecond / 2, Eigen::Vector3d::Zero()),
+      Pose(kSecond, Eigen::Vector3d::Zero()), Pose(2 * kSecond, Eigen::Vector3d::Zero()),
+      Pose(4 * kSecond, Eigen::Vector3d::Zero())};
   auto pairs = AssociateByTime(est, truth, kSecond);
   ASSERT_EQ(pairs.size(), 2u);  // before the start, in a 2 s gap and after the end: dropped
   EXPECT_EQ(pairs[0].stamp_ns, kSecond / 2);
@@ -71,8 +74,8 @@ TEST(TrajectoryMetricsTest, AssociationInterpolatesAndRespectsTheGap) {
 TEST(TrajectoryMetricsTest, UmeyamaRecoversAKnownSimilarity) {
   std::mt19937 rng(5);
   std::normal_distribution<double> g(0, 5);
-  Eigen::Isometry3d t = Eigen::Translation3d(4, -2, 1) *
-                        Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  Eigen::Isometry3d t =
+      Eigen::Translation3d(4, -2, 1) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
   std::vector<Eigen::Vector3d> x, y;
   for (int k = 0; k < 20; ++k) {
     x.emplace_back(g(rng), g(rng), g(rng));
@@ -108,7 +111,8 @@ TEST(TrajectoryMetricsTest, AteOfATransformedNoisyCopy) {
   EXPECT_EQ(m.num_associated, 2000u);
   EXPECT_LT(m.ate_translation_m.max, 1e-9);
   EXPECT_LT(m.ate_rotation_deg.max, 1e-6);
-  EXPECT_TRUE(m.alignment.truth_from_estimate.matrix().isApprox(estimate_from_truth.inverse().matrix(), 1e-9));
+  EXPECT_TRUE(
+      m.alignment.truth_from_estimate.matrix().isApprox(estimate_from_truth.inverse().matrix(), 1e-9));
   EXPECT_LT(m.rpe_translation_m.max, 1e-9);
   EXPECT_NEAR(m.path_length_m, 2 * M_PI * 20, 0.5);
   // Isotropic noise σ per axis: the 3-D error's RMS is σ√3 (2000 samples: ±2 %).
@@ -152,7 +156,8 @@ TEST(TrajectoryMetricsTest, RpeOfHeadingDriftIsDegreesPer100m) {
   std::vector<TimedPose> est;
   const double drift_rad_per_m = (1.0 / 100) * M_PI / 180;  // 1° per 100 m
   for (const TimedPose& p : truth) {
-    est.push_back(Pose(p.stamp_ns, p.world_from_body.translation(), drift_rad_per_m * p.world_from_body.translation().x()));
+    est.push_back(Pose(p.stamp_ns, p.world_from_body.translation(),
+                       drift_rad_per_m * p.world_from_body.translation().x()));
   }
   const TrajectoryMetrics m = EvaluateTrajectory(est, truth);
   EXPECT_NEAR(m.rpe_rotation_deg_per_100m, 1.0, 1e-9);

@@ -65,24 +65,29 @@ TEST(CsvReaderTest, SemicolonFilesWithDecimalCommasBomAndCrlf) {
 
 TEST(CsvReaderTest, ErrorsNameFileLineAndColumn) {
   EXPECT_EQ(ErrorOf([] { CsvTable::Parse("a,b\n1,2\n3\n", "f.csv"); }), "f.csv:3: 1 cells, the header has 2");
-  EXPECT_EQ(ErrorOf([] { CsvTable::Parse("a,b\n1,\"open\n2,3\n", "f.csv"); }), "f.csv:2: quoted cell never closed");
+  EXPECT_EQ(ErrorOf([] { CsvTable::Parse("a,b\n1,\"open\n2,3\n", "f.csv"); }),
+            "f.csv:2: quoted cell never closed");
   EXPECT_EQ(ErrorOf([] { CsvTable::Parse("a,b\n\"x\"y,2\n", "f.csv"); }),
             "f.csv:2: column 1: text after a closing quote");
   EXPECT_EQ(ErrorOf([] { CsvTable::Parse("a,a\n", "f.csv"); }), "f.csv:1: column 'a' twice");
-  EXPECT_EQ(ErrorOf([] { CsvTable::Parse("\n\n", "f.csv"); }), "f.csv: empty file, expected a CSV header row");
+  EXPECT_EQ(ErrorOf([] { CsvTable::Parse("\n\n", "f.csv"); }),
+            "f.csv: empty file, expected a CSV header row");
   const CsvTable t = CsvTable::Parse("tree_id,dbh_cm\n1,20\n2,twenty\n2.5,\n", "f.csv");
   EXPECT_EQ(ErrorOf([&] { t.Doubles("dbh_cm"); }), "f.csv:3: column 'dbh_cm': 'twenty' is not a number");
-  EXPECT_EQ(ErrorOf([&] { t.Integers("tree_id"); }), "f.csv:4: column 'tree_id': '2.5' is not a whole number");
-  EXPECT_EQ(ErrorOf([&] { t.Doubles("height_m"); }), "f.csv: no column 'height_m' (columns: tree_id, dbh_cm)");
+  EXPECT_EQ(ErrorOf([&] { t.Integers("tree_id"); }),
+            "f.csv:4: column 'tree_id': '2.5' is not a whole number");
+  EXPECT_EQ(ErrorOf([&] { t.Doubles("height_m"); }),
+            "f.csv: no column 'height_m' (columns: tree_id, dbh_cm)");
   EXPECT_EQ(t.DoublesOr("height_m", 3.0), std::vector<double>(3, 3.0));
-  EXPECT_EQ(ErrorOf([] { CsvTable::Read("/nonexistent/trees.csv"); }), "/nonexistent/trees.csv: no such file");
+  EXPECT_EQ(ErrorOf([] { CsvTable::Read("/nonexistent/trees.csv"); }),
+            "/nonexistent/trees.csv: no such file");
 }
 
 TEST(CsvReaderTest, ReadsWhatCsvWriterWritesInBothVariants) {
   ScratchDir dir;
-  const std::vector<std::string> header = {"tree_id", "x_m",  "y_m",    "z_base_m",         "dbh_cm",
-                                           "height_m", "basal_area_m2", "fit_rmse_cm", "arc_coverage_deg",
-                                           "n_points", "quality",  "quality_reason"};
+  const std::vector<std::string> header = {"tree_id",          "x_m",      "y_m",           "z_base_m",
+                                           "dbh_cm",           "height_m", "basal_area_m2", "fit_rmse_cm",
+                                           "arc_coverage_deg", "n_points", "quality",       "quality_reason"};
   for (char sep : {',', ';'}) {
     const std::string path = dir / (sep == ',' ? "trees.csv" : "trees_semicolon.csv");
     {

@@ -156,7 +156,8 @@ Assignment SolveSparseAssignment(int num_rows, int num_cols, const std::vector<A
   std::iota(order.begin(), order.end(), 0);
   std::vector<int> root_of_edge(allowed.size());
   for (size_t k = 0; k < allowed.size(); ++k) root_of_edge[k] = FindRoot(parent, allowed[k].row);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return root_of_edge[a] < root_of_edge[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return root_of_edge[a] < root_of_edge[b]; });
   std::vector<int> local_row(num_rows, -1), local_col(num_cols, -1);
   for (size_t begin = 0; begin < order.size();) {
     size_t end = begin;

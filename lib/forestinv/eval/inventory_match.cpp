@@ -102,7 +102,8 @@ InventoryMatchResult MatchInventory(const std::vector<EstimatedTree>& estimated,
     grid.ForNear(est.x_m, est.y_m, [&](int t) {
       const double d = std::hypot(est.x_m - truth[t].x_m, est.y_m - truth[t].y_m);
       if (d > options.radius_m) return;
-      if (std::isfinite(est.dbh_cm) && std::abs(est.dbh_cm - truth[t].dbh_cm) > options.max_dbh_difference_cm) {
+      if (std::isfinite(est.dbh_cm) &&
+          std::abs(est.dbh_cm - truth[t].dbh_cm) > options.max_dbh_difference_cm) {
         return;
       }
       edges.push_back({static_cast<int>(e), t, d});

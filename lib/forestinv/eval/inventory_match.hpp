@@ -49,15 +49,15 @@ struct InventoryMatchOptions {
   // Largest |dbh_est − dbh_true| of a matched pair (cm); infinite = position
   // only. Pairs where the estimate has no DBH are judged by position alone.
   double max_dbh_difference_cm = std::numeric_limits<double>::infinity();
-  double min_dbh_cm = 7.0;              // truth trees thinner than this are not counted
-  double min_visible_fraction = 0.0;    // truth trees seen less than this are not counted
-  bool dbh_from_ok_only = false;        // DBH errors only from estimates with quality "ok"
+  double min_dbh_cm = 7.0;            // truth trees thinner than this are not counted
+  double min_visible_fraction = 0.0;  // truth trees seen less than this are not counted
+  bool dbh_from_ok_only = false;      // DBH errors only from estimates with quality "ok"
   bool Check(std::string* why) const;
 };
 
 enum class MatchKind {
-  kTruePositive,   // estimate matched to a counted truth tree
-  kIgnored,        // matched to an uncounted truth tree
+  kTruePositive,  // estimate matched to a counted truth tree
+  kIgnored,       // matched to an uncounted truth tree
 };
 
 struct TreeMatch {

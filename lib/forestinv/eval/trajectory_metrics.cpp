@@ -69,7 +69,8 @@ ErrorStats ComputeErrorStats(std::vector<double> errors) {
   const size_t mid = errors.size() / 2;
   std::nth_element(errors.begin(), errors.begin() + mid, errors.end());
   s.median = errors[mid];
-  if (errors.size() % 2 == 0) s.median = 0.5 * (s.median + *std::max_element(errors.begin(), errors.begin() + mid));
+  if (errors.size() % 2 == 0)
+    s.median = 0.5 * (s.median + *std::max_element(errors.begin(), errors.begin() + mid));
   return s;
 }
 
@@ -135,7 +136,8 @@ Similarity AlignUmeyama(const std::vector<Eigen::Vector3d>& estimate_points,
   return out;
 }
 
-TrajectoryMetrics EvaluateTrajectory(const std::vector<TimedPose>& estimate, const std::vector<TimedPose>& truth,
+TrajectoryMetrics EvaluateTrajectory(const std::vector<TimedPose>& estimate,
+                                     const std::vector<TimedPose>& truth,
                                      const TrajectoryEvalOptions& options) {
   std::string why;
   if (!options.Check(&why)) throw Error("evaluate trajectory: " + why);

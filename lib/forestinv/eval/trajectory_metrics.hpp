@@ -24,8 +24,8 @@ struct TrajectoryEvalOptions {
   // Truth poses bracketing an estimate stamp may be at most this far apart;
   // estimates in longer truth gaps or outside the truth's time span are dropped.
   int64_t max_time_gap_ns = 100'000'000;
-  bool align = true;         // Umeyama alignment before ATE (off: frames already shared)
-  bool align_scale = false;  // Sim(3) instead of SE(3) (monocular-style estimates)
+  bool align = true;            // Umeyama alignment before ATE (off: frames already shared)
+  bool align_scale = false;     // Sim(3) instead of SE(3) (monocular-style estimates)
   double rpe_segment_m = 10.0;  // path length of one RPE stretch
   bool Check(std::string* why) const;
 };
@@ -78,7 +78,8 @@ struct TrajectoryMetrics {
 };
 
 // Throws Error when the options fail Check or fewer than 3 poses associate.
-TrajectoryMetrics EvaluateTrajectory(const std::vector<TimedPose>& estimate, const std::vector<TimedPose>& truth,
+TrajectoryMetrics EvaluateTrajectory(const std::vector<TimedPose>& estimate,
+                                     const std::vector<TimedPose>& truth,
                                      const TrajectoryEvalOptions& options = {});
 
 }  // namespace forestinv::eval

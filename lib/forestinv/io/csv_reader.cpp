@@ -138,8 +138,9 @@ CsvTable CsvTable::Parse(const std::string& text, const std::string& name, char 
   }
   for (size_t r = 1; r < records.size(); ++r) {
     if (records[r].cells.size() != t.header_.size()) {
-      throw Error(name + ":" + std::to_string(records[r].line) + ": " + std::to_string(records[r].cells.size()) +
-                  " cells, the header has " + std::to_string(t.header_.size()));
+      throw Error(name + ":" + std::to_string(records[r].line) + ": " +
+                  std::to_string(records[r].cells.size()) + " cells, the header has " +
+                  std::to_string(t.header_.size()));
     }
     t.lines_.push_back(records[r].line);
     t.rows_.push_back(std::move(records[r].cells));
