@@ -1,0 +1,134 @@
+#include "forestinv/pipeline/stages/odometry_stage.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "forestinv/config/odometry_options.hpp"
+#include "forestinv/config/option_visitor.hpp"
+#include "forestinv/core/error.hpp"
+#include "forestinv/core/progress.hpp"
+#include "forestinv/io/cloud_file.hpp"
+#include "forestinv/io/csv_writer.hpp"
+#include "forestinv/io/survey_reader.hpp"
+#include "forestinv/io/tum.hpp"
+#include "forestinv/odometry/lidar_inertial_odometry.hpp"
+
+namespace forestinv::pipeline {
+namespace {
+
+// The "odometry" section of the resolved config, or the defaults while the
+// section is not part of config::Config; strict either way.
+config::OdometryOptions OdometryOptionsOf(const config::Config& config) {
+  config::OdometryOptions options;
+  const nlohmann::json json = config.ToJson();
+  if (json.contains("odometry")) config::FromJson(json["odometry"], "odometry.", &options);
+  return options;
+}
+
+Eigen::Isometry3d ImuFromLidar(const config::InputOptions& input) {
+  const auto& e = input.imu_from_lidar_xyz_qxyzw;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
+  t.linear() = Eigen::Quaterniond(e[6], e[3], e[4], e[5]).normalized().toRotationMatrix();
+  return t;
+}
+
+void WriteDiagnostics(const std::string& path, const std::vector<odometry::ScanDiagnostics>& diagnostics) {
+  io::CsvWriter csv(path, {"scan_index", "stamp_s", "raw_points", "registered_points", "inliers",
+                           "rms_residual_m", "degeneracy", "iterations", "converged", "time_ms", "map_points"});
+  for (const auto& d : diagnostics) {
+    csv.Add(static_cast<int64_t>(d.scan_index))
+        .Add(io::FormatStampSeconds(d.stamp_ns))
+        .Add(d.raw_points)
+        .Add(d.registered_points)
+        .Add(d.inliers)
+        .Add(d.rms_residual_m, 4)
+        .Add(d.degeneracy, 1)
+        .Add(d.iterations)
+        .Add(d.converged)
+        .Add(d.time_ms, 2)
+        .Add(d.map_points);
+    csv.EndRow();
+  }
+  csv.Close();
+}
+
+double Percentile(std::vector<double> values, double fraction) {
+  if (values.empty()) return 0;
+  const size_t k = std::min(values.size() - 1, static_cast<size_t>(fraction * (values.size() - 1) + 0.5));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+  return values[k];
+}
+
+class OdometryStage : public Stage {
+ public:
+  std::string_view Name() const override { return "odometry"; }
+  std::string_view Description() const override {
+    return "LiDAR-inertial odometry: trajectory, keyframes, voxelised map and per-scan diagnostics";
+  }
+  std::vector<std::string> Inputs(InputKind /*kind*/) const override { return {kLogInput}; }
+  bool AppliesTo(InputKind kind) const override { return kind == InputKind::kSurveyLog; }
+  std::vector<std::string> Outputs() const override {
+    return {"odometry/trajectory.tum", "odometry/keyframes.tum", "odometry/map.pcd", "odometry/diagnostics.csv"};
+  }
+  nlohmann::json Params(const config::Config& config) const override {
+    return {{"input", config.ToJson()["input"]}, {"odometry", config::ToJson(OdometryOptionsOf(config))}};
+  }
+  int Version() const override { return 1; }
+
+  StageResult Run(const StageContext& context) const override {
+    const config::OdometryOptions options = OdometryOptionsOf(*context.config);
+    auto reader = io::OpenSurvey(context.log_path, context.config->input);
+    uint64_t expected_scans = 0;
+    for (const auto& t : reader->Summary().topics) {
+      if (t.name == reader->Summary().lidar_topic) expected_scans = t.message_count;
+    }
+    Progress progress("odometry", expected_scans, "scans");
+    const odometry::OdometryResult r =
+        odometry::RunOdometry(*reader, options, ImuFromLidar(context.config->input),
+                              [&](size_t /*done*/) { progress.Advance(); });
+    progress.Finish();
+
+    io::WriteTum(context.OutputPath("trajectory.tum"), r.trajectory);
+    std::vector<io::StampedPose> keyframes;
+    for (const auto& k : r.keyframes) keyframes.push_back({k.stamp_ns, k.world_from_body});
+    io::WriteTum(context.OutputPath("keyframes.tum"), keyframes);
+    io::WritePointCloud(context.OutputPath("map.pcd"), r.map);
+    WriteDiagnostics(context.OutputPath("diagnostics.csv"), r.diagnostics);
+
+    std::vector<double> ms;
+    double min_degeneracy = 0, inliers = 0;
+    bool first = true;
+    for (const auto& d : r.diagnostics) {
+      ms.push_back(d.time_ms);
+      inliers += static_cast<double>(d.inliers);
+      if (d.iterations > 0 && (first || d.degeneracy < min_degeneracy)) {
+        min_degeneracy = d.degeneracy;
+        first = false;
+      }
+    }
+    StageResult result;
+    result.metrics = {{"scans", r.trajectory.size()},
+                      {"scans_before_init", r.scans_before_init},
+                      {"keyframes", r.keyframes.size()},
+                      {"distance_m", r.distance_m},
+                      {"map_points", r.map.size()},
+                      {"ms_per_scan_median", Percentile(ms, 0.5)},
+                      {"ms_per_scan_p95", Percentile(ms, 0.95)},
+                      {"ms_per_scan_max", ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())},
+                      {"mean_inliers", ms.empty() ? 0.0 : inliers / static_cast<double>(ms.size())},
+                      {"min_degeneracy", min_degeneracy},
+                      {"gravity_m_s2", r.init.gravity_m_s2}};
+    if (r.scans_before_init > 0) {
+      result.warnings.push_back(fmt::format("{} scans before the first IMU sample were skipped", r.scans_before_init));
+    }
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> MakeOdometryStage() { return std::make_unique<OdometryStage>(); }
+
+}  // namespace forestinv::pipeline

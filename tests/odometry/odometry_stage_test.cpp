@@ -1,0 +1,78 @@
+// The odometry stage on a short simulated survey: it writes its declared
+// outputs, the trajectory file reads back as the poses it estimated, the map
+// has its fields, the diagnostics have a row per scan, and its metrics and
+// params are what the manifest needs.
+#include "forestinv/pipeline/stages/odometry_stage.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "forestinv/config/sectioned_config.hpp"
+#include "forestinv/io/cloud_file.hpp"
+#include "forestinv/io/tum.hpp"
+#include "forestinv/pipeline/simulate.hpp"
+#include "odometry/trajectory_alignment.hpp"
+#include "support/test_support.hpp"
+
+namespace forestinv::pipeline {
+namespace {
+
+TEST(OdometryStage, WritesItsOutputsFromASurveyLog) {
+  ::forestinv::testing::ScratchDir dir;
+  const std::string survey = dir / "sim";
+  Simulate(config::ResolveSections<config::SimConfig>(
+               FindSimPreset("paper-birch-25m"),
+               {"run.seed=5", "run.threads=2", "platform.duration_s=8", "sensor.points_per_second=30000"}),
+           survey, false);
+  const auto stage = MakeOdometryStage();
+  EXPECT_EQ(stage->Name(), "odometry");
+  EXPECT_FALSE(stage->AppliesTo(InputKind::kMap));
+  ASSERT_EQ(stage->Inputs(InputKind::kSurveyLog), std::vector<std::string>{kLogInput});
+
+  config::Config config;
+  config.input.imu_from_lidar_xyz_qxyzw = {0, 0, 0.1, 0, 0, 0, 1};  // the simulator's default
+  const nlohmann::json params = stage->Params(config);
+  EXPECT_TRUE(params.contains("odometry"));
+  EXPECT_TRUE(params.contains("input"));
+  EXPECT_FALSE(params.dump().find("threads") != std::string::npos);
+
+  StageContext context;
+  context.config = &config;
+  context.work_dir = dir / "work";
+  context.out_dir = dir / "work/.tmp/odometry";
+  context.log_path = survey + "/survey.bag";
+  std::filesystem::create_directories(context.out_dir);
+  const StageResult result = stage->Run(context);
+
+  for (const auto& output : stage->Outputs()) {
+    const std::string name = std::filesystem::path(output).filename().string();
+    EXPECT_TRUE(std::filesystem::exists(context.OutputPath(name))) << output;
+  }
+  const auto trajectory = io::ReadTum(context.OutputPath("trajectory.tum"));
+  ASSERT_EQ(static_cast<size_t>(result.metrics["scans"].get<int64_t>()), trajectory.size());
+  ASSERT_GE(trajectory.size(), 60u);
+  const auto truth = io::ReadTum(survey + "/trajectory.tum");
+  const auto ate = odometry::testing::ComputeAte(trajectory, truth);
+  EXPECT_LT(ate.rmse_m, 0.03) << ate.rmse_m;
+
+  const PointCloud map = io::ReadPointCloud(context.OutputPath("map.pcd"));
+  EXPECT_GT(map.size(), 10000u);
+  EXPECT_TRUE(map.HasField("intensity"));
+  EXPECT_TRUE(map.HasField("scan_index"));
+
+  std::ifstream csv(context.OutputPath("diagnostics.csv"));
+  std::string line;
+  size_t rows = 0;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("scan_index,stamp_s,", 0), 0u) << line;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, trajectory.size());
+  for (const char* key : {"distance_m", "ms_per_scan_median", "ms_per_scan_p95", "keyframes", "map_points"}) {
+    EXPECT_TRUE(result.metrics.contains(key)) << key;
+  }
+}
+
+}  // namespace
+}  // namespace forestinv::pipeline
