@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "forestinv/config/option_visitor.hpp"
 #include "forestinv/core/error.hpp"
 

@@ -1,0 +1,120 @@
+// The odometry's speed and accuracy on a simulated paper-birch-25m survey
+// (MID360 at its datasheet 200k points/s on a small vehicle, a 30 s stretch
+// of the loop): ms per scan (median, p95, max), real-time factor, and the ATE
+// RMSE / max after a rigid alignment against the simulator's truth poses.
+// Threads: 1 and 2 (the result is the same; only the time changes).
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <unistd.h>
+
+#include "forestinv/config/sectioned_config.hpp"
+#include "forestinv/io/survey_reader.hpp"
+#include "forestinv/io/tum.hpp"
+#include "forestinv/odometry/lidar_inertial_odometry.hpp"
+#include "forestinv/pipeline/simulate.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace forestinv;
+
+const std::string& Survey() {
+  static const std::string dir = [] {
+    const std::string out = (fs::temp_directory_path() / ("odometry_lio_bench_" + std::to_string(getpid()))).string();
+    pipeline::Simulate(config::ResolveSections<config::SimConfig>(pipeline::FindSimPreset("paper-birch-25m"),
+                                                                  {"run.seed=3", "platform.duration_s=30"}),
+                       out, true);
+    return out;
+  }();
+  return dir;
+}
+
+// Truth at a stamp: the nearest truth pose (200 Hz truth, so within 2.5 ms).
+Eigen::Vector3d TruthPosition(const std::vector<io::StampedPose>& truth, int64_t stamp_ns) {
+  auto it = std::lower_bound(truth.begin(), truth.end(), stamp_ns,
+                             [](const io::StampedPose& p, int64_t t) { return p.stamp_ns < t; });
+  if (it == truth.end()) return truth.back().world_from_body.translation();
+  if (it != truth.begin() && stamp_ns - std::prev(it)->stamp_ns < it->stamp_ns - stamp_ns) --it;
+  return it->world_from_body.translation();
+}
+
+// ATE RMSE and max after the rigid (Umeyama) alignment.
+std::pair<double, double> Ate(const std::vector<io::StampedPose>& estimate, const std::vector<io::StampedPose>& truth) {
+  std::vector<Eigen::Vector3d> a, b;
+  Eigen::Vector3d ma = Eigen::Vector3d::Zero(), mb = Eigen::Vector3d::Zero();
+  for (const auto& p : estimate) {
+    a.push_back(p.world_from_body.translation());
+    b.push_back(TruthPosition(truth, p.stamp_ns));
+    ma += a.back();
+    mb += b.back();
+  }
+  ma /= double(a.size());
+  mb /= double(b.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < a.size(); ++i) cov += (b[i] - mb) * (a[i] - ma).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) s(2, 2) = -1;
+  const Eigen::Matrix3d r = svd.matrixU() * s * svd.matrixV().transpose();
+  double ss = 0, worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const double e = (r * (a[i] - ma) + mb - b[i]).norm();
+    ss += e * e;
+    worst = std::max(worst, e);
+  }
+  return {std::sqrt(ss / double(a.size())), worst};
+}
+
+void BM_OdometryPaperBirch(benchmark::State& state) {
+  const std::string survey = Survey();
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(state.range(0)));
+  config::InputOptions input;
+  input.imu_from_lidar_xyz_qxyzw = {0, 0, 0.1, 0, 0, 0, 1};  // the simulator's default
+  Eigen::Isometry3d imu_from_lidar = Eigen::Isometry3d::Identity();
+  imu_from_lidar.translation() = Eigen::Vector3d(0, 0, 0.1);
+  odometry::OdometryResult result;
+  double wall_s = 0;
+  for (auto _ : state) {
+    auto reader = io::OpenSurvey(survey + "/survey.bag", input);
+    const auto t0 = std::chrono::steady_clock::now();
+    result = odometry::RunOdometry(*reader, config::OdometryOptions(), imu_from_lidar);
+    wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  std::vector<double> ms;
+  double points = 0;
+  for (const auto& d : result.diagnostics) {
+    ms.push_back(d.time_ms);
+    points += static_cast<double>(d.raw_points);
+  }
+  std::sort(ms.begin(), ms.end());
+  const auto truth = io::ReadTum(survey + "/trajectory.tum");
+  const auto [rmse, worst] = Ate(result.trajectory, truth);
+  const double log_s = (result.trajectory.back().stamp_ns - result.trajectory.front().stamp_ns) * 1e-9;
+  state.counters["scans"] = static_cast<double>(ms.size());
+  state.counters["points_per_scan"] = points / static_cast<double>(ms.size());
+  state.counters["ms_per_scan_median"] = ms[ms.size() / 2];
+  state.counters["ms_per_scan_p95"] = ms[ms.size() * 95 / 100];
+  state.counters["ms_per_scan_max"] = ms.back();
+  state.counters["real_time_factor"] = log_s / wall_s;
+  state.counters["ate_rmse_cm"] = rmse * 100;
+  state.counters["ate_max_cm"] = worst * 100;
+  state.counters["distance_m"] = result.distance_m;
+}
+
+BENCHMARK(BM_OdometryPaperBirch)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  std::error_code ec;
+  fs::remove_all(Survey(), ec);
+  return 0;
+}
