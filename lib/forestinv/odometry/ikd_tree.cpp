@@ -269,9 +269,9 @@ float IkdTree::BoxDistance2(int32_t n, const Eigen::Vector3f& q) const {
 }
 
 void IkdTree::KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best,
-                         float* bound2) const {
-  if (n < 0 || AllDeleted(n)) return;
-  if (BoxDistance2(n, q) > *bound2) return;
+                         float* bound2, float box_d2) const {
+  // box_d2: the caller's distance to n's box, computed once per node.
+  if (box_d2 > *bound2) return;
   const Node& nd = nodes_[n];
   if (!nd.deleted) {
     const float d2 = (nd.point - q).squaredNorm();
@@ -280,10 +280,17 @@ void IkdTree::KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vec
       if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
     }
   }
-  int32_t first = nd.left, second = nd.right;
-  if (first >= 0 && second >= 0 && BoxDistance2(second, q) < BoxDistance2(first, q)) std::swap(first, second);
-  KNearestAt(first, q, k, best, bound2);
-  KNearestAt(second, q, k, best, bound2);
+  constexpr float kSkip = std::numeric_limits<float>::infinity();
+  const int32_t l = nd.left, r = nd.right;
+  const float dl = l >= 0 && !AllDeleted(l) ? BoxDistance2(l, q) : kSkip;
+  const float dr = r >= 0 && !AllDeleted(r) ? BoxDistance2(r, q) : kSkip;
+  if (dr < dl) {
+    if (dr != kSkip) KNearestAt(r, q, k, best, bound2, dr);
+    if (dl != kSkip) KNearestAt(l, q, k, best, bound2, dl);
+  } else {
+    if (dl != kSkip) KNearestAt(l, q, k, best, bound2, dl);
+    if (dr != kSkip) KNearestAt(r, q, k, best, bound2, dr);
+  }
 }
 
 void IkdTree::KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeighbour>* out,
@@ -292,7 +299,8 @@ void IkdTree::KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeigh
   if (k <= 0 || root_ < 0) return;
   out->reserve(static_cast<size_t>(k) + 1);
   float bound2 = std::isinf(max_distance_m) ? max_distance_m : max_distance_m * max_distance_m;
-  KNearestAt(root_, query, static_cast<size_t>(k), out, &bound2);
+  if (AllDeleted(root_)) return;
+  KNearestAt(root_, query, static_cast<size_t>(k), out, &bound2, BoxDistance2(root_, query));
 }
 
 void IkdTree::RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const {

@@ -17,7 +17,9 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
 struct Match {
-  bool ok = false;
+  bool found = false;  // a plane was found for the point
+  Plane plane;
+  bool ok = false;     // ...and its residual passes the gate
   Row6 jacobian = Row6::Zero();  // d r / d(δp, δθ)
   double residual_m = 0;
 };
@@ -25,31 +27,46 @@ struct Match {
 // The error-state index of pose component k (0–2 position, 3–5 rotation).
 int PoseIndex(int k) { return k < 3 ? kPos + k : kRot + (k - 3); }
 
+// Residual and Jacobian of point i against its plane at state x.
+void Linearise(const Eigen::Vector3d& p, const NavState& x, double max_residual_m, Match* m) {
+  m->ok = false;
+  if (!m->found) return;
+  const Eigen::Vector3d q = x.world_from_body * p + x.position_m;
+  const double res = m->plane.normal.dot(q) + m->plane.offset;
+  if (std::abs(res) > max_residual_m) return;
+  m->ok = true;
+  m->residual_m = res;
+  m->jacobian.head<3>() = m->plane.normal.transpose();
+  // q(δθ) = R·Exp(δθ)·p + t ≈ R p − R [p]× δθ.
+  m->jacobian.tail<3>() = -m->plane.normal.transpose() * x.world_from_body * Skew(p);
+}
+
+// Finds each point's plane among its nearest map points (search = true), or
+// keeps the planes found before and only re-linearises.
 void MatchPoints(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
-                 const config::OdometryOptions& o, const NavState& x, std::vector<Match>* matches) {
+                 const config::OdometryOptions& o, const NavState& x, bool search, std::vector<Match>* matches) {
   const size_t k = static_cast<size_t>(o.plane_neighbours);
   const float reach = static_cast<float>(o.plane_max_neighbour_distance_m);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points_body.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<IkdNeighbour> neighbours;
-    Plane plane;
     for (size_t i = r.begin(); i != r.end(); ++i) {
       Match& m = (*matches)[i];
-      m.ok = false;
       const Eigen::Vector3d& p = points_body[i];
-      const Eigen::Vector3d q = x.world_from_body * p + x.position_m;
-      map.KNearest(q.cast<float>(), static_cast<int>(k), &neighbours, reach);
-      if (neighbours.size() < k || !FitPlane(neighbours, &plane)) continue;
-      if (plane.thickness_m > o.plane_max_thickness_m) continue;
-      const double res = plane.normal.dot(q) + plane.offset;
-      if (std::abs(res) > o.max_residual_m) continue;
-      m.ok = true;
-      m.residual_m = res;
-      m.jacobian.head<3>() = plane.normal.transpose();
-      // q(δθ) = R·Exp(δθ)·p + t ≈ R p − R [p]× δθ.
-      m.jacobian.tail<3>() = -plane.normal.transpose() * x.world_from_body * Skew(p);
+      if (search) {
+        const Eigen::Vector3d q = x.world_from_body * p + x.position_m;
+        map.KNearest(q.cast<float>(), static_cast<int>(k), &neighbours, reach);
+        m.found = neighbours.size() == k && FitPlane(neighbours, &m.plane) &&
+                  m.plane.thickness_m <= o.plane_max_thickness_m;
+      }
+      Linearise(p, x, o.max_residual_m, &m);
     }
   });
 }
+
+// Planes are found again once the estimate has moved this far from where they
+// were last found: nearer, a point's nearest map points stay the same ones.
+constexpr double kResearchTranslationM = 0.01;
+constexpr double kResearchRotationRad = 0.1 * M_PI / 180.0;
 
 }  // namespace
 
@@ -86,8 +103,13 @@ RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body,
   std::vector<Match> matches(points_body.size());
   Covariance15 information = prior_information;
   bool have_update = false;
+  NavState searched_at = *state;
   for (int it = 0; it < o.max_iterations; ++it) {
-    MatchPoints(points_body, map, o, *state, &matches);
+    const ErrorVector15 moved = BoxMinus(*state, searched_at);
+    const bool search = it == 0 || moved.segment<3>(kPos).norm() > kResearchTranslationM ||
+                        moved.segment<3>(kRot).norm() > kResearchRotationRad;
+    if (search) searched_at = *state;
+    MatchPoints(points_body, map, o, *state, search, &matches);
     Matrix6 hth = Matrix6::Zero();
     Vector6 htr = Vector6::Zero();
     size_t inliers = 0;
