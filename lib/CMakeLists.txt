@@ -21,7 +21,7 @@ forestinv_module(trees PUBLIC forestinv_config TBB::tbb PRIVATE Ceres::ceres)
 
 # LiDAR-inertial odometry and mapping; range-image and geometric segmentation.
 forestinv_module(odometry PUBLIC forestinv_config TBB::tbb PRIVATE Ceres::ceres)
-forestinv_module(segment PUBLIC forestinv_config TBB::tbb)
+forestinv_module(segment PUBLIC forestinv_config TBB::tbb PRIVATE forestinv_io)
 # Plot statistics, plots and the HTML report; comparisons with ground truth.
 forestinv_module(report PUBLIC forestinv_config TBB::tbb PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 forestinv_module(eval PUBLIC forestinv_config TBB::tbb)

@@ -69,5 +69,39 @@ TEST(HeightNormalizeTest, CloudOverloadAndThreadCountIndependence) {
   EXPECT_EQ(one, two);
 }
 
+// A sloping plane with a 3 × 3 hole and a nodata strip along the east edge:
+// the hole and the strip are filled with the plane's own values, the strip
+// only within the fill distance.
+TEST(HeightNormalizeTest, ExtendIntoNodataContinuesTheSurfaceUpToTheDistance) {
+  Raster dem(20, 10, 0.0, 10.0, 1.0, 0.0f);
+  for (int r = 0; r < dem.height; ++r) {
+    for (int c = 0; c < dem.width; ++c) {
+      dem.At(r, c) = static_cast<float>(0.1 * dem.CellCentreX(c));
+    }
+  }
+  for (int r = 4; r <= 6; ++r) {
+    for (int c = 4; c <= 6; ++c) dem.At(r, c) = dem.nodata;
+  }
+  for (int r = 0; r < dem.height; ++r) {
+    for (int c = 14; c < dem.width; ++c) dem.At(r, c) = dem.nodata;
+  }
+  size_t filled = 0;
+  const Raster out = ExtendIntoNodata(dem, 3.0, &filled);
+  for (int r = 4; r <= 6; ++r) {
+    for (int c = 4; c <= 6; ++c) {
+      EXPECT_NEAR(out.At(r, c), 0.1 * dem.CellCentreX(c), 1e-4) << r << "," << c;
+    }
+  }
+  for (int r = 0; r < dem.height; ++r) {
+    EXPECT_NEAR(out.At(r, 16), 0.1 * dem.CellCentreX(16), 1e-4) << r;  // 3 cells from the data
+    EXPECT_TRUE(out.IsNodata(out.At(r, 17))) << r;   // 4 cells away: stays nodata
+  }
+  EXPECT_EQ(filled, 9u + 3u * 10u);
+  size_t none = 1;
+  const Raster same = ExtendIntoNodata(dem, 0.0, &none);
+  EXPECT_EQ(none, 0u);
+  EXPECT_EQ(same.values, dem.values);
+}
+
 }  // namespace
 }  // namespace forestinv::dem

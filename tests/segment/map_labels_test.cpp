@@ -25,6 +25,8 @@ TEST(MapLabelsTest, FindsTheSource) {
   auto& cls = c.AddField("classification", FieldType::kUInt8, 1);
   EXPECT_EQ(FindLabelSource(c), LabelSource::kNone);  // only "unclassified"
   cls[10] = 2;
+  EXPECT_EQ(FindLabelSource(c), LabelSource::kNone);  // ground but no stems: find them geometrically
+  cls[11] = 64;
   EXPECT_EQ(FindLabelSource(c), LabelSource::kClassification);
   c.AddField("label", FieldType::kUInt8, 1);
   EXPECT_EQ(FindLabelSource(c), LabelSource::kLabelField);  // the label field wins

@@ -36,6 +36,7 @@ bool DemOptions::Check(std::string* why) const {
   if (!(max_distance_to_ground_m > 0) || !std::isfinite(max_distance_to_ground_m)) {
     return Fail(why, "max_distance_to_ground_m: must be > 0");
   }
+  if (!(height_fill_m >= 0) || !std::isfinite(height_fill_m)) return Fail(why, "height_fill_m: must be >= 0");
   if (!(hillshade_azimuth_deg >= 0 && hillshade_azimuth_deg <= 360)) {
     return Fail(why, "hillshade_azimuth_deg: must be in [0, 360]");
   }

@@ -37,6 +37,11 @@ struct DemOptions {
   // Cells inside the hull whose centre is farther than this from every ground
   // point are nodata: they would be a guess across a data gap, not a measurement.
   double max_distance_to_ground_m = 2.0;
+  // Points over nodata cells take their height above ground from the DEM
+  // grown into the nodata by up to this distance (m) from the data (the written
+  // DEM keeps its nodata); 0 leaves their height unknown (NaN), and such
+  // points take no part in finding stems.
+  double height_fill_m = 10.0;
   // Hillshade preview light: azimuth clockwise from north, altitude above the horizon.
   double hillshade_azimuth_deg = 315.0;
   double hillshade_altitude_deg = 45.0;
@@ -58,6 +63,8 @@ struct DemOptions {
       "fill cells outside the TIN hull up to this distance from ground points (m)");
     v("max_distance_to_ground_m", max_distance_to_ground_m,
       "cells farther than this from every ground point are nodata (m)");
+    v("height_fill_m", height_fill_m,
+      "heights over nodata DEM cells come from the DEM grown this far into the nodata; 0 = NaN (m)");
     v("hillshade_azimuth_deg", hillshade_azimuth_deg, "hillshade sun azimuth, clockwise from north (deg)");
     v("hillshade_altitude_deg", hillshade_altitude_deg, "hillshade sun altitude above the horizon (deg)");
   }

@@ -15,4 +15,13 @@ namespace forestinv::dem {
 std::vector<double> HeightAboveGround(const std::vector<Eigen::Vector3d>& points, const Raster& dem);
 std::vector<double> HeightAboveGround(const PointCloud& cloud, const Raster& dem);
 
+// The DEM grown into its nodata cells, for height normalisation only: ground
+// hidden by understory or far from a low sensor is still under the stems that
+// were seen there. Ring by ring outwards from the data, each nodata cell next
+// to known cells takes the value of a least-squares plane through the known
+// cells of its 5 × 5 window (a slope continues, no steps under a stem), up to
+// max_distance_m from the data; cells farther stay nodata. `filled_cells` (optional) receives how many
+// cells were filled.
+Raster ExtendIntoNodata(const Raster& dem, double max_distance_m, size_t* filled_cells = nullptr);
+
 }  // namespace forestinv::dem

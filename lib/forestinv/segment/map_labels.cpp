@@ -9,30 +9,6 @@
 
 namespace forestinv::segment {
 
-namespace {
-
-// io/las_classes.hpp's mapping, on its constants. (SemanticFromLasClass itself
-// lives in forestinv_io, which this module does not link.)
-SemanticClass FromLasCode(int code) {
-  switch (code) {
-    case io::kLasNeverClassified:
-    case io::kLasUnclassified:
-      return SemanticClass::kUnlabelled;
-    case io::kLasGround:
-      return SemanticClass::kGround;
-    case io::kLasLowVegetation:
-    case io::kLasMediumVegetation:
-    case io::kLasHighVegetation:
-      return SemanticClass::kFoliage;
-    case io::kLasTrunk:
-      return SemanticClass::kTrunk;
-    default:
-      return SemanticClass::kOther;
-  }
-}
-
-}  // namespace
-
 const char* LabelSourceName(LabelSource source) {
   switch (source) {
     case LabelSource::kNone: return "none";
@@ -46,7 +22,7 @@ LabelSource FindLabelSource(const PointCloud& cloud) {
   if (cloud.HasField("label")) return LabelSource::kLabelField;
   if (const PointField* cls = cloud.FindField("classification")) {
     for (double v : cls->values) {
-      if (v != io::kLasNeverClassified && v != io::kLasUnclassified) return LabelSource::kClassification;
+      if (v == io::kLasTrunk) return LabelSource::kClassification;
     }
   }
   return LabelSource::kNone;
@@ -67,10 +43,10 @@ std::vector<uint8_t> LabelsFromCloud(const PointCloud& cloud, LabelSource source
   } else if (source == LabelSource::kClassification) {
     const std::vector<double>& values = cloud.Field("classification");
     for (size_t i = 0; i < labels.size(); ++i) {
-      labels[i] = static_cast<uint8_t>(FromLasCode(static_cast<int>(values[i])));
+      labels[i] = static_cast<uint8_t>(io::SemanticFromLasClass(static_cast<uint8_t>(values[i])));
     }
   } else {
-    throw Error("segment: the cloud carries no labels (no label field, no LAS classification beyond 0 and 1)");
+    throw Error("segment: the cloud carries no labels (no label field, no LAS classification with trunks, code 64)");
   }
   return labels;
 }
@@ -83,7 +59,7 @@ MapLabels LabelMap(const PointCloud& map, const config::SegmentOptions& options)
   if (options.method == "labels" || (options.method == "auto" && source != LabelSource::kNone)) {
     if (source == LabelSource::kNone) {
       throw Error(
-          "segment.method = labels, but the cloud has no label field and no LAS classification beyond 0 and 1; "
+          "segment.method = labels, but the cloud has no label field and no LAS classification with trunks (code 64); "
           "use method auto or geometric");
     }
     out.method = "labels";

@@ -1,7 +1,7 @@
 #pragma once
 // Labels for a point-cloud map, by segment.method: the labels the cloud
 // already carries (a `label` field of SemanticClass values, or a LAS
-// `classification` with real classes in it) or the geometric segmenter.
+// `classification` with trunks in it) or the geometric segmenter.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,12 +15,14 @@ namespace forestinv::segment {
 enum class LabelSource : uint8_t {
   kNone,            // no usable labels in the cloud
   kLabelField,      // a `label` field: SemanticClass values
-  kClassification,  // a LAS `classification` field with classes beyond 0 and 1
+  kClassification,  // a LAS `classification` field with trunks (code 64) in it
 };
 const char* LabelSourceName(LabelSource source);
 
-// What labels the cloud carries. A classification of only "never classified"
-// (0) and "unclassified" (1) codes is none: every LAS file has the field.
+// What labels the cloud carries. A LAS classification counts only when it
+// holds trunks (code 64, io/las_classes.hpp): every LAS file has the field,
+// and one from other software that marks ground and vegetation but no stems
+// leaves the inventory nothing to measure, so the geometric segmenter runs.
 LabelSource FindLabelSource(const PointCloud& cloud);
 
 // The cloud's own labels as SemanticClass values. From a `label` field, values

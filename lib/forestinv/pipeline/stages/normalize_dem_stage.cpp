@@ -45,7 +45,9 @@ class NormalizeDemStage : public Stage {
       throw Error(input + ": only " + std::to_string(built.ground_points_used) +
                   " usable ground points: too few for a terrain model");
     }
-    const std::vector<double> height = dem::HeightAboveGround(map, built.dem);
+    size_t extended_cells = 0;
+    const Raster height_dem = dem::ExtendIntoNodata(built.dem, options.height_fill_m, &extended_cells);
+    const std::vector<double> height = dem::HeightAboveGround(map, height_dem);
     std::vector<double>& field = map.AddField(kHeightField, FieldType::kFloat32);
     size_t without_height = 0;
     for (size_t i = 0; i < map.size(); ++i) {
@@ -73,6 +75,7 @@ class NormalizeDemStage : public Stage {
                       {"filled_cells", built.filled_cells},
                       {"nodata_cells", built.nodata_cells},
                       {"max_gap_m", built.max_gap_m},
+                      {"cells_extended_for_heights", extended_cells},
                       {"points_without_height", without_height}};
     if (cells > 0 && built.nodata_cells * 2 > cells) {
       result.warnings.push_back(std::to_string(built.nodata_cells) + " of " + std::to_string(cells) +

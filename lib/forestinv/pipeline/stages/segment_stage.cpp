@@ -1,13 +1,9 @@
 #include "forestinv/pipeline/stages/segment_stage.hpp"
 
-#include <cmath>
-
 #include "forestinv/core/error.hpp"
-#include "forestinv/core/semantic_class.hpp"
 #include "forestinv/io/cloud_file.hpp"
-#include "forestinv/io/las_classes.hpp"
 #include "forestinv/pipeline/stages/stage_maps.hpp"
-#include "forestinv/segment/geometric_segmenter.hpp"
+#include "forestinv/segment/map_labels.hpp"
 
 namespace forestinv::pipeline {
 namespace {
@@ -15,41 +11,6 @@ namespace {
 // Fields the later stages write: a copy coming with the input (a truth map's
 // tree_id, another tool's heights) would be mistaken for theirs.
 constexpr const char* kPipelineFields[] = {kHeightField, kTreeIdField};
-
-// The cloud's own labels as SemanticClass values, or empty when it has none
-// worth using: a `label` field (checked to hold class values), or LAS
-// classification codes that include trunks (ground-only classifications from
-// other software leave the trunks to find).
-std::vector<uint8_t> LabelsInCloud(const PointCloud& cloud, const std::string& path, std::string* source) {
-  std::vector<uint8_t> labels;
-  if (const PointField* label = cloud.FindField(kLabelField)) {
-    labels.resize(cloud.size());
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      const double v = label->values[i];
-      if (!(v >= 0 && v < kNumSemanticClasses) || v != std::floor(v)) {
-        throw Error(path + ": label " + std::to_string(v) + " of point " + std::to_string(i) +
-                    " is not a forestinv class (0 unlabelled, 1 ground, 2 trunk, 3 foliage, 4 other)");
-      }
-      labels[i] = static_cast<uint8_t>(v);
-    }
-    *source = "label field";
-    return labels;
-  }
-  if (const PointField* cls = cloud.FindField("classification")) {
-    labels.resize(cloud.size());
-    bool trunk = false;
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      const auto c = io::SemanticFromLasClass(static_cast<uint8_t>(cls->values[i]));
-      trunk = trunk || c == SemanticClass::kTrunk;
-      labels[i] = static_cast<uint8_t>(c);
-    }
-    if (trunk) {
-      *source = "LAS classification";
-      return labels;
-    }
-  }
-  return {};
-}
 
 class SegmentStage : public Stage {
  public:
@@ -83,20 +44,17 @@ class SegmentStage : public Stage {
     if (dropped > 0) map.Filter(finite);
     if (map.empty()) throw Error(path + ": no points with finite coordinates");
 
-    std::string source;
-    std::vector<uint8_t> labels;
-    if (options.method != "geometric") labels = LabelsInCloud(map, path, &source);
-    if (labels.empty() && options.method == "labels") {
-      throw Error(path + ": segment.method is labels but the cloud has no label field and no LAS "
-                         "classification with trunks (code 64); use segment.method=auto or geometric");
+    segment::MapLabels labelled;
+    try {
+      labelled = segment::LabelMap(map, options);
+    } catch (const Error& e) {
+      throw Error(path + ": " + e.what());  // which file's labels were wrong
     }
+    const std::vector<uint8_t>& labels = labelled.labels;
     StageResult result;
-    if (labels.empty()) {
-      segment::SegmentStats stats;
-      labels = segment::SegmentGeometric(map, options, &stats);
-      source = "geometric segmenter";
-      result.metrics["geometric_s"] = stats.elapsed_s;
-    }
+    result.metrics["labels_from"] = labelled.method == "geometric" ? std::string("geometric segmenter")
+                                                                   : segment::LabelSourceName(labelled.source);
+    if (labelled.method == "geometric") result.metrics["geometric_s"] = labelled.stats.elapsed_s;
     map.RemoveField("classification");
     std::vector<double>& field = map.AddField(kLabelField, FieldType::kUInt8);
     for (size_t i = 0; i < map.size(); ++i) field[i] = labels[i];
@@ -104,7 +62,6 @@ class SegmentStage : public Stage {
 
     result.metrics["points"] = map.size();
     result.metrics["dropped_non_finite"] = dropped;
-    result.metrics["labels_from"] = source;
     result.metrics["classes"] = ClassCounts(map);
     if (dropped > 0) result.warnings.push_back(std::to_string(dropped) + " points without finite coordinates dropped");
     return result;
