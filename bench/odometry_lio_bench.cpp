@@ -3,12 +3,14 @@
 // of the loop): ms per scan (median, p95, max), real-time factor, and the ATE
 // RMSE / max after a rigid alignment against the simulator's truth poses.
 // Threads: 1 and 2 (the result is the same; only the time changes).
+// FORESTINV_BENCH_DURATION_S=180 runs the whole 3-minute loop instead.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
 #include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <unistd.h>
 
@@ -26,8 +28,10 @@ using namespace forestinv;
 const std::string& Survey() {
   static const std::string dir = [] {
     const std::string out = (fs::temp_directory_path() / ("odometry_lio_bench_" + std::to_string(getpid()))).string();
+    const char* duration = std::getenv("FORESTINV_BENCH_DURATION_S");
+    const std::string seconds = duration != nullptr ? duration : "30";
     pipeline::Simulate(config::ResolveSections<config::SimConfig>(pipeline::FindSimPreset("paper-birch-25m"),
-                                                                  {"run.seed=3", "platform.duration_s=30"}),
+                                                                  {"run.seed=3", "platform.duration_s=" + seconds}),
                        out, true);
     return out;
   }();
