@@ -1,4 +1,9 @@
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "cli_options.hpp"
 #include "commands.hpp"
@@ -16,6 +21,27 @@ struct PipelineOptions {
   bool force = false;
   bool dry_run = false;
 };
+
+// The plot's headline figures and where the report is, once there is one.
+void PrintHeadline(const std::string& work_dir) {
+  const std::filesystem::path report = std::filesystem::path(work_dir) / "report";
+  std::ifstream in(report / "summary.json");
+  if (!in) return;
+  nlohmann::json s;
+  try {
+    in >> s;
+  } catch (const nlohmann::json::exception&) {
+    return;
+  }
+  auto number = [&](const char* key, int decimals) {
+    const auto it = s.find(key);
+    return it != s.end() && it->is_number() ? fmt::format("{:.{}f}", it->get<double>(), decimals) : std::string("-");
+  };
+  std::cout << fmt::format("report: {}\n", (report / "report.html").string())
+            << fmt::format("trees: {}  stems/ha: {}  basal area: {} m2/ha  QMD: {} cm  Lorey's height: {} m  area: {} m2\n",
+                           number("n_trees", 0), number("stems_per_ha", 0), number("basal_area_m2_per_ha", 1),
+                           number("qmd_cm", 1), number("lorey_height_m", 1), number("area_m2", 0));
+}
 
 int RunPipeline(const PipelineOptions& o, const std::string& only_stage) {
   const config::Config config = ResolveCommonConfig(o.common);
@@ -40,6 +66,7 @@ int RunPipeline(const PipelineOptions& o, const std::string& only_stage) {
   } else if (report.ran.empty()) {
     std::cerr << "nothing to do: every stage is up to date in " << o.common.work_dir << "\n";
   }
+  if (!o.dry_run) PrintHeadline(o.common.work_dir);
   return 0;
 }
 

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Sets up and runs forestinv on the bundled demo: a simulated 16 × 16 m birch
 # plot surveyed by a MID360 on a small vehicle (configs/sim/demo-small.json),
-# written to out/demo/, then described with `forestinv info`.
-# The processing stages join the demo as they land.
+# written to out/demo/; then the inventory stages on its point-cloud map with
+# the geometric segmenter (the map's truth labels are not used), compared with
+# the simulator's ground truth; and the same on a real terrestrial scan when
+# ../shared/data is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -14,10 +16,17 @@ echo
 echo "== forestinv info out/demo/survey.bag"
 build/forestinv info out/demo/survey.bag
 echo
-echo "Ground truth: out/demo/trees.csv (open it in a spreadsheet), trajectory.tum, dem.tif, truth_map.pcd"
+echo "== forestinv run out/demo/truth_map.pcd --work out/demo-inventory (map input, geometric segmentation)"
+build/forestinv run out/demo/truth_map.pcd --work out/demo-inventory --force \
+  --set segment.method=geometric --set "report.boundary_xy_m=[-8,-8,8,-8,8,8,-8,8]"
+echo
+echo "== forestinv evaluate inventory (against the simulator's trees.csv)"
+build/forestinv evaluate inventory --trees out/demo-inventory/report/trees.csv --truth out/demo/trees.csv
 SHARED="${FORESTINV_SHARED:-../shared/data}"
 if [ -f "$SHARED/forest/treels_pine_plot.las" ]; then
   echo
-  echo "== forestinv info $SHARED/forest/treels_pine_plot.las (a real terrestrial scan)"
-  build/forestinv info "$SHARED/forest/treels_pine_plot.las"
+  echo "== forestinv run $SHARED/forest/treels_pine_plot.las --work out/pine-plot (a real terrestrial scan)"
+  build/forestinv run "$SHARED/forest/treels_pine_plot.las" --work out/pine-plot --force
 fi
+echo
+echo "Open out/demo-inventory/report/report.html in a browser and report/trees.csv in a spreadsheet."
