@@ -14,7 +14,10 @@ TEST(So3, ExpAndLogAreInverses) {
     EXPECT_LT((ExpSO3(theta) * ExpSO3(theta).transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
   }
   const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, 3).normalized();
-  EXPECT_LT((ExpSO3(0.5 * axis) - Eigen::AngleAxisd(0.5, axis).toRotationMatrix()).norm(), 1e-12);
+  // Both sides of the series / closed-form switch at 0.01 rad.
+  for (double angle : {0.5, 0.0100001, 0.0099999, 0.003, 1e-7}) {
+    EXPECT_LT((ExpSO3(angle * axis) - Eigen::AngleAxisd(angle, axis).toRotationMatrix()).norm(), 1e-15) << angle;
+  }
 }
 
 TEST(So3, SkewIsTheCrossProduct) {
