@@ -4,6 +4,13 @@
 // RMSE / max after a rigid alignment against the simulator's truth poses.
 // Threads: 1 and 2 (the result is the same; only the time changes).
 // FORESTINV_BENCH_DURATION_S=180 runs the whole 3-minute loop instead.
+//
+// Measured 2026-12-13 on the shared 2-core machine (other builds running, so
+// wall times are pessimistic), after the plane-reuse and kNN changes:
+//   30 s:  300 scans, 14.4 m, ATE RMSE 1.62 cm, max 3.14 cm; 36 ms/scan median
+//          on 1 thread, 26 ms on 2 (p95 45 / 38 ms), 2.6× / 3.4× real time.
+//   180 s: 1800 scans, 104 m, ATE RMSE 3.88 cm, max 6.28 cm (no loop closure
+//          yet); ~30 ms CPU per scan, wall time dominated by the machine's load.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
