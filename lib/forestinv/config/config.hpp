@@ -11,6 +11,7 @@
 #include "forestinv/config/fit_dbh_options.hpp"
 #include "forestinv/config/general_options.hpp"
 #include "forestinv/config/input_options.hpp"
+#include "forestinv/config/odometry_options.hpp"
 #include "forestinv/config/report_options.hpp"
 #include "forestinv/config/segment_options.hpp"
 
@@ -19,6 +20,7 @@ namespace forestinv::config {
 struct Config {
   GeneralOptions general;
   InputOptions input;
+  OdometryOptions odometry;
   SegmentOptions segment;
   DemOptions dem;
   ClusterOptions cluster;
@@ -31,6 +33,7 @@ struct Config {
   void VisitSections(V&& v) {
     v("general", general);
     v("input", input);
+    v("odometry", odometry);
     v("segment", segment);
     v("dem", dem);
     v("cluster", cluster);

@@ -3,6 +3,7 @@
 #include "forestinv/pipeline/stages/cluster_stage.hpp"
 #include "forestinv/pipeline/stages/fit_dbh_stage.hpp"
 #include "forestinv/pipeline/stages/normalize_dem_stage.hpp"
+#include "forestinv/pipeline/stages/odometry_stage.hpp"
 #include "forestinv/pipeline/stages/report_stage.hpp"
 #include "forestinv/pipeline/stages/segment_stage.hpp"
 
@@ -13,6 +14,7 @@ StageList MakeStages() {
   StageList stages;
   // In data-path order (ARCHITECTURE.md §1): odometry, segment, normalize-dem,
   // cluster, fit-dbh, report — each appended by the issue that implements it.
+  stages.push_back(MakeOdometryStage());
   stages.push_back(MakeSegmentStage());
   stages.push_back(MakeNormalizeDemStage());
   stages.push_back(MakeClusterStage());

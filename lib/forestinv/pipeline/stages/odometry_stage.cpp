@@ -5,7 +5,6 @@
 #include <algorithm>
 
 #include "forestinv/config/odometry_options.hpp"
-#include "forestinv/config/option_visitor.hpp"
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/progress.hpp"
 #include "forestinv/io/cloud_file.hpp"
@@ -16,15 +15,6 @@
 
 namespace forestinv::pipeline {
 namespace {
-
-// The "odometry" section of the resolved config, or the defaults while the
-// section is not part of config::Config; strict either way.
-config::OdometryOptions OdometryOptionsOf(const config::Config& config) {
-  config::OdometryOptions options;
-  const nlohmann::json json = config.ToJson();
-  if (json.contains("odometry")) config::FromJson(json["odometry"], "odometry.", &options);
-  return options;
-}
 
 Eigen::Isometry3d ImuFromLidar(const config::InputOptions& input) {
   const auto& e = input.imu_from_lidar_xyz_qxyzw;
@@ -73,12 +63,12 @@ class OdometryStage : public Stage {
     return {"odometry/trajectory.tum", "odometry/keyframes.tum", "odometry/map.pcd", "odometry/diagnostics.csv"};
   }
   nlohmann::json Params(const config::Config& config) const override {
-    return {{"input", config.ToJson()["input"]}, {"odometry", config::ToJson(OdometryOptionsOf(config))}};
+    return {{"input", config.ToJson()["input"]}, {"odometry", config.ToJson()["odometry"]}};
   }
   int Version() const override { return 1; }
 
   StageResult Run(const StageContext& context) const override {
-    const config::OdometryOptions options = OdometryOptionsOf(*context.config);
+    const config::OdometryOptions& options = context.config->odometry;
     auto reader = io::OpenSurvey(context.log_path, context.config->input);
     uint64_t expected_scans = 0;
     for (const auto& t : reader->Summary().topics) {

@@ -11,6 +11,7 @@ namespace {
 // Fields the later stages write: a copy coming with the input (a truth map's
 // tree_id, another tool's heights) would be mistaken for theirs.
 constexpr const char* kPipelineFields[] = {kHeightField, kTreeIdField};
+constexpr const char* kOdometryMap = "odometry/map.pcd";
 
 class SegmentStage : public Stage {
  public:
@@ -18,7 +19,10 @@ class SegmentStage : public Stage {
   std::string_view Description() const override {
     return "Label every map point ground, trunk, foliage or other (the map's own labels or the geometric segmenter)";
   }
-  std::vector<std::string> Inputs(InputKind /*kind*/) const override { return {kLogInput}; }
+  std::vector<std::string> Inputs(InputKind kind) const override {
+    if (kind == InputKind::kMap) return {kLogInput};
+    return {kOdometryMap};
+  }
   std::vector<std::string> Outputs() const override { return {"segment/map.pcd"}; }
   nlohmann::json Params(const config::Config& config) const override {
     return {{"segment", config.ToJson()["segment"]}};
@@ -26,11 +30,10 @@ class SegmentStage : public Stage {
   int Version() const override { return 1; }
 
   StageResult Run(const StageContext& context) const override {
-    const std::string& path = context.log_path;
-    if (context.input_kind != InputKind::kMap) {
-      throw Error(path + ": segmenting a survey log needs the odometry stage's map, and this build has no "
-                         "odometry yet; give a point-cloud map (LAS/PCD/PLY) instead");
-    }
+    // A survey log's map is the odometry's (unlabelled until the range-image
+    // network lands: segment.method auto runs the geometric segmenter on it).
+    const std::string path =
+        context.input_kind == InputKind::kMap ? context.log_path : context.InputPath(kOdometryMap);
     const config::SegmentOptions& options = context.config->segment;
     PointCloud map = io::ReadPointCloud(path);
     for (const char* f : kPipelineFields) map.RemoveField(f);

@@ -1,8 +1,9 @@
 #pragma once
 // segment: a labelled map — every point ground, trunk, foliage or other.
-// Map input (LAS/PCD/PLY): the cloud's own labels (a `label` field, or LAS
-// classification codes with trunks in them, io/las_classes.hpp) or the
-// geometric segmenter (segment/geometric_segmenter.hpp), per segment.method.
+// The map is the input cloud (map input: LAS/PCD/PLY) or odometry/map.pcd
+// (survey logs). Its own labels (a `label` field, or LAS classification codes
+// with trunks in them, io/las_classes.hpp) or the geometric segmenter
+// (segment/geometric_segmenter.hpp), per segment.method.
 #include <memory>
 
 #include "forestinv/pipeline/stage.hpp"
