@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up and runs forestinv on the bundled demo: a simulated 16 × 16 m birch
 # plot surveyed by a MID360 on a small vehicle (configs/sim/demo-small.json),
-# written to out/demo/; then the inventory stages on its point-cloud map with
+# written to out/demo/; the whole pipeline on its bag (trajectory checked
+# against the truth); then the inventory stages on its point-cloud map with
 # the geometric segmenter (the map's truth labels are not used), compared with
 # the simulator's ground truth; and the same on a real terrestrial scan when
 # ../shared/data is present.
@@ -15,6 +16,11 @@ build/forestinv simulate --preset demo-small --out out/demo --overwrite
 echo
 echo "== forestinv info out/demo/survey.bag"
 build/forestinv info out/demo/survey.bag
+echo
+echo "== forestinv run out/demo/survey.bag --work out/demo-run (odometry → segment → inventory)"
+build/forestinv run out/demo/survey.bag --work out/demo-run --force \
+  --set "input.imu_from_lidar_xyz_qxyzw=[0,0,0.1,0,0,0,1]"
+build/forestinv evaluate trajectory --estimate out/demo-run/odometry/trajectory.tum --truth out/demo/trajectory.tum
 echo
 echo "== forestinv run out/demo/truth_map.pcd --work out/demo-inventory (map input, geometric segmentation)"
 build/forestinv run out/demo/truth_map.pcd --work out/demo-inventory --force \
