@@ -20,6 +20,10 @@ namespace {
 
 struct InventoryArgs {
   std::string trees_path, truth_path, matches_path;
+  // The survey's estimated and true trajectories: the trees are moved into
+  // the truth frame with the trajectories' alignment (a SLAM map starts in
+  // its own frame).
+  std::string estimate_trajectory_path, truth_trajectory_path;
   eval::InventoryMatchOptions options;
   bool json = false;
 };
@@ -97,8 +101,29 @@ void WriteMatches(const std::string& path, const std::vector<eval::EstimatedTree
   csv.Close();
 }
 
+std::vector<eval::TimedPose> ReadPoses(const std::string& path);
+
+// Moves the estimated trees (x, y at breast height over z_base_m) into the
+// truth frame by the SE(3) alignment of the estimated trajectory to the true one.
+void AlignTrees(const InventoryArgs& a, std::vector<eval::EstimatedTree>* trees) {
+  const eval::TrajectoryMetrics m =
+      eval::EvaluateTrajectory(ReadPoses(a.estimate_trajectory_path), ReadPoses(a.truth_trajectory_path));
+  const auto z_base = io::CsvTable::Read(a.trees_path).DoublesOr("z_base_m", 0.0);
+  for (size_t i = 0; i < trees->size(); ++i) {
+    eval::EstimatedTree& t = (*trees)[i];
+    const double z = std::isfinite(z_base[i]) ? z_base[i] + 1.3 : 0.0;
+    const Eigen::Vector3d p = m.alignment.Apply(Eigen::Vector3d(t.x_m, t.y_m, z));
+    t.x_m = p.x();
+    t.y_m = p.y();
+  }
+}
+
 int RunInventory(const InventoryArgs& a) {
-  const auto est = ReadEstimatedTrees(a.trees_path);
+  auto est = ReadEstimatedTrees(a.trees_path);
+  if (a.estimate_trajectory_path.empty() != a.truth_trajectory_path.empty()) {
+    throw Error("evaluate inventory: --estimate-trajectory and --truth-trajectory go together");
+  }
+  if (!a.estimate_trajectory_path.empty()) AlignTrees(a, &est);
   const auto truth = ReadTruthTrees(a.truth_path);
   const eval::InventoryMatchResult r = eval::MatchInventory(est, truth, a.options);
   const eval::InventoryMetrics& m = r.metrics;
@@ -293,6 +318,10 @@ void AddEvaluateCommand(CLI::App* app, int* exit_code) {
       ->check(CLI::PositiveNumber);
   i->add_flag("--ok-only", inv->options.dbh_from_ok_only, "DBH errors only from trees with quality ok");
   i->add_option("--matches", inv->matches_path, "Write the per-tree match list to this CSV");
+  i->add_option("--estimate-trajectory", inv->estimate_trajectory_path,
+                "The run's odometry/trajectory.tum: with --truth-trajectory, trees are moved into the truth "
+                "frame by the trajectories' SE(3) alignment");
+  i->add_option("--truth-trajectory", inv->truth_trajectory_path, "The true trajectory (TUM), e.g. from `simulate`");
   i->add_flag("--json", inv->json, "Print JSON instead of text");
   i->callback([inv, exit_code] { *exit_code = RunInventory(*inv); });
 

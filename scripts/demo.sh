@@ -21,6 +21,8 @@ echo "== forestinv run out/demo/survey.bag --work out/demo-run (odometry → seg
 build/forestinv run out/demo/survey.bag --work out/demo-run --force \
   --set "input.imu_from_lidar_xyz_qxyzw=[0,0,0.1,0,0,0,1]"
 build/forestinv evaluate trajectory --estimate out/demo-run/odometry/trajectory.tum --truth out/demo/trajectory.tum
+build/forestinv evaluate inventory --trees out/demo-run/report/trees.csv --truth out/demo/trees.csv \
+  --estimate-trajectory out/demo-run/odometry/trajectory.tum --truth-trajectory out/demo/trajectory.tum
 echo
 echo "== forestinv run out/demo/truth_map.pcd --work out/demo-inventory (map input, geometric segmentation)"
 build/forestinv run out/demo/truth_map.pcd --work out/demo-inventory --force \

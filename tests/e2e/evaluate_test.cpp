@@ -97,6 +97,42 @@ TEST_F(EvaluateInventoryTest, JsonVisibilityRadiusAndMatchList) {
   EXPECT_THAT(csv, HasSubstr(",4,missed,"));
 }
 
+// A SLAM map in its own frame: the truth turned by 90° about z and shifted
+// by (100, 0). The trajectories (a straight line along x in the estimate's
+// frame, along y in the truth's) give the transform, and with it every tree
+// lands back where the frame-free comparison would put it.
+TEST_F(EvaluateInventoryTest, TrajectoriesMoveTheTreesIntoTheTruthFrame) {
+  // truth_from_estimate: (x, y) → (100 − y, x), so each tree of kTrees at
+  // truth (x', y') is written at estimate (y', 100 − x').
+  const char* moved =
+      "tree_id,x_m,y_m,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,arc_coverage_deg,n_points,quality,"
+      "quality_reason\n"
+      "10,0.400,99.700,0.000,21.00,16.00,0.0346,0.30,200.0,400,ok,\n"
+      "11,0.200,95.000,0.000,29.00,19.00,0.0661,0.30,200.0,400,ok,\n"
+      "12,0.000,89.900,0.000,,,,,0.0,12,few_points,\n"
+      "13,0.000,70.000,0.000,10.00,9.00,0.0079,0.30,200.0,400,ok,\n";
+  WriteFile(trees_, moved);
+  std::string est, truth;
+  for (int k = 0; k <= 20; ++k) {
+    const double s = 1.0 * k, stamp = 100.0 + 0.5 * k;
+    // Truth moves along +x from (0, 0); the estimate sees the same path along
+    // −y from (0, 100), with its yaw turned by −90°.
+    truth += fmt::format("{:.9f} {} 0 0 0 0 0 1\n", stamp, s);
+    est += fmt::format("{:.9f} 0 {} 0 0 0 -0.7071067811865476 0.7071067811865476\n", stamp, 100.0 - s);
+  }
+  WriteFile(dir_ / "est.tum", est);
+  WriteFile(dir_ / "truth.tum", truth);
+  const auto plain = RunForestinv("--quiet evaluate inventory --json " + Args());
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_EQ(nlohmann::json::parse(plain.output)["metrics"]["true_positives"], 0);  // frames differ: nothing matches
+  const auto r = RunForestinv("--quiet evaluate inventory --json " + Args() + " --estimate-trajectory " +
+                              Quote(dir_ / "est.tum") + " --truth-trajectory " + Quote(dir_ / "truth.tum"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["metrics"]["true_positives"], 3);
+  EXPECT_EQ(j["false_positive_ids"], nlohmann::json::array({13}));
+}
+
 TEST_F(EvaluateInventoryTest, BadFilesAreOneLineErrors) {
   ExpectOneLineError(
       RunForestinv("evaluate inventory --trees /nonexistent/trees.csv --truth " + Quote(truth_)),
