@@ -1,0 +1,56 @@
+// `forestinv run` on a simulated survey bag, as a user runs it: odometry →
+// segment (geometric) → normalize-dem → cluster → fit-dbh → report, scored
+// against the simulator's truth with `forestinv evaluate`. A guard on the
+// whole chain, not issue 8's accuracy bars (measured when written: ATE RMSE
+// 2.4 cm, detection F1 0.96, DBH bias −2.0 cm on the odometry map against
+// −0.1 cm on the truth map — the map, not the fit, is what is left to fix).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+namespace forestinv {
+namespace {
+
+using ::forestinv::testing::RunForestinv;
+using ::forestinv::testing::ScratchDir;
+using ::testing::HasSubstr;
+
+TEST(RunSurveyTest, BagToInventoryThenNothingToDo) {
+  ScratchDir dir;
+  const std::string sim = dir / "sim", work = dir / "work";
+  auto r = RunForestinv("--quiet simulate --preset demo-small --seed 6 --set platform.duration_s=40 --out '" + sim +
+                        "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string run = "--quiet run '" + sim + "/survey.bag' --work '" + work +
+                          "' --set 'input.imu_from_lidar_xyz_qxyzw=[0,0,0.1,0,0,0,1]'";
+  r = RunForestinv(run);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("report: " + work + "/report/report.html"));
+
+  r = RunForestinv("--quiet evaluate trajectory --json --estimate '" + work + "/odometry/trajectory.tum' --truth '" +
+                   sim + "/trajectory.tum'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto trajectory = nlohmann::json::parse(r.output);
+  EXPECT_LT(trajectory["ate_translation_m"]["rmse"].get<double>(), 0.04);
+  EXPECT_LT(trajectory["ate_translation_m"]["max"].get<double>(), 0.10);
+
+  r = RunForestinv("--quiet evaluate inventory --json --min-visible 0.3 --trees '" + work +
+                   "/report/trees.csv' --truth '" + sim + "/trees.csv' --estimate-trajectory '" + work +
+                   "/odometry/trajectory.tum' --truth-trajectory '" + sim + "/trajectory.tum'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto inventory = nlohmann::json::parse(r.output)["metrics"];
+  EXPECT_GE(inventory["num_truth"].get<int>(), 10);
+  EXPECT_GE(inventory["f1"].get<double>(), 0.9);
+  EXPECT_LT(inventory["position_rmse_m"].get<double>(), 0.15);
+  EXPECT_LT(inventory["dbh_rmse_cm"].get<double>(), 3.5);
+
+  r = RunForestinv(run);  // a second run finds everything up to date
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("nothing to do"));
+}
+
+}  // namespace
+}  // namespace forestinv
