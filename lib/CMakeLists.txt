@@ -3,12 +3,17 @@ forestinv_module(core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads)
 forestinv_module(config PUBLIC forestinv_core)
 
+# ROS 2 bags: MCAP chunks (zstd, lz4 frames) and sqlite3 storage, from
+# Debian's libzstd-dev, liblz4-dev and libsqlite3-dev through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FORESTINV_ROS2_DEPS REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3)
+
 # ROS 1 message headers are catkin-style: include dirs and libraries as variables.
 forestinv_module(io
   PUBLIC forestinv_config
   PRIVATE ${rosbag_storage_LIBRARIES} ${roscpp_serialization_LIBRARIES} ${rostime_LIBRARIES}
           ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES} BZip2::BZip2 GDAL::GDAL
-          opencv_core opencv_imgproc opencv_imgcodecs TBB::tbb)
+          opencv_core opencv_imgproc opencv_imgcodecs TBB::tbb PkgConfig::FORESTINV_ROS2_DEPS)
 target_include_directories(forestinv_io SYSTEM PRIVATE
   ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 
