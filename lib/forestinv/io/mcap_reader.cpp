@@ -68,6 +68,16 @@ McapReader::McapReader(const std::string& path) : path_(path) {
                               : "starts with \"" + Printable(map_, std::min<uint64_t>(size_, 8)) + "\"") +
                   ", expected \"\\x89MCAP0\\r\\n\")");
     }
+    if (size_ >= mcap::kMagicSize + mcap::kRecordPrefix && map_[mcap::kMagicSize] == mcap::kHeader) {
+      try {
+        Cursor header(map_ + mcap::kMagicSize + 1, size_ - mcap::kMagicSize - 1);
+        const uint64_t len = header.U64();
+        const uint8_t* content = header.Take(len);
+        profile_ = Cursor(content, len).String();
+      } catch (const Error&) {
+        // A header cut short: the linear scan reports the truncation.
+      }
+    }
     if (!ReadSummary()) LinearScan();
     Sort();
   } catch (...) {
