@@ -7,6 +7,7 @@
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/logging.hpp"
 #include "huge_pages.hpp"
+#include "stop_signals.hpp"
 
 namespace {
 
@@ -16,6 +17,8 @@ constexpr int kExitError = 1;
 
 int main(int argc, char** argv) {
   forestinv::app::ReexecWithHugePages(argc, argv);
+  // Before any other thread starts, so that every thread inherits the mask.
+  forestinv::app::InstallStopSignalWatcher();
   CLI::App app{
       "forestinv — turns a recorded forest survey (LiDAR + IMU log) into a map and a per-tree "
       "inventory.\nRun `forestinv <command> --help` for a command's options."};

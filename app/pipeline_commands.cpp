@@ -10,6 +10,7 @@
 #include "forestinv/core/error.hpp"
 #include "forestinv/pipeline/runner.hpp"
 #include "forestinv/pipeline/stages.hpp"
+#include "stop_signals.hpp"
 
 namespace forestinv::app {
 namespace {
@@ -57,8 +58,14 @@ int RunPipeline(const PipelineOptions& o, const std::string& only_stage) {
   // Naming one stage means "rerun it", the debugging loop.
   request.force = o.force || !only_stage.empty();
   request.dry_run = o.dry_run;
+  pipeline::RunControl control;  // SIGINT/SIGTERM stop the run between commits
+  request.control = &control;
   const pipeline::Runner runner(pipeline::Stages(), config);
-  const pipeline::RunReport report = runner.Run(request);
+  pipeline::RunReport report;
+  {
+    const ScopedStoppableRun stoppable(&control);
+    report = runner.Run(request);
+  }
   if (o.dry_run) {
     for (const auto& p : report.plan) {
       std::cout << p.name << ": " << (p.will_run ? "would run (" + p.reason + ")" : p.reason) << "\n";

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <set>
 #include <thread>
 
@@ -34,6 +35,13 @@ std::string ChangedParams(const nlohmann::json& before, const nlohmann::json& af
   return out;
 }
 
+// Below this much free space after a stage, its outputs are not trusted.
+constexpr uint64_t kMinFreeBytesAfterStage = 64 * 1024;
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 const Stage* ProducerOf(const StageList& stages, const std::string& output) {
   for (const auto& s : stages) {
     for (const auto& o : s->Outputs()) {
@@ -56,7 +64,16 @@ size_t IndexOf(const StageList& stages, const std::string& name, const char* wha
 class RunState {
  public:
   RunState(const StageList& stages, const config::Config& config, const RunRequest& request)
-      : stages_(stages), config_(config), request_(request), work_(request.work_dir) {}
+      : stages_(stages),
+        config_(config),
+        request_(request),
+        work_(request.work_dir),
+        control_(request.control != nullptr ? request.control : &own_control_) {
+    control_->SetStopHandler([this](const std::string& why) { return RecordStop(why); });
+  }
+  ~RunState() { control_->SetStopHandler(nullptr); }
+  RunState(const RunState&) = delete;
+  RunState& operator=(const RunState&) = delete;
 
   RunReport Execute();
 
@@ -64,6 +81,7 @@ class RunState {
   std::string StaleReason(const Stage& stage, const std::string& log_path) const;
   void RunOne(const Stage& stage, const std::string& log_path);
   Fingerprint InputFingerprint(const std::string& input, const std::string& log_path) const;
+  std::string RecordStop(const std::string& why);
 
   const StageList& stages_;
   const config::Config& config_;
@@ -72,6 +90,12 @@ class RunState {
   Manifest manifest_;
   std::set<std::string> regenerated_;  // outputs that this run (re)writes
   InputKind kind_ = InputKind::kSurveyLog;
+  RunControl own_control_;
+  RunControl* control_;
+  std::unique_ptr<WorkDirLock> lock_;
+  // Guarded by control_'s lock: the stage running now, the next one to consider.
+  std::string current_, next_;
+  std::chrono::steady_clock::time_point started_;
 };
 
 Fingerprint RunState::InputFingerprint(const std::string& input, const std::string& log_path) const {
@@ -136,20 +160,28 @@ void RunState::RunOne(const Stage& stage, const std::string& log_path) {
   record.started_at = NowIso8601();
   record.threads = threads;
   for (const auto& input : stage.Inputs(kind_)) record.inputs[input] = InputFingerprint(input, log_path);
-  // Keep the previous record's outputs: they are still the ones on disk.
-  if (auto prev = manifest_.stages.find(name); prev != manifest_.stages.end()) {
-    record.outputs = prev->second.outputs;
+  StageContext context;
+  {
+    const auto hold = control_->Hold();
+    // Keep the previous record's outputs: they are still the ones on disk.
+    if (auto prev = manifest_.stages.find(name); prev != manifest_.stages.end()) {
+      record.outputs = prev->second.outputs;
+    }
+    manifest_.stages[name] = record;
+    try {
+      manifest_.Save(work_.ManifestPath());
+      context.out_dir = work_.PrepareTempStageDir(name);
+    } catch (const std::exception& e) {
+      throw Error(name + ": " + e.what());
+    }
+    current_ = name;
+    started_ = std::chrono::steady_clock::now();
   }
-  manifest_.stages[name] = record;
-  manifest_.Save(work_.ManifestPath());
 
   ScopedFileLog file_log(work_.LogPath(name));
   spdlog::info("{}: running", name);
-  const auto t0 = std::chrono::steady_clock::now();
-  StageContext context;
   context.config = &config_;
   context.work_dir = work_.root();
-  context.out_dir = work_.PrepareTempStageDir(name);
   context.log_path = log_path;
   context.input_kind = kind_;
   context.threads = threads;
@@ -163,28 +195,74 @@ void RunState::RunOne(const Stage& stage, const std::string& log_path) {
       const std::string in_tmp = (fs::path(context.out_dir) / output.substr(prefix.size())).string();
       if (!fs::exists(in_tmp)) throw Error("did not write its output " + output);
     }
+    // A writer that lost its last buffer to ENOSPC may not have noticed; a disk
+    // that is full now means the outputs cannot be trusted.
+    const uint64_t free_bytes = work_.FreeBytes();
+    if (free_bytes < kMinFreeBytesAfterStage) {
+      throw Error("disk full: " + std::to_string(free_bytes / 1024) + " KiB left on " + work_.root() +
+                  " after writing the outputs; they were discarded");
+    }
+    KillPointForTests(name, "before-commit");
+    const auto hold = control_->Hold();
     work_.CommitStageDir(name);
+    KillPointForTests(name, "after-commit");
+    StageRecord& done = manifest_.stages[name];
+    done.status = "ok";
+    done.duration_s = SecondsSince(started_);
+    done.metrics = result.metrics;
+    done.outputs.clear();
+    for (const auto& output : stage.Outputs()) {
+      done.outputs[output] = FingerprintPath(work_.Path(output));
+      regenerated_.insert(output);
+    }
+    manifest_.Save(work_.ManifestPath());
+    current_.clear();
   } catch (const std::exception& e) {
+    const auto hold = control_->Hold();
+    current_.clear();
+    // Free what the stage wrote first: on a full disk the record needs the room.
+    work_.DiscardTempStageDir(name);
     StageRecord& failed = manifest_.stages[name];
     failed.status = "failed";
     failed.error = e.what();
-    failed.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    manifest_.Save(work_.ManifestPath());
-    spdlog::error("{}: failed: {}", name, e.what());
-    throw Error(name + ": " + e.what());
+    failed.duration_s = SecondsSince(started_);
+    std::string unrecorded;
+    try {
+      manifest_.Save(work_.ManifestPath());
+    } catch (const std::exception& save_error) {
+      // The record on disk still says `running`, which is never taken for done.
+      unrecorded = " (not recorded in the manifest: " + std::string(save_error.what()) + ")";
+    }
+    // Into the stage's log only: main prints the error once on the terminal.
+    spdlog::debug("{}: failed: {}", name, e.what());
+    throw Error(name + ": " + e.what() + unrecorded);
   }
-  StageRecord& done = manifest_.stages[name];
-  done.status = "ok";
-  done.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  done.metrics = result.metrics;
-  done.outputs.clear();
-  for (const auto& output : stage.Outputs()) {
-    done.outputs[output] = FingerprintPath(work_.Path(output));
-    regenerated_.insert(output);
-  }
+  const StageRecord& done = manifest_.stages[name];
   for (const auto& w : result.warnings) spdlog::warn("{}: {}", name, w);
-  manifest_.Save(work_.ManifestPath());
   spdlog::info("{}: done in {:.2f} s", name, done.duration_s);
+}
+
+// Called by RunControl::Stop() under its lock: no commit is in progress.
+std::string RunState::RecordStop(const std::string& why) {
+  std::string done;
+  for (const auto& s : stages_) {
+    const auto it = manifest_.stages.find(std::string(s->Name()));
+    if (it != manifest_.stages.end() && it->second.status == "ok" && it->first != current_) {
+      done += (done.empty() ? "" : ", ") + it->first;
+    }
+  }
+  done = " (done: " + (done.empty() ? std::string("none") : done) + ")";
+  if (current_.empty()) return (next_.empty() ? std::string("after the run") : "before stage " + next_) + done;
+  StageRecord& r = manifest_.stages[current_];
+  r.status = "interrupted";
+  r.error = why;
+  r.duration_s = SecondsSince(started_);
+  try {
+    manifest_.Save(work_.ManifestPath());
+  } catch (const std::exception&) {
+    // Still `running` on disk: just as safe, only less telling.
+  }
+  return "during stage " + current_ + done;
 }
 
 RunReport RunState::Execute() {
@@ -199,7 +277,11 @@ RunReport RunState::Execute() {
   const size_t last = request_.to.empty() ? stages_.size() - 1 : IndexOf(stages_, request_.to, "--to");
   if (first > last) throw Error("--from " + request_.from + " comes after --to " + request_.to);
 
-  if (!request_.dry_run) work_.Create();
+  if (!request_.dry_run) {
+    work_.Create();
+    lock_ = std::make_unique<WorkDirLock>(work_);
+    for (const auto& s : stages_) work_.RecoverInterruptedCommit(std::string(s->Name()));
+  }
   manifest_ = Manifest::Load(work_.ManifestPath());
   std::string log_path = manifest_.log_path;
   if (!request_.log_path.empty()) {
@@ -207,6 +289,7 @@ RunReport RunState::Execute() {
     log_path = fs::absolute(request_.log_path).lexically_normal().string();
   }
   if (!request_.dry_run) {
+    const auto hold = control_->Hold();
     if (!log_path.empty()) {
       manifest_.log_path = log_path;
       manifest_.log_fingerprint = FingerprintPath(log_path);
@@ -219,6 +302,10 @@ RunReport RunState::Execute() {
   RunReport report;
   for (size_t i = first; i <= last; ++i) {
     const Stage& stage = *stages_[i];
+    {
+      const auto hold = control_->Hold();
+      next_ = std::string(stage.Name());
+    }
     StagePlan plan{std::string(stage.Name()), false, ""};
     if (!stage.AppliesTo(kind_)) {
       plan.reason = std::string("not needed for a ") + InputKindName(kind_);
@@ -243,10 +330,29 @@ RunReport RunState::Execute() {
     RunOne(stage, log_path);
     report.ran.push_back(plan.name);
   }
+  const auto hold = control_->Hold();
+  next_.clear();
   return report;
 }
 
 }  // namespace
+
+std::string RunControl::Stop(const std::string& why) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  stopped_ = true;
+  return handler_ ? handler_(why) : "after the run";
+}
+
+std::unique_lock<std::mutex> RunControl::Hold() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  stopped_cv_.wait(lock, [this] { return !stopped_; });  // once stopped, for good
+  return lock;
+}
+
+void RunControl::SetStopHandler(std::function<std::string(const std::string& why)> handler) {
+  const std::unique_lock<std::mutex> lock(mutex_);
+  handler_ = std::move(handler);
+}
 
 int ResolveThreads(int threads_option) {
   if (threads_option > 0) return threads_option;

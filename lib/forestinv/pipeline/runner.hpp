@@ -3,6 +3,9 @@
 // §3): a stage is up to date when its record is ok, its version and params
 // hash match, its inputs' fingerprints equal those it read last time, and its
 // outputs exist unchanged.
+#include <condition_variable>
+#include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -10,6 +13,33 @@
 #include "forestinv/pipeline/stage.hpp"
 
 namespace forestinv::pipeline {
+
+// Lets another thread stop a run cleanly: the CLI's SIGINT/SIGTERM watcher.
+// The runner holds the control's lock around every manifest write and stage
+// commit, so Stop() waits for one in progress, then records the running stage
+// as `interrupted` (its temporary folder is discarded by the next run). From
+// then on the run commits nothing: its next commit blocks for good, so the
+// caller ends the process once Stop() returns. A stage is therefore either
+// committed and recorded `ok`, or not recorded `ok` at all — as with SIGKILL,
+// but the manifest says why and the caller can say where.
+class RunControl {
+ public:
+  // Returns where the run stopped: "during stage cluster (done: odometry,
+  // segment, normalize-dem)", "before stage report (...)", "after the run".
+  std::string Stop(const std::string& why);
+
+  // For the runner: the lock for a manifest write or commit; never returns
+  // once the run is stopped.
+  std::unique_lock<std::mutex> Hold();
+  // For the runner: what Stop() does under the lock; empty when no run is active.
+  void SetStopHandler(std::function<std::string(const std::string& why)> handler);
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable stopped_cv_;
+  bool stopped_ = false;
+  std::function<std::string(const std::string&)> handler_;
+};
 
 struct RunRequest {
   std::string work_dir;
@@ -19,6 +49,8 @@ struct RunRequest {
   std::string from, to;
   bool force = false;    // run the selected stages even when up to date
   bool dry_run = false;  // plan only: say what would run and why
+  // Optional: lets another thread stop the run between commits.
+  RunControl* control = nullptr;
 };
 
 struct StagePlan {

@@ -1,9 +1,15 @@
 #include "forestinv/pipeline/work_dir.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -64,6 +70,7 @@ void WorkDir::CommitStageDir(const std::string& stage) const {
     fs::rename(dst, old, ec);
     if (ec) throw Error(dst.string() + ": cannot move previous outputs aside (" + ec.message() + ")");
   }
+  KillPointForTests(stage, "mid-commit");
   fs::rename(tmp, dst, ec);
   if (ec) {
     std::error_code ignored;
@@ -74,19 +81,67 @@ void WorkDir::CommitStageDir(const std::string& stage) const {
   fs::remove_all(old, ec);
 }
 
+void WorkDir::RecoverInterruptedCommit(const std::string& stage) const {
+  const fs::path old = Path(".tmp/" + stage + ".old");
+  std::error_code ec;
+  if (!fs::exists(old, ec)) return;
+  if (!fs::exists(StageDir(stage), ec)) {
+    fs::rename(old, StageDir(stage), ec);
+    if (ec) throw Error(old.string() + ": cannot restore the previous outputs (" + ec.message() + ")");
+  } else {
+    fs::remove_all(old, ec);
+  }
+}
+
+void WorkDir::DiscardTempStageDir(const std::string& stage) const {
+  std::error_code ec;
+  fs::remove_all(TempStageDir(stage), ec);
+}
+
+uint64_t WorkDir::FreeBytes() const {
+  struct statvfs st {};
+  if (::statvfs(root_.c_str(), &st) != 0) return UINT64_MAX;  // unknown: do not block on it
+  return static_cast<uint64_t>(st.f_bavail) * st.f_frsize;
+}
+
+WorkDirLock::WorkDirLock(const WorkDir& work) {
+  const std::string path = work.Path(".lock");
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw Error(work.root() + ": another forestinv run is using this work directory");
+  }
+}
+
+WorkDirLock::~WorkDirLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void KillPointForTests(const std::string& stage, const char* point) {
+  static const char* const kill_at = std::getenv("FORESTINV_TEST_KILL_AT");
+  if (kill_at != nullptr && stage + ":" + point == kill_at) std::raise(SIGKILL);
+}
+
 void WriteFileAtomic(const std::string& path, const std::string& contents) {
   const std::string tmp = path + ".tmp";
+  const auto fail = [&](const std::string& what) {
+    const std::string reason = errno != 0 ? std::strerror(errno) : "I/O error";
+    std::error_code ec;
+    fs::remove(tmp, ec);  // a partial temporary file only takes room
+    throw Error(what + " (" + reason + ")");
+  };
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(tmp + ": cannot open for writing");
+    if (!out) fail(tmp + ": cannot open for writing");
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.flush();
-    if (!out) throw Error(tmp + ": write failed (disk full?)");
+    out.close();
+    if (!out) fail(tmp + ": write failed");
   }
   FsyncPath(tmp);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw Error(path + ": cannot replace with " + tmp);
-  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(path + ": cannot replace with " + tmp);
 }
 
 }  // namespace forestinv::pipeline
