@@ -13,6 +13,7 @@ struct SimulateOptions {
   std::string preset;
   std::string out_dir;
   std::vector<std::string> overrides;
+  std::string format = "bag";
   int64_t seed = -1;
   int threads = -1;
   bool overwrite = false;
@@ -30,9 +31,11 @@ int RunSimulate(const SimulateOptions& o) {
     return 0;
   }
   if (o.out_dir.empty()) throw Error("simulate: --out DIR is required");
-  const pipeline::SimulateResult r = pipeline::Simulate(config, o.out_dir, o.overwrite);
-  spdlog::info("simulate: {} frames, {} points, {} IMU samples, {} trees in {:.1f} s ({:.2f} M rays/s) → {}",
-               r.frames, r.points, r.imu_samples, r.trees, r.elapsed_s, r.RaysPerSecond() / 1e6, o.out_dir);
+  const pipeline::SurveyFormat format = pipeline::ParseSurveyFormat(o.format);
+  const pipeline::SimulateResult r = pipeline::Simulate(config, o.out_dir, o.overwrite, format);
+  spdlog::info("simulate: {} frames, {} points, {} IMU samples, {} trees in {:.1f} s ({:.2f} M rays/s) → {}/{}",
+               r.frames, r.points, r.imu_samples, r.trees, r.elapsed_s, r.RaysPerSecond() / 1e6, o.out_dir,
+               pipeline::SurveyLogName(format));
   return 0;
 }
 
@@ -53,6 +56,9 @@ void AddSimulateCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("-p,--preset", o->preset,
                   "Scenario: a name from configs/sim/ (e.g. paper-birch-25m) or a JSON file");
   cmd->add_option("-o,--out", o->out_dir, "Output folder (survey.bag, trees.csv, trajectory.tum, ...)");
+  cmd->add_option("--format", o->format,
+                  "Survey log: bag (ROS 1, survey.bag), mcap or db3 (ROS 2 bag folder survey/)")
+      ->check(CLI::IsMember({"bag", "mcap", "db3"}));
   cmd->add_option("-s,--set", o->overrides, "Override one key: section.key=value (repeatable)")
       ->type_name("KEY=VALUE");
   cmd->add_option("--seed", o->seed, "Seed (same as --set run.seed=N)")->check(CLI::NonNegativeNumber);

@@ -13,6 +13,7 @@
 #include "forestinv/io/cloud_file.hpp"
 #include "forestinv/io/geotiff.hpp"
 #include "forestinv/io/pointcloud2_encode.hpp"
+#include "forestinv/io/ros2_writer.hpp"
 #include "forestinv/io/rosbag_writer.hpp"
 #include "forestinv/io/tum.hpp"
 #include "forestinv/pipeline/runner.hpp"
@@ -106,6 +107,36 @@ io::LabelPoints ToLabelPoints(const sim::SimFrame& frame) {
   return labels;
 }
 
+// The survey log in the chosen format; the same calls for each.
+class SurveyLogWriter {
+ public:
+  SurveyLogWriter(const fs::path& dir, SurveyFormat format) {
+    if (format == SurveyFormat::kRos1Bag) {
+      ros1_ = std::make_unique<io::RosbagWriter>((dir / SurveyLogName(format)).string(), io::BagCompression::kLz4);
+      return;
+    }
+    io::Ros2WriterOptions o;
+    o.storage = format == SurveyFormat::kMcap ? io::Ros2Storage::kMcap : io::Ros2Storage::kSqlite3;
+    ros2_ = std::make_unique<io::Ros2BagWriter>((dir / SurveyLogName(format)).string(), o);
+  }
+  void WriteImu(const std::string& topic, int64_t receive_ns, const ImuSample& s, double scale) {
+    if (ros1_) ros1_->WriteImu(topic, receive_ns, s, scale, "imu");
+    if (ros2_) ros2_->WriteImu(topic, receive_ns, s, scale, "imu");
+  }
+  void WritePointCloud2(const std::string& topic, int64_t receive_ns, const io::EncodedCloud& c, int64_t stamp_ns) {
+    if (ros1_) ros1_->WritePointCloud2(topic, receive_ns, c, stamp_ns, "lidar");
+    if (ros2_) ros2_->WritePointCloud2(topic, receive_ns, c, stamp_ns, "lidar");
+  }
+  void Close() {
+    if (ros1_) ros1_->Close();
+    if (ros2_) ros2_->Close();
+  }
+
+ private:
+  std::unique_ptr<io::RosbagWriter> ros1_;
+  std::unique_ptr<io::Ros2BagWriter> ros2_;
+};
+
 std::string ExeDir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
@@ -113,6 +144,15 @@ std::string ExeDir() {
 }
 
 }  // namespace
+
+SurveyFormat ParseSurveyFormat(const std::string& name) {
+  if (name == "bag") return SurveyFormat::kRos1Bag;
+  if (name == "mcap") return SurveyFormat::kMcap;
+  if (name == "db3") return SurveyFormat::kDb3;
+  throw Error("--format " + name + ": unknown survey format (choose bag, mcap or db3)");
+}
+
+std::string SurveyLogName(SurveyFormat format) { return format == SurveyFormat::kRos1Bag ? "survey.bag" : "survey"; }
 
 SimTopics TopicsForSensor(const std::string& model) {
   if (model == "mid360") return {"/livox/lidar", "/livox/imu", "/forestinv/truth_labels"};
@@ -144,7 +184,8 @@ std::string FindSimPreset(const std::string& name_or_path) {
               (list.empty() ? "none found" : list) + ")");
 }
 
-SimulateResult Simulate(const config::SimConfig& config, const std::string& out_dir, bool overwrite) {
+SimulateResult Simulate(const config::SimConfig& config, const std::string& out_dir, bool overwrite,
+                        SurveyFormat format) {
   const auto t0 = std::chrono::steady_clock::now();
   if (fs::exists(out_dir) && !overwrite) {
     throw Error(out_dir + ": already exists (use --overwrite to replace it)");
@@ -183,8 +224,8 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
     const Eigen::Isometry3d imu_from_lidar = FromXyzQxyzw(config.sensor.imu_from_lidar_xyz_qxyzw);
     const double frame_period_s = 1.0 / config.sensor.frame_rate_hz;
 
-    io::RosbagWriter bag((tmp / "survey.bag").string(), io::BagCompression::kLz4);
-    // Truth labels go to a sidecar bag, so survey.bag is exactly what a real
+    SurveyLogWriter bag(tmp, format);
+    // Truth labels go to a sidecar bag, so the survey log is exactly what a real
     // survey would be and no stage can read the answers by accident.
     io::RosbagWriter label_bag((tmp / "truth_labels.bag").string(), io::BagCompression::kLz4);
     size_t next_imu = 0;
@@ -198,19 +239,19 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
           const int64_t frame_end_ns = frame_start_ns + std::llround(frame_period_s * 1e9);
           // IMU up to the end of the sweep first: a driver publishes a frame once it is complete.
           while (next_imu < imu.size() && imu[next_imu].stamp_ns <= frame_end_ns) {
-            bag.WriteImu(topics.imu, imu[next_imu].stamp_ns, imu[next_imu], accel_scale, "imu");
+            bag.WriteImu(topics.imu, imu[next_imu].stamp_ns, imu[next_imu], accel_scale);
             ++next_imu;
           }
           const int64_t stamp_ns = frame_start_ns + lidar_clock_shift_ns;
           const io::EncodedCloud cloud = io::EncodeScan(ToScanPoints(frame, stamp_ns), layout);
-          bag.WritePointCloud2(topics.lidar, frame_end_ns, cloud, stamp_ns, "lidar");
+          bag.WritePointCloud2(topics.lidar, frame_end_ns, cloud, stamp_ns);
           label_bag.WritePointCloud2(topics.labels, frame_end_ns, io::EncodeLabels(ToLabelPoints(frame)), stamp_ns,
                                "lidar");
           if (config.run.write_truth_map) AppendToTruthMap(frame, *trajectory, imu_from_lidar, &truth_map);
           progress.Advance();
         });
     for (; next_imu < imu.size(); ++next_imu) {
-      bag.WriteImu(topics.imu, imu[next_imu].stamp_ns, imu[next_imu], accel_scale, "imu");
+      bag.WriteImu(topics.imu, imu[next_imu].stamp_ns, imu[next_imu], accel_scale);
     }
     bag.Close();
     label_bag.Close();
