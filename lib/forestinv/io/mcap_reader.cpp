@@ -81,6 +81,7 @@ McapReader::McapReader(const std::string& path) : path_(path) {
     if (!ReadSummary()) LinearScan();
     Sort();
   } catch (...) {
+    StopPrefetch();
     if (map_) ::munmap(const_cast<uint8_t*>(map_), size_);
     ::close(fd_);
     throw;
@@ -88,6 +89,7 @@ McapReader::McapReader(const std::string& path) : path_(path) {
 }
 
 McapReader::~McapReader() {
+  StopPrefetch();  // the prefetch thread reads the mapping
   if (map_) ::munmap(const_cast<uint8_t*>(map_), size_);
   if (fd_ >= 0) ::close(fd_);
 }
@@ -380,8 +382,56 @@ void McapReader::ScanRecords(const uint8_t* begin, const uint8_t* end, uint32_t 
   }
 }
 
+// Decompresses one chunk into `out` and checks its CRC. Reads only the
+// mapping and the path, so it also runs on the prefetch thread.
+void McapReader::DecodeChunk(const McapChunk& c, Decompressor& decompressor, std::vector<uint8_t>* out) const {
+  const std::string where = "chunk at byte " + std::to_string(c.record_pos);
+  out->resize(c.uncompressed_size);
+  try {
+    decompressor.Decompress(c.compression, map_ + c.records_pos, c.compressed_size, out->data(), out->size());
+  } catch (const Error& e) {
+    throw Error(path_ + ": " + where + ": " + e.what());
+  }
+  CheckCrc(c, out->data());
+}
+
+void McapReader::CheckCrc(const McapChunk& c, const uint8_t* records) const {
+  if (c.uncompressed_crc == 0) return;  // not stored
+  const uint32_t crc = Crc32(records, c.uncompressed_size);
+  if (crc != c.uncompressed_crc) {
+    throw Error(path_ + ": chunk at byte " + std::to_string(c.record_pos) + ": CRC mismatch (stored " +
+                Hex32(c.uncompressed_crc) + ", computed " + Hex32(crc) + "): the chunk is corrupt");
+  }
+}
+
+// Chunks are read in file order, so while the caller works through one, the
+// next is decompressed on a second thread: decompression then overlaps the
+// message decoding instead of adding to it.
+void McapReader::StartPrefetch(uint32_t next) {
+  if (prefetch_.valid() || next >= chunks_.size()) return;
+  const McapChunk& c = chunks_[next];
+  if (c.compression.empty() || !IsKnownMcapCompression(c.compression)) return;
+  for (const auto& cached : cache_) {
+    if (cached.chunk == next) return;
+  }
+  prefetch_chunk_ = next;
+  prefetch_ = std::async(std::launch::async, [this, c, buffer = std::move(spare_)]() mutable {
+    DecodeChunk(c, prefetch_decompressor_, &buffer);
+    return std::move(buffer);
+  });
+}
+
+void McapReader::StopPrefetch() {
+  if (!prefetch_.valid()) return;
+  try {
+    spare_ = prefetch_.get();
+  } catch (const Error&) {
+    // A guess that was not needed: its error is met again if the chunk is read.
+  }
+}
+
 // The uncompressed records of `chunk`: in place for an uncompressed chunk,
-// else from the cache or decompressed into it. The CRC is checked the first time.
+// else from the cache, the prefetch, or decompressed now. The CRC is checked once.
 const uint8_t* McapReader::ChunkRecords(uint32_t chunk) {
   const McapChunk& c = chunks_[chunk];
   if (crc_checked_.size() < chunks_.size()) crc_checked_.resize(chunks_.size(), false);
@@ -390,48 +440,42 @@ const uint8_t* McapReader::ChunkRecords(uint32_t chunk) {
     throw Error(path_ + ": " + where + ": unknown compression \"" + c.compression +
                 "\" (MCAP defines none, zstd and lz4)");
   }
-  const uint8_t* records = nullptr;
   if (c.compression.empty()) {
     if (c.compressed_size != c.uncompressed_size) {
       throw Error(path_ + ": " + where + ": uncompressed chunk of " + std::to_string(c.compressed_size) +
                   " bytes declares " + std::to_string(c.uncompressed_size));
     }
-    records = map_ + c.records_pos;
+    const uint8_t* records = map_ + c.records_pos;
+    if (!crc_checked_[chunk]) CheckCrc(c, records);
+    crc_checked_[chunk] = true;
+    return records;
+  }
+  for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+    if (it->chunk == chunk) {
+      cache_.splice(cache_.begin(), cache_, it);
+      return cache_.front().bytes.data();
+    }
+  }
+  // The oldest slot is reused; its buffer goes to the next prefetch.
+  if (cache_.size() >= kCachedChunks) {
+    cache_.splice(cache_.begin(), cache_, std::prev(cache_.end()));
   } else {
-    for (auto it = cache_.begin(); it != cache_.end(); ++it) {
-      if (it->chunk == chunk) {
-        cache_.splice(cache_.begin(), cache_, it);
-        return cache_.front().bytes.data();
-      }
-    }
-    // Reuse the oldest buffer's allocation.
-    if (cache_.size() >= kCachedChunks) {
-      cache_.splice(cache_.begin(), cache_, std::prev(cache_.end()));
-    } else {
-      cache_.emplace_front();
-    }
-    Cached& slot = cache_.front();
-    slot.chunk = kNoChunk;
-    slot.bytes.resize(c.uncompressed_size);
-    try {
-      decompressor_.Decompress(c.compression, map_ + c.records_pos, c.compressed_size, slot.bytes.data(),
-                               slot.bytes.size());
-    } catch (const Error& e) {
-      throw Error(path_ + ": " + where + ": " + e.what());
-    }
-    slot.chunk = chunk;
-    records = slot.bytes.data();
+    cache_.emplace_front();
   }
-  if (!crc_checked_[chunk] && c.uncompressed_crc != 0) {
-    const uint32_t crc = Crc32(records, c.uncompressed_size);
-    if (crc != c.uncompressed_crc) {
-      if (!c.compression.empty()) cache_.front().chunk = kNoChunk;
-      throw Error(path_ + ": " + where + ": CRC mismatch (stored " + Hex32(c.uncompressed_crc) + ", computed " +
-                  Hex32(crc) + "): the chunk is corrupt");
-    }
+  Cached& slot = cache_.front();
+  slot.chunk = kNoChunk;
+  if (prefetch_.valid() && prefetch_chunk_ == chunk) {
+    std::vector<uint8_t> bytes = prefetch_.get();  // rethrows the prefetch's Error
+    std::swap(slot.bytes, bytes);
+    spare_ = std::move(bytes);
+  } else {
+    StopPrefetch();
+    DecodeChunk(c, decompressor_, &slot.bytes);
   }
+  slot.chunk = chunk;
   crc_checked_[chunk] = true;
-  return records;
+  StartPrefetch(chunk + 1);
+  return slot.bytes.data();
 }
 
 McapReader::Message McapReader::Read(const McapMessageRef& ref) {

@@ -8,6 +8,7 @@
 // why. Chunks (none, zstd, lz4) are decompressed on demand and their CRC-32
 // checked once. The file is memory-mapped.
 #include <cstdint>
+#include <future>
 #include <list>
 #include <map>
 #include <memory>
@@ -94,6 +95,10 @@ class McapReader {
   void AddSchema(McapSchema schema);
   void AddChannel(McapChannel channel);
   const uint8_t* ChunkRecords(uint32_t chunk);
+  void DecodeChunk(const McapChunk& chunk, Decompressor& decompressor, std::vector<uint8_t>* out) const;
+  void CheckCrc(const McapChunk& chunk, const uint8_t* records) const;
+  void StartPrefetch(uint32_t next);
+  void StopPrefetch();
   void Sort();
   [[noreturn]] void Fail(uint64_t pos, const std::string& what) const;
 
@@ -118,6 +123,11 @@ class McapReader {
     std::vector<uint8_t> bytes;
   };
   std::list<Cached> cache_;
+  // The next chunk, decompressed on another thread (mcap_reader.cpp, StartPrefetch).
+  std::future<std::vector<uint8_t>> prefetch_;
+  uint32_t prefetch_chunk_ = kNoChunk;
+  Decompressor prefetch_decompressor_;
+  std::vector<uint8_t> spare_;  // a buffer to decompress into
 };
 
 }  // namespace forestinv::io
