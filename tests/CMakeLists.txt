@@ -27,3 +27,11 @@ forestinv_test_module(report forestinv_report forestinv_pipeline)
 forestinv_test_module(eval forestinv_eval forestinv_pipeline)
 forestinv_test_module(pipeline forestinv_pipeline)
 forestinv_test_module(e2e forestinv_pipeline)
+
+# The batch workflow's merge step (scripts/batch/merge_inventory.py): plain Python, no PyPI.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME e2e.merge_inventory
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/merge_inventory_test.py)
+  set_tests_properties(e2e.merge_inventory PROPERTIES LABELS e2e TIMEOUT 60)
+endif()
