@@ -1,6 +1,7 @@
-// Slicing-by-8 (Kounavis & Berry, "A Systematic Approach to Building High
-// Performance Software-Based CRC Generators", 2005): eight table lookups per
-// 8 bytes instead of one per byte, so checking a chunk stays well above disk speed.
+// Slicing-by-16 (the slicing-by-N method of Kounavis & Berry, "A Systematic
+// Approach to Building High Performance Software-Based CRC Generators", 2005):
+// sixteen independent table lookups per 16 bytes instead of a dependent chain
+// of one per byte, so checking a chunk stays well above disk speed.
 #include "forestinv/io/mcap_crc32.hpp"
 
 #include <array>
@@ -9,7 +10,7 @@
 namespace forestinv::io {
 namespace {
 
-using Tables = std::array<std::array<uint32_t, 256>, 8>;
+using Tables = std::array<std::array<uint32_t, 256>, 16>;
 
 Tables MakeTables() {
   Tables t{};
@@ -19,7 +20,7 @@ Tables MakeTables() {
     t[0][i] = c;
   }
   for (uint32_t i = 0; i < 256; ++i) {
-    for (int s = 1; s < 8; ++s) t[s][i] = (t[s - 1][i] >> 8) ^ t[0][t[s - 1][i] & 0xFF];
+    for (int s = 1; s < 16; ++s) t[s][i] = (t[s - 1][i] >> 8) ^ t[0][t[s - 1][i] & 0xFF];
   }
   return t;
 }
@@ -34,15 +35,16 @@ const Tables& CrcTables() {
 uint32_t Crc32(const uint8_t* data, size_t size, uint32_t crc) {
   const Tables& t = CrcTables();
   uint32_t c = ~crc;
-  while (size >= 8) {
-    uint32_t lo, hi;
-    std::memcpy(&lo, data, 4);
-    std::memcpy(&hi, data + 4, 4);
-    lo ^= c;  // little-endian host
-    c = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^
-        t[3][hi & 0xFF] ^ t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
-    data += 8;
-    size -= 8;
+  while (size >= 16) {
+    uint32_t w[4];
+    std::memcpy(w, data, 16);
+    w[0] ^= c;  // little-endian host
+    c = t[15][w[0] & 0xFF] ^ t[14][(w[0] >> 8) & 0xFF] ^ t[13][(w[0] >> 16) & 0xFF] ^ t[12][w[0] >> 24] ^
+        t[11][w[1] & 0xFF] ^ t[10][(w[1] >> 8) & 0xFF] ^ t[9][(w[1] >> 16) & 0xFF] ^ t[8][w[1] >> 24] ^
+        t[7][w[2] & 0xFF] ^ t[6][(w[2] >> 8) & 0xFF] ^ t[5][(w[2] >> 16) & 0xFF] ^ t[4][w[2] >> 24] ^
+        t[3][w[3] & 0xFF] ^ t[2][(w[3] >> 8) & 0xFF] ^ t[1][(w[3] >> 16) & 0xFF] ^ t[0][w[3] >> 24];
+    data += 16;
+    size -= 16;
   }
   while (size-- > 0) c = t[0][(c ^ *data++) & 0xFF] ^ (c >> 8);
   return ~c;

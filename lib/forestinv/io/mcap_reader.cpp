@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/io/mcap_crc32.hpp"
@@ -43,7 +44,8 @@ std::string Hex32(uint32_t v) {
 
 }  // namespace
 
-McapReader::McapReader(const std::string& path) : path_(path) {
+McapReader::McapReader(const std::string& path)
+    : path_(path), prefetch_depth_(std::clamp<size_t>(std::thread::hardware_concurrency(), 1, kPrefetchDepth)) {
   fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
   struct stat st;
@@ -405,28 +407,58 @@ void McapReader::CheckCrc(const McapChunk& c, const uint8_t* records) const {
 }
 
 // Chunks are read in file order, so while the caller works through one, the
-// next is decompressed on a second thread: decompression then overlaps the
-// message decoding instead of adding to it.
+// next ones are decompressed on other threads (one per core, up to
+// kPrefetchDepth): decompression overlaps the message decoding and itself.
 void McapReader::StartPrefetch(uint32_t next) {
-  if (prefetch_.valid() || next >= chunks_.size()) return;
+  if (next >= chunks_.size()) return;
   const McapChunk& c = chunks_[next];
   if (c.compression.empty() || !IsKnownMcapCompression(c.compression)) return;
   for (const auto& cached : cache_) {
     if (cached.chunk == next) return;
   }
-  prefetch_chunk_ = next;
-  prefetch_ = std::async(std::launch::async, [this, c, buffer = std::move(spare_)]() mutable {
-    DecodeChunk(c, prefetch_decompressor_, &buffer);
+  for (const auto& p : prefetch_) {
+    if (p.chunk == next) return;
+  }
+  Prefetch p;
+  p.chunk = next;
+  if (idle_decompressors_.empty()) {
+    p.decompressor = std::make_unique<Decompressor>();
+  } else {
+    p.decompressor = std::move(idle_decompressors_.back());
+    idle_decompressors_.pop_back();
+  }
+  std::vector<uint8_t> buffer;
+  if (!spare_.empty()) {
+    buffer = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  Decompressor* d = p.decompressor.get();
+  p.bytes = std::async(std::launch::async, [this, c, d, buffer = std::move(buffer)]() mutable {
+    DecodeChunk(c, *d, &buffer);
     return std::move(buffer);
   });
+  prefetch_.push_back(std::move(p));
+}
+
+// Waits for the oldest prefetch; true with its bytes in `out`, or rethrows its
+// Error when `keep_error`, else drops it.
+bool McapReader::FinishPrefetch(std::vector<uint8_t>* out, bool keep_error) {
+  Prefetch p = std::move(prefetch_.front());
+  prefetch_.pop_front();
+  idle_decompressors_.push_back(std::move(p.decompressor));
+  try {
+    *out = p.bytes.get();
+    return true;
+  } catch (const Error&) {
+    if (keep_error) throw;
+    return false;  // a guess that was not needed: its error is met again if the chunk is read
+  }
 }
 
 void McapReader::StopPrefetch() {
-  if (!prefetch_.valid()) return;
-  try {
-    spare_ = prefetch_.get();
-  } catch (const Error&) {
-    // A guess that was not needed: its error is met again if the chunk is read.
+  while (!prefetch_.empty()) {
+    std::vector<uint8_t> bytes;
+    if (FinishPrefetch(&bytes, false) && spare_.size() < kPrefetchDepth) spare_.push_back(std::move(bytes));
   }
 }
 
@@ -464,17 +496,23 @@ const uint8_t* McapReader::ChunkRecords(uint32_t chunk) {
   }
   Cached& slot = cache_.front();
   slot.chunk = kNoChunk;
-  if (prefetch_.valid() && prefetch_chunk_ == chunk) {
-    std::vector<uint8_t> bytes = prefetch_.get();  // rethrows the prefetch's Error
+  bool prefetched = false;
+  for (const auto& p : prefetch_) prefetched = prefetched || p.chunk == chunk;
+  if (prefetched) {
+    std::vector<uint8_t> bytes;
+    while (prefetch_.front().chunk != chunk) FinishPrefetch(&bytes, false);  // skipped over
+    FinishPrefetch(&bytes, true);  // rethrows the prefetch's Error
     std::swap(slot.bytes, bytes);
-    spare_ = std::move(bytes);
+    if (spare_.size() < kPrefetchDepth) spare_.push_back(std::move(bytes));
   } else {
     StopPrefetch();
     DecodeChunk(c, decompressor_, &slot.bytes);
   }
   slot.chunk = chunk;
   crc_checked_[chunk] = true;
-  StartPrefetch(chunk + 1);
+  for (uint32_t next = chunk + 1; prefetch_.size() < prefetch_depth_ && next <= chunk + kPrefetchDepth; ++next) {
+    StartPrefetch(next);
+  }
   return slot.bytes.data();
 }
 

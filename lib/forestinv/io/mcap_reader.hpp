@@ -8,6 +8,7 @@
 // why. Chunks (none, zstd, lz4) are decompressed on demand and their CRC-32
 // checked once. The file is memory-mapped.
 #include <cstdint>
+#include <deque>
 #include <future>
 #include <list>
 #include <map>
@@ -98,6 +99,7 @@ class McapReader {
   void DecodeChunk(const McapChunk& chunk, Decompressor& decompressor, std::vector<uint8_t>* out) const;
   void CheckCrc(const McapChunk& chunk, const uint8_t* records) const;
   void StartPrefetch(uint32_t next);
+  bool FinishPrefetch(std::vector<uint8_t>* out, bool keep_error);
   void StopPrefetch();
   void Sort();
   [[noreturn]] void Fail(uint64_t pos, const std::string& what) const;
@@ -123,11 +125,17 @@ class McapReader {
     std::vector<uint8_t> bytes;
   };
   std::list<Cached> cache_;
-  // The next chunk, decompressed on another thread (mcap_reader.cpp, StartPrefetch).
-  std::future<std::vector<uint8_t>> prefetch_;
-  uint32_t prefetch_chunk_ = kNoChunk;
-  Decompressor prefetch_decompressor_;
-  std::vector<uint8_t> spare_;  // a buffer to decompress into
+  // The next chunks, decompressed on other threads (mcap_reader.cpp, StartPrefetch).
+  static constexpr size_t kPrefetchDepth = 2;
+  struct Prefetch {
+    uint32_t chunk = kNoChunk;
+    std::unique_ptr<Decompressor> decompressor;
+    std::future<std::vector<uint8_t>> bytes;
+  };
+  size_t prefetch_depth_ = 1;
+  std::deque<Prefetch> prefetch_;
+  std::vector<std::unique_ptr<Decompressor>> idle_decompressors_;
+  std::vector<std::vector<uint8_t>> spare_;  // buffers to decompress into
 };
 
 }  // namespace forestinv::io
