@@ -287,7 +287,9 @@ bool McapReader::ReadSummary() {
     channels_.clear();
     chunks_.clear();
     messages_.clear();
+    StopPrefetch();
     cache_.clear();
+    crc_checked_.clear();
     return false;
   }
   readable_bytes_ = size_;
