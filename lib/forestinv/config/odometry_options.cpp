@@ -46,6 +46,32 @@ bool OdometryOptions::Check(std::string* why) const {
     return Reject(why, "keyframe_distance_m", ">= 0");
   }
   if (!(keyframe_angle_deg >= 0 && keyframe_angle_deg <= 180)) return Reject(why, "keyframe_angle_deg", "in [0, 180]");
+  if (!Positive(loop_search_radius_m)) return Reject(why, "loop_search_radius_m", "> 0");
+  if (!(loop_min_time_gap_s >= 0) || !std::isfinite(loop_min_time_gap_s)) {
+    return Reject(why, "loop_min_time_gap_s", ">= 0");
+  }
+  if (!Positive(loop_voxel_m)) return Reject(why, "loop_voxel_m", "> 0");
+  if (loop_source_keyframes < 0 || loop_source_keyframes > 50) return Reject(why, "loop_source_keyframes", "in [0, 50]");
+  if (loop_target_keyframes < 0 || loop_target_keyframes > 50) return Reject(why, "loop_target_keyframes", "in [0, 50]");
+  if (loop_max_iterations < 1 || loop_max_iterations > 200) return Reject(why, "loop_max_iterations", "in [1, 200]");
+  if (!Positive(loop_inlier_distance_m)) return Reject(why, "loop_inlier_distance_m", "> 0");
+  if (!(loop_min_inlier_fraction >= 0 && loop_min_inlier_fraction <= 1)) {
+    return Reject(why, "loop_min_inlier_fraction", "in [0, 1]");
+  }
+  if (!Positive(loop_max_rms_m)) return Reject(why, "loop_max_rms_m", "> 0");
+  if (!(loop_min_constraint >= 0 && loop_min_constraint <= 1.0 / 3.0)) {
+    return Reject(why, "loop_min_constraint", "in [0, 1/3]");
+  }
+  if (!Positive(loop_max_correction_m)) return Reject(why, "loop_max_correction_m", "> 0");
+  if (!Positive(graph_odometry_sigma_m)) return Reject(why, "graph_odometry_sigma_m", "> 0");
+  if (!Positive(graph_odometry_sigma_deg)) return Reject(why, "graph_odometry_sigma_deg", "> 0");
+  if (!Positive(graph_loop_sigma_m)) return Reject(why, "graph_loop_sigma_m", "> 0");
+  if (!Positive(graph_loop_sigma_deg)) return Reject(why, "graph_loop_sigma_deg", "> 0");
+  if (!Positive(graph_loop_loss_sigmas)) return Reject(why, "graph_loop_loss_sigmas", "> 0");
+  if (!Positive(graph_gravity_sigma_deg)) return Reject(why, "graph_gravity_sigma_deg", "> 0");
+  if (!Positive(time_offset_warn_s)) return Reject(why, "time_offset_warn_s", "> 0");
+  if (!Positive(lidar_only_prediction_sigma_m)) return Reject(why, "lidar_only_prediction_sigma_m", "> 0");
+  if (!Positive(lidar_only_prediction_sigma_deg)) return Reject(why, "lidar_only_prediction_sigma_deg", "> 0");
   return true;
 }
 

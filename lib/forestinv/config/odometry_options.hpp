@@ -66,6 +66,56 @@ struct OdometryOptions {
   double keyframe_distance_m = 1.0;
   double keyframe_angle_deg = 10.0;
 
+  // --- Loop closure and pose graph (the batch back-end after the front-end) ---
+  bool loop_closure = true;
+  // A keyframe is a loop candidate of an earlier one within this distance of
+  // it in the odometry frame (m)...
+  double loop_search_radius_m = 6.0;
+  // ...taken at least this long before it (s): nearer in time it is odometry.
+  double loop_min_time_gap_s = 20.0;
+  // Keyframe clouds (each keyframe's scans, in its body frame) are voxelised to this (m).
+  double loop_voxel_m = 0.2;
+  // The source is the keyframe's cloud with this many neighbours on each side;
+  // the target the candidate's with this many (keyframes).
+  int loop_source_keyframes = 1;
+  int loop_target_keyframes = 5;
+  // Registration: point-to-plane ICP iterations, at most.
+  int loop_max_iterations = 30;
+  // A candidate is accepted when this fraction of its source points lies
+  // within loop_inlier_distance_m of a target plane after registration...
+  double loop_inlier_distance_m = 0.1;
+  double loop_min_inlier_fraction = 0.5;
+  // ...their RMS distance is below this (m)...
+  double loop_max_rms_m = 0.05;
+  // ...the registration constrains every direction (smallest eigenvalue of
+  // the translation information per inlier; 1/3 is isotropic) by at least this...
+  double loop_min_constraint = 0.02;
+  // ...and it moved the odometry's guess by less than this (m): a larger jump
+  // is more likely a match to a similar-looking place than drift.
+  double loop_max_correction_m = 1.0;
+  // Relative pose noise of consecutive keyframes in the pose graph, growing
+  // with the square root of the distance between them: 1-sigma per sqrt(m).
+  double graph_odometry_sigma_m = 0.005;
+  double graph_odometry_sigma_deg = 0.02;
+  // Noise of a verified loop constraint (1-sigma) and the Cauchy loss scale
+  // (in sigmas) that bounds the pull of a wrong one.
+  double graph_loop_sigma_m = 0.01;
+  double graph_loop_sigma_deg = 0.05;
+  double graph_loop_loss_sigmas = 3.0;
+  // Roll and pitch of each keyframe are held to the filter's (gravity makes
+  // them observable, so they do not drift) with this 1-sigma (deg).
+  double graph_gravity_sigma_deg = 0.05;
+
+  // --- Time offset check ---
+  // The IMU–LiDAR time offset left in the data is estimated from the scan
+  // poses' rotation increments against the gyro; above this (s) a warning.
+  double time_offset_warn_s = 0.008;
+
+  // --- LiDAR-only mode (a log without IMU): constant-velocity prediction ---
+  // Prior 1-sigma of the prediction per scan (m, deg).
+  double lidar_only_prediction_sigma_m = 0.2;
+  double lidar_only_prediction_sigma_deg = 2.0;
+
   template <class V>
   void Visit(V& v) {
     v("init_still_s", init_still_s, "IMU time at the start averaged for gravity and gyro bias (s)");
@@ -95,6 +145,28 @@ struct OdometryOptions {
     v("output_voxel_m", output_voxel_m, "voxel size of the output map (m)");
     v("keyframe_distance_m", keyframe_distance_m, "new keyframe after this distance (m)");
     v("keyframe_angle_deg", keyframe_angle_deg, "... or this rotation (deg)");
+    v("loop_closure", loop_closure, "close loops and optimise the keyframe pose graph");
+    v("loop_search_radius_m", loop_search_radius_m, "loop candidates within this distance in the odometry frame (m)");
+    v("loop_min_time_gap_s", loop_min_time_gap_s, "... and at least this long before (s)");
+    v("loop_voxel_m", loop_voxel_m, "voxel size of the keyframe clouds registered for loops (m)");
+    v("loop_source_keyframes", loop_source_keyframes, "source: the keyframe and this many on each side");
+    v("loop_target_keyframes", loop_target_keyframes, "target: the candidate and this many on each side");
+    v("loop_max_iterations", loop_max_iterations, "loop registration iterations, at most");
+    v("loop_inlier_distance_m", loop_inlier_distance_m, "a source point within this of a target plane is an inlier (m)");
+    v("loop_min_inlier_fraction", loop_min_inlier_fraction, "accept a loop with at least this inlier fraction");
+    v("loop_max_rms_m", loop_max_rms_m, "... inlier RMS below this (m)");
+    v("loop_min_constraint", loop_min_constraint, "... weakest direction's information per inlier above this (1/3 isotropic)");
+    v("loop_max_correction_m", loop_max_correction_m, "... and a change to the odometry's guess below this (m)");
+    v("graph_odometry_sigma_m", graph_odometry_sigma_m, "keyframe-to-keyframe translation 1-sigma per sqrt(m)");
+    v("graph_odometry_sigma_deg", graph_odometry_sigma_deg, "keyframe-to-keyframe rotation 1-sigma per sqrt(m) (deg)");
+    v("graph_loop_sigma_m", graph_loop_sigma_m, "loop constraint translation 1-sigma (m)");
+    v("graph_loop_sigma_deg", graph_loop_sigma_deg, "loop constraint rotation 1-sigma (deg)");
+    v("graph_loop_loss_sigmas", graph_loop_loss_sigmas, "Cauchy loss scale of loop constraints (sigmas)");
+    v("graph_gravity_sigma_deg", graph_gravity_sigma_deg, "keyframe roll/pitch held to the filter's with this 1-sigma (deg)");
+    v("time_offset_warn_s", time_offset_warn_s, "warn when the estimated IMU-LiDAR time offset exceeds this (s)");
+    v("lidar_only_prediction_sigma_m", lidar_only_prediction_sigma_m,
+      "LiDAR-only: constant-velocity prediction 1-sigma per scan (m)");
+    v("lidar_only_prediction_sigma_deg", lidar_only_prediction_sigma_deg, "... and rotation (deg)");
   }
   bool Check(std::string* why) const;
 };

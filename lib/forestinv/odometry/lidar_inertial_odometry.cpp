@@ -4,11 +4,15 @@
 #include <cmath>
 #include <deque>
 
+#include <fmt/format.h>
+
 #include "forestinv/core/error.hpp"
+#include "forestinv/odometry/back_end.hpp"
 #include "forestinv/odometry/deskew.hpp"
 #include "forestinv/odometry/ikd_tree.hpp"
 #include "forestinv/odometry/imu_propagation.hpp"
 #include "forestinv/odometry/scan_registration.hpp"
+#include "forestinv/odometry/so3.hpp"
 #include "forestinv/odometry/voxel_grid.hpp"
 
 namespace forestinv::odometry {
@@ -31,14 +35,29 @@ PoseSample SampleOf(const NavState& x) {
   return s;
 }
 
+// Beyond this without an IMU sample the filter coasts: constant velocity and
+// turn rate instead of the last reading held (200 Hz IMUs sample every 5 ms).
+constexpr int64_t kCoastAfterNs = 50'000'000;
+
 class Odometry {
  public:
-  Odometry(const config::OdometryOptions& options, const Eigen::Isometry3d& imu_from_lidar)
-      : o_(options), imu_from_lidar_(imu_from_lidar), noise_(ImuNoise::FromOptions(options)),
-        init_(options), output_map_(options.output_voxel_m) {}
+  Odometry(const config::OdometryOptions& options, const Eigen::Isometry3d& imu_from_lidar, bool lidar_only)
+      : o_(options), imu_from_lidar_(imu_from_lidar), lidar_only_(lidar_only), noise_(ImuNoise::FromOptions(options)),
+        init_(options), output_map_(options.output_voxel_m) {
+    result_.lidar_only = lidar_only;
+  }
 
   void Add(io::LogMessage& message) {
+    if (lidar_only_) {
+      if (message.kind == io::LogMessage::Kind::kScan) ProcessLidarOnly(message.scan);
+      return;
+    }
     if (message.kind == io::LogMessage::Kind::kImu) {
+      imu_log_.push_back(message.imu);
+      if (initialised_) {
+        result_.longest_imu_gap_s =
+            std::max(result_.longest_imu_gap_s, (message.imu.stamp_ns - imu_log_[imu_log_.size() - 2].stamp_ns) * 1e-9);
+      }
       if (!initialised_) {
         if (init_.Add(message.imu)) {
           Initialise(message.imu);
@@ -66,8 +85,12 @@ class Odometry {
 
   OdometryResult Finish() {
     while (!scans_.empty()) ProcessFront();
+    CloseKeyframeCloud();
     result_.init = init_.Result();
     result_.map = output_map_.ToCloud();
+    result_.front_end_trajectory = result_.trajectory;
+    if (!lidar_only_) CheckTimeOffset();
+    RunBackEnd();
     return std::move(result_);
   }
 
@@ -127,12 +150,69 @@ class Odometry {
       const ImuSample s = imu_.front();
       imu_.pop_front();
       if (s.stamp_ns > x_.stamp_ns) {
-        // Mean of the step's two samples: second-order accurate for smooth motion.
-        step(0.5 * (last_imu_.gyro_rad_s + s.gyro_rad_s), 0.5 * (last_imu_.accel_m_s2 + s.accel_m_s2), s.stamp_ns);
+        if (s.stamp_ns - last_imu_.stamp_ns > kCoastAfterNs) {
+          // The first sample after a gap: the reading before the gap says nothing about now.
+          step(s.gyro_rad_s, s.accel_m_s2, s.stamp_ns);
+        } else {
+          // Mean of the step's two samples: second-order accurate for smooth motion.
+          step(0.5 * (last_imu_.gyro_rad_s + s.gyro_rad_s), 0.5 * (last_imu_.accel_m_s2 + s.accel_m_s2), s.stamp_ns);
+        }
       }
       last_imu_ = s;
     }
-    if (end_ns > x_.stamp_ns) step(last_imu_.gyro_rad_s, last_imu_.accel_m_s2, end_ns);
+    if (end_ns <= x_.stamp_ns) return;
+    if (end_ns - last_imu_.stamp_ns <= kCoastAfterNs) {
+      step(last_imu_.gyro_rad_s, last_imu_.accel_m_s2, end_ns);
+      return;
+    }
+    // An IMU dropout: coast with the turn rate of the last reading and the
+    // specific force of constant velocity (gravity and the bias only), and let
+    // the covariance grow as in LiDAR-only mode, so that registration, not the
+    // stale prediction, decides the pose.
+    const double dt_s = (end_ns - x_.stamp_ns) * 1e-9;
+    const Eigen::Vector3d still_accel = x_.world_from_body.transpose() * (-gravity_) + x_.accel_bias_m_s2;
+    step(last_imu_.gyro_rad_s, still_accel, end_ns);
+    InflatePoseCovariance(dt_s / 0.1);
+  }
+
+  // Adds the LiDAR-only prediction noise, `scans` scan periods' worth.
+  void InflatePoseCovariance(double scans) {
+    const double sm = o_.lidar_only_prediction_sigma_m, sr = o_.lidar_only_prediction_sigma_deg * M_PI / 180.0;
+    p_.block<3, 3>(kPos, kPos).diagonal().array() += sm * sm * scans;
+    p_.block<3, 3>(kRot, kRot).diagonal().array() += sr * sr * scans;
+    p_.block<3, 3>(kVel, kVel).diagonal().array() += sm * sm * scans;  // (σ per second)²
+  }
+
+  // LiDAR-only: the first scan defines the map frame; each later one is
+  // predicted with the velocity and turn rate between the last two scan poses
+  // (constant velocity) and registered with the prediction as a loose prior.
+  void ProcessLidarOnly(const Scan& scan) {
+    const int64_t end_ns = ScanEndStamp(scan);
+    if (!initialised_) {
+      x_ = NavState();
+      x_.stamp_ns = end_ns;
+      initialised_ = true;
+      ProcessScan(scan, /*still=*/true);
+      return;
+    }
+    if (end_ns <= x_.stamp_ns) return;  // out of order or a duplicate
+    const NavState before = x_;
+    PoseSample s = SampleOf(x_);
+    s.rates.omega_body_rad_s = lidar_only_omega_rad_s_;
+    std::vector<PoseSample> samples{s};
+    const Eigen::Isometry3d predicted = BodyPoseAt(samples, end_ns);
+    x_.stamp_ns = end_ns;
+    x_.world_from_body = predicted.linear();
+    x_.position_m = predicted.translation();
+    p_ = Covariance15::Identity() * 1e-6;
+    p_.block<3, 3>(kPos, kPos).setZero();
+    p_.block<3, 3>(kRot, kRot).setZero();
+    p_.block<3, 3>(kVel, kVel).setZero();
+    InflatePoseCovariance(1.0);
+    ProcessScan(scan, /*still=*/false, &samples);
+    const double dt_s = (end_ns - before.stamp_ns) * 1e-9;
+    x_.velocity_m_s = (x_.position_m - before.position_m) / dt_s;
+    lidar_only_omega_rad_s_ = LogSO3(before.world_from_body.transpose() * x_.world_from_body) / dt_s;
   }
 
   void ProcessFront() {
@@ -141,12 +221,15 @@ class Odometry {
     ProcessScan(scan, /*still=*/false);
   }
 
-  void ProcessScan(const Scan& scan, bool still) {
+  // `predicted`: the poses over the sweep when the caller predicted them (LiDAR-only).
+  void ProcessScan(const Scan& scan, bool still, const std::vector<PoseSample>* predicted = nullptr) {
     const auto t0 = std::chrono::steady_clock::now();
     int64_t end_ns = ScanEndStamp(scan);
     std::vector<PoseSample> samples;
     if (still) {
       samples.assign(1, SampleOf(x_));  // zero rates: the initial pose at any time
+    } else if (predicted != nullptr) {
+      samples = *predicted;
     } else {
       end_ns = std::max(end_ns, x_.stamp_ns);
       PropagateTo(end_ns, &samples);
@@ -190,6 +273,8 @@ class Odometry {
     }
     result_.trajectory.push_back({end_ns, world_from_body});
     AddKeyframe(d.scan_index, end_ns, world_from_body);
+    const Eigen::Isometry3d keyframe_from_body = keyframe_from_world_ * world_from_body;
+    for (const auto& p : sparse) keyframe_points_.push_back(keyframe_from_body * p);
     d.map_points = map_.size();
     d.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     result_.diagnostics.push_back(d);
@@ -223,11 +308,66 @@ class Odometry {
       const double turned = Eigen::AngleAxisd(last.linear().transpose() * pose.linear()).angle() * 180.0 / M_PI;
       if (moved < o_.keyframe_distance_m && turned < o_.keyframe_angle_deg) return;
     }
+    CloseKeyframeCloud();
     result_.keyframes.push_back({scan_index, stamp_ns, pose});
+    keyframe_from_world_ = pose.inverse();
+  }
+
+  // The scans since the last keyframe, in its body frame, voxelised: what loop
+  // closure registers.
+  void CloseKeyframeCloud() {
+    if (keyframe_clouds_.size() == result_.keyframes.size()) return;  // none open
+    KeyframeCloud cloud;
+    cloud.stamp_ns = result_.keyframes.back().stamp_ns;
+    cloud.world_from_body = result_.keyframes.back().world_from_body;
+    for (const auto& p : VoxelCentroids(keyframe_points_, o_.loop_voxel_m)) cloud.points_body.push_back(p.cast<float>());
+    keyframe_clouds_.push_back(std::move(cloud));
+    keyframe_points_.clear();
+  }
+
+  void CheckTimeOffset() {
+    if (result_.longest_imu_gap_s > 0.2) {
+      result_.warnings.push_back(fmt::format(
+          "the IMU stream has a gap of {:.2f} s: the odometry coasted at constant velocity through it", result_.longest_imu_gap_s));
+    }
+    result_.time_offset = EstimateTimeOffset(result_.front_end_trajectory, imu_log_, init_.Result().gyro_bias_rad_s);
+    const TimeOffsetEstimate& t = result_.time_offset;
+    if (t.valid && std::abs(t.offset_s) > o_.time_offset_warn_s) {
+      result_.warnings.push_back(fmt::format(
+          "the scan poses turn {:.1f} ms {} the gyro (misfit {:.2f} -> {:.2f} mrad per scan when shifted): the "
+          "IMU-LiDAR time offset looks wrong; add about {:+.3f} s to input.lidar_time_offset_s",
+          std::abs(t.offset_s) * 1e3, t.offset_s > 0 ? "after" : "before", t.rms_at_zero_rad * 1e3,
+          t.rms_at_offset_rad * 1e3, t.offset_s));
+    }
+  }
+
+  void RunBackEnd() {
+    if (!o_.loop_closure || keyframe_clouds_.size() < 3) return;
+    std::vector<Eigen::Isometry3d> optimised;
+    BackEndResult b = OptimiseKeyframes(keyframe_clouds_, o_, /*gravity=*/!lidar_only_, &optimised);
+    result_.loops = std::move(b.loops);
+    result_.loops_closed = b.loops_closed;
+    result_.max_loop_correction_m = b.max_correction_m;
+    if (b.loops_closed == 0) return;
+    std::vector<int64_t> stamps;
+    std::vector<Eigen::Isometry3d> odometry;
+    for (const auto& k : keyframe_clouds_) {
+      stamps.push_back(k.stamp_ns);
+      odometry.push_back(k.world_from_body);
+    }
+    CorrectTrajectoryAndMap(stamps, odometry, optimised, o_.output_voxel_m, &result_.trajectory, &result_.map);
+    for (size_t k = 0; k < result_.keyframes.size(); ++k) result_.keyframes[k].world_from_body = optimised[k];
+    result_.distance_m = 0;
+    for (size_t i = 1; i < result_.trajectory.size(); ++i) {
+      result_.distance_m += (result_.trajectory[i].world_from_body.translation() -
+                             result_.trajectory[i - 1].world_from_body.translation()).norm();
+    }
   }
 
   config::OdometryOptions o_;
   Eigen::Isometry3d imu_from_lidar_;
+  bool lidar_only_ = false;
+  Eigen::Vector3d lidar_only_omega_rad_s_ = Eigen::Vector3d::Zero();
   ImuNoise noise_;
   ImuInitializer init_;
   bool initialised_ = false;
@@ -242,6 +382,10 @@ class Odometry {
   VoxelMap output_map_;
   bool trimmed_once_ = false;
   Eigen::Vector3d last_trim_ = Eigen::Vector3d::Zero();
+  std::vector<ImuSample> imu_log_;  // every IMU sample, for the time offset check
+  std::vector<KeyframeCloud> keyframe_clouds_;
+  std::vector<Eigen::Vector3d> keyframe_points_;  // the open keyframe's, in its frame
+  Eigen::Isometry3d keyframe_from_world_ = Eigen::Isometry3d::Identity();
   OdometryResult result_;
 };
 
@@ -251,11 +395,8 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
                            const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress) {
   std::string why;
   if (!options.Check(&why)) throw Error("odometry." + why);
-  if (reader.Summary().imu_topic.empty()) {
-    throw Error("odometry: " + reader.Summary().path +
-                " has no IMU topic; LiDAR-only odometry is not implemented yet");
-  }
-  Odometry odometry(options, imu_from_lidar);
+  const bool lidar_only = reader.Summary().imu_topic.empty();
+  Odometry odometry(options, imu_from_lidar, lidar_only);
   odometry.progress = progress;
   io::LogMessage message;
   bool any_imu = false;
@@ -263,8 +404,16 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
     any_imu = any_imu || message.kind == io::LogMessage::Kind::kImu;
     odometry.Add(message);
   }
-  if (!any_imu) throw Error("odometry: " + reader.Summary().path + " holds no IMU samples");
+  if (!lidar_only && !any_imu) {
+    throw Error("odometry: " + reader.Summary().path + " names IMU topic " + reader.Summary().imu_topic +
+                " but holds no IMU samples");
+  }
   OdometryResult result = odometry.Finish();
+  if (lidar_only) {
+    result.warnings.insert(result.warnings.begin(),
+                           "the log has no IMU: LiDAR-only odometry with a constant-velocity prediction; the map "
+                           "frame is the first scan's body frame (not levelled)");
+  }
   if (result.trajectory.empty()) {
     throw Error("odometry: " + reader.Summary().path + ": no scan after the IMU initialisation (" +
                 std::to_string(result.scans_before_init) + " scans before it)");

@@ -1,14 +1,18 @@
 #pragma once
-// LiDAR-inertial odometry over a whole survey log, front-end only: IMU
+// LiDAR-inertial odometry over a whole survey log. Front-end: IMU
 // initialisation from the still start, per-IMU-sample propagation of the
 // error-state filter, per-point deskew, scan-to-map registration (iterated
 // ESKF, point-to-plane against the ikd-tree map), map insertion with on-tree
 // voxel downsampling. Scans are processed one by one in time order as soon as
-// the IMU covers them, deterministically: the same log gives the same output
-// on any thread count.
+// the IMU covers them. Back-end (back_end.hpp), once the log is read: loop
+// closure, the keyframe pose graph, and every scan pose and map point
+// corrected. A log without IMU runs LiDAR-only with a constant-velocity
+// prediction. Deterministic: the same log gives the same output on any
+// thread count.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "forestinv/config/odometry_options.hpp"
@@ -16,6 +20,8 @@
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/io/tum.hpp"
 #include "forestinv/odometry/imu_init.hpp"
+#include "forestinv/odometry/loop_closure.hpp"
+#include "forestinv/odometry/time_offset.hpp"
 
 namespace forestinv::odometry {
 
@@ -52,15 +58,31 @@ struct OdometryResult {
   PointCloud map;
   size_t scans_before_init = 0;  // scans skipped while the IMU initialised
   double distance_m = 0;         // path length of the trajectory
+  bool lidar_only = false;       // the log had no IMU: constant-velocity prediction
+
+  // The back-end: the front-end's own trajectory (before loop closure), every
+  // loop candidate with its verdict, how many closed, and the largest
+  // keyframe correction.
+  std::vector<io::StampedPose> front_end_trajectory;
+  std::vector<LoopClosure> loops;
+  size_t loops_closed = 0;
+  double max_loop_correction_m = 0;
+
+  // The IMU–LiDAR time offset check (not run LiDAR-only).
+  TimeOffsetEstimate time_offset;
+  // Longest interval without IMU samples after the initialisation (s).
+  double longest_imu_gap_s = 0;
+  // What a user should know: a time offset, an IMU gap, LiDAR-only mode.
+  std::vector<std::string> warnings;
 };
 
 // Called after each scan with the scans processed so far.
 using OdometryProgress = std::function<void(size_t scans_done)>;
 
 // Runs over the whole log. imu_from_lidar: the LiDAR pose in the IMU frame
-// (input.imu_from_lidar_xyz_qxyzw). Throws Error when the log has no IMU (a
-// LiDAR-only mode is not implemented yet), when it starts moving, or when no
-// scan follows the initialisation.
+// (input.imu_from_lidar_xyz_qxyzw); LiDAR-only, the map frame is the body
+// frame of the first scan (not levelled). Throws Error when the log starts
+// moving, or when no scan follows the initialisation.
 OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptions& options,
                            const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress = {});
 

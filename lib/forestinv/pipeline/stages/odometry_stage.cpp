@@ -44,6 +44,29 @@ void WriteDiagnostics(const std::string& path, const std::vector<odometry::ScanD
   csv.Close();
 }
 
+// Every loop candidate and its verdict: where loops closed, and why others did not.
+void WriteLoops(const std::string& path, const odometry::OdometryResult& r) {
+  io::CsvWriter csv(path, {"earlier_keyframe", "later_keyframe", "earlier_stamp_s", "later_stamp_s", "distance_m",
+                           "inlier_fraction", "rms_m", "min_constraint", "correction_m", "iterations", "accepted",
+                           "verdict"});
+  for (const auto& loop : r.loops) {
+    csv.Add(loop.earlier)
+        .Add(loop.later)
+        .Add(io::FormatStampSeconds(r.keyframes[loop.earlier].stamp_ns))
+        .Add(io::FormatStampSeconds(r.keyframes[loop.later].stamp_ns))
+        .Add(loop.guess_distance_m, 3)
+        .Add(loop.registration.inlier_fraction, 3)
+        .Add(loop.registration.rms_m, 4)
+        .Add(loop.registration.min_constraint, 3)
+        .Add(loop.correction_m, 4)
+        .Add(loop.registration.iterations)
+        .Add(loop.accepted)
+        .Add(loop.verdict);
+    csv.EndRow();
+  }
+  csv.Close();
+}
+
 double Percentile(std::vector<double> values, double fraction) {
   if (values.empty()) return 0;
   const size_t k = std::min(values.size() - 1, static_cast<size_t>(fraction * (values.size() - 1) + 0.5));
@@ -60,12 +83,13 @@ class OdometryStage : public Stage {
   std::vector<std::string> Inputs(InputKind /*kind*/) const override { return {kLogInput}; }
   bool AppliesTo(InputKind kind) const override { return kind == InputKind::kSurveyLog; }
   std::vector<std::string> Outputs() const override {
-    return {"odometry/trajectory.tum", "odometry/keyframes.tum", "odometry/map.pcd", "odometry/diagnostics.csv"};
+    return {"odometry/trajectory.tum", "odometry/keyframes.tum", "odometry/map.pcd", "odometry/diagnostics.csv",
+            "odometry/loops.csv"};
   }
   nlohmann::json Params(const config::Config& config) const override {
     return {{"input", config.ToJson()["input"]}, {"odometry", config.ToJson()["odometry"]}};
   }
-  int Version() const override { return 1; }
+  int Version() const override { return 2; }  // 2: loop closure and pose graph
 
   StageResult Run(const StageContext& context) const override {
     const config::OdometryOptions& options = context.config->odometry;
@@ -86,6 +110,7 @@ class OdometryStage : public Stage {
     io::WriteTum(context.OutputPath("keyframes.tum"), keyframes);
     io::WritePointCloud(context.OutputPath("map.pcd"), r.map);
     WriteDiagnostics(context.OutputPath("diagnostics.csv"), r.diagnostics);
+    WriteLoops(context.OutputPath("loops.csv"), r);
 
     std::vector<double> ms;
     double min_degeneracy = 0, inliers = 0;
@@ -109,7 +134,14 @@ class OdometryStage : public Stage {
                       {"ms_per_scan_max", ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())},
                       {"mean_inliers", ms.empty() ? 0.0 : inliers / static_cast<double>(ms.size())},
                       {"min_degeneracy", min_degeneracy},
-                      {"gravity_m_s2", r.init.gravity_m_s2}};
+                      {"gravity_m_s2", r.init.gravity_m_s2},
+                      {"lidar_only", r.lidar_only},
+                      {"loop_candidates", r.loops.size()},
+                      {"loops_closed", r.loops_closed},
+                      {"max_loop_correction_m", r.max_loop_correction_m},
+                      {"longest_imu_gap_s", r.longest_imu_gap_s}};
+    if (r.time_offset.valid) result.metrics["time_offset_estimate_s"] = r.time_offset.offset_s;
+    for (const auto& w : r.warnings) result.warnings.push_back(w);
     if (r.scans_before_init > 0) {
       result.warnings.push_back(fmt::format("{} scans before the first IMU sample were skipped", r.scans_before_init));
     }

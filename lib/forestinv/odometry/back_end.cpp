@@ -1,0 +1,112 @@
+#include "forestinv/odometry/back_end.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "forestinv/core/error.hpp"
+#include "forestinv/odometry/voxel_grid.hpp"
+
+namespace forestinv::odometry {
+
+namespace {
+
+Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double f) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.translation() = (1 - f) * a.translation() + f * b.translation();
+  out.linear() = Eigen::Quaterniond(a.linear()).slerp(f, Eigen::Quaterniond(b.linear())).toRotationMatrix();
+  return out;
+}
+
+}  // namespace
+
+BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o,
+                                bool gravity, std::vector<Eigen::Isometry3d>* keyframe_poses) {
+  BackEndResult result;
+  keyframe_poses->clear();
+  for (const auto& k : keyframes) keyframe_poses->push_back(k.world_from_body);
+  if (!o.loop_closure || keyframes.size() < 3) return result;
+  result.loops = FindLoopClosures(keyframes, o);
+  std::vector<PoseGraphEdge> edges;
+  constexpr double kDeg = M_PI / 180.0;
+  for (size_t k = 1; k < keyframes.size(); ++k) {
+    PoseGraphEdge e;
+    e.from = k - 1;
+    e.to = k;
+    e.from_T_to = keyframes[k - 1].world_from_body.inverse() * keyframes[k].world_from_body;
+    // Odometry error accumulates like a random walk along the path: variance
+    // proportional to the distance between the keyframes (with a floor, so a
+    // keyframe taken for a turn on the spot is not a rigid link).
+    const double root_distance = std::sqrt(std::max(0.1, e.from_T_to.translation().norm()));
+    e.sigma_m = o.graph_odometry_sigma_m * root_distance;
+    e.sigma_rad = o.graph_odometry_sigma_deg * kDeg * root_distance;
+    edges.push_back(e);
+  }
+  for (const LoopClosure& loop : result.loops) {
+    if (!loop.accepted) continue;
+    PoseGraphEdge e;
+    e.from = loop.earlier;
+    e.to = loop.later;
+    e.from_T_to = loop.earlier_from_later;
+    e.sigma_m = o.graph_loop_sigma_m;
+    e.sigma_rad = o.graph_loop_sigma_deg * kDeg;
+    // Ceres' Cauchy loss takes the scale on the squared residual.
+    e.cauchy_scale = o.graph_loop_loss_sigmas * o.graph_loop_loss_sigmas;
+    edges.push_back(e);
+    ++result.loops_closed;
+  }
+  if (result.loops_closed == 0) return result;
+  result.graph = OptimisePoseGraph(*keyframe_poses, edges, gravity ? o.graph_gravity_sigma_deg * kDeg : 0.0);
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    result.max_correction_m = std::max(
+        result.max_correction_m, (result.graph.poses[k].translation() - (*keyframe_poses)[k].translation()).norm());
+  }
+  *keyframe_poses = result.graph.poses;
+  return result;
+}
+
+void CorrectTrajectoryAndMap(const std::vector<int64_t>& stamps, const std::vector<Eigen::Isometry3d>& odometry,
+                             const std::vector<Eigen::Isometry3d>& optimised, double voxel_m,
+                             std::vector<io::StampedPose>* trajectory, PointCloud* map) {
+  if (stamps.empty() || stamps.size() != odometry.size() || stamps.size() != optimised.size()) {
+    throw Error("odometry: keyframe corrections need one stamp, odometry pose and optimised pose per keyframe");
+  }
+  std::vector<Eigen::Isometry3d> keyframe_correction(stamps.size());
+  for (size_t k = 0; k < stamps.size(); ++k) keyframe_correction[k] = optimised[k] * odometry[k].inverse();
+  std::vector<Eigen::Isometry3d> scan_correction(trajectory->size());
+  for (size_t s = 0; s < trajectory->size(); ++s) {
+    const int64_t t = (*trajectory)[s].stamp_ns;
+    const size_t k = static_cast<size_t>(std::upper_bound(stamps.begin(), stamps.end(), t) - stamps.begin());
+    if (k == 0) {
+      scan_correction[s] = keyframe_correction.front();
+    } else if (k == stamps.size()) {
+      scan_correction[s] = keyframe_correction.back();
+    } else {
+      const double f = static_cast<double>(t - stamps[k - 1]) / static_cast<double>(stamps[k] - stamps[k - 1]);
+      scan_correction[s] = Interpolate(keyframe_correction[k - 1], keyframe_correction[k], f);
+    }
+    (*trajectory)[s].world_from_body = scan_correction[s] * (*trajectory)[s].world_from_body;
+  }
+  if (map == nullptr || map->empty()) return;
+  const std::vector<double>& scan = map->Field("scan_index");
+  const PointField* intensity_field = map->FindField("intensity");
+  VoxelMap moved(voxel_m);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> intensity;
+  for (size_t begin = 0; begin < map->size();) {
+    size_t end = begin;
+    while (end < map->size() && scan[end] == scan[begin]) ++end;
+    const size_t s = static_cast<size_t>(scan[begin]);
+    if (s >= scan_correction.size()) throw Error("odometry: map point with scan index beyond the trajectory");
+    points.clear();
+    intensity.clear();
+    for (size_t i = begin; i < end; ++i) {
+      points.push_back(scan_correction[s] * map->xyz[i]);
+      if (intensity_field != nullptr) intensity.push_back(intensity_field->values[i]);
+    }
+    moved.Add(points, intensity, static_cast<uint32_t>(s));
+    begin = end;
+  }
+  *map = moved.ToCloud();
+}
+
+}  // namespace forestinv::odometry

@@ -1,0 +1,48 @@
+#pragma once
+// The batch back-end after the front-end has seen the whole log: loop
+// closure, the keyframe pose graph, and the correction of every scan pose and
+// of the map. Offline, it runs once over all keyframes, so the result does
+// not depend on when a loop was noticed.
+//
+// Corrections: each keyframe k moves by C_k = T_k^opt · (T_k^odo)⁻¹ (a
+// world-frame correction); a scan between keyframes k and k+1 takes C
+// interpolated in time between C_k and C_{k+1} (linear in translation, slerp
+// in rotation), so its corrected pose is C · T^odo. A map point keeps its
+// place in its scan's body frame (deskewed) and moves with its scan's
+// correction; the moved map is voxelised again, so two passes over the same
+// stem that drift had kept apart now share voxels.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "forestinv/config/odometry_options.hpp"
+#include "forestinv/core/point_cloud.hpp"
+#include "forestinv/io/tum.hpp"
+#include "forestinv/odometry/loop_closure.hpp"
+#include "forestinv/odometry/pose_graph.hpp"
+
+namespace forestinv::odometry {
+
+struct BackEndResult {
+  std::vector<LoopClosure> loops;  // every candidate verified
+  size_t loops_closed = 0;         // accepted and kept in the graph
+  PoseGraphResult graph;           // empty poses when no loop was closed
+  double max_correction_m = 0;     // largest keyframe position change
+};
+
+// The pose graph over `keyframes` (odometry edges between consecutive ones,
+// accepted loops, gravity factors) solved; `keyframe_poses` replaced by the
+// optimised ones. Nothing changes when no loop is accepted.
+// gravity: add the roll/pitch factors (not LiDAR-only, where the frame is not levelled).
+BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& options,
+                                bool gravity, std::vector<Eigen::Isometry3d>* keyframe_poses);
+
+// Applies the keyframe corrections (odometry → optimised poses, both sorted
+// by stamp) to every pose of `trajectory`, interpolated in time, and to every
+// map point by its "scan_index" (an index into `trajectory`), then
+// voxelises the map again at voxel_m (first point per voxel, in map order).
+void CorrectTrajectoryAndMap(const std::vector<int64_t>& keyframe_stamps_ns,
+                             const std::vector<Eigen::Isometry3d>& keyframes_odometry,
+                             const std::vector<Eigen::Isometry3d>& keyframes_optimised, double voxel_m,
+                             std::vector<io::StampedPose>* trajectory, PointCloud* map);
+
+}  // namespace forestinv::odometry

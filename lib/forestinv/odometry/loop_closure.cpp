@@ -1,0 +1,102 @@
+#include "forestinv/odometry/loop_closure.hpp"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "forestinv/odometry/ikd_tree.hpp"
+#include "forestinv/odometry/voxel_grid.hpp"
+
+namespace forestinv::odometry {
+
+namespace {
+
+// Keyframes first..last placed in keyframe `frame`'s body frame with the
+// odometry poses, voxelised.
+std::vector<Eigen::Vector3f> Submap(const std::vector<KeyframeCloud>& keyframes, size_t frame, size_t first,
+                                    size_t last, double voxel_m) {
+  std::vector<Eigen::Vector3d> points;
+  const Eigen::Isometry3d frame_from_world = keyframes[frame].world_from_body.inverse();
+  for (size_t k = first; k <= last; ++k) {
+    const Eigen::Isometry3d frame_from_k = frame_from_world * keyframes[k].world_from_body;
+    for (const auto& p : keyframes[k].points_body) points.push_back(frame_from_k * p.cast<double>());
+  }
+  const std::vector<Eigen::Vector3d> centroids = VoxelCentroids(points, voxel_m);
+  std::vector<Eigen::Vector3f> out(centroids.size());
+  for (size_t i = 0; i < centroids.size(); ++i) out[i] = centroids[i].cast<float>();
+  return out;
+}
+
+void Verify(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o, LoopClosure* loop) {
+  const size_t n = keyframes.size();
+  const size_t i = loop->later, j = loop->earlier;
+  const int64_t gap_ns = static_cast<int64_t>(o.loop_min_time_gap_s * 1e9);
+  const size_t ws = static_cast<size_t>(o.loop_source_keyframes), wt = static_cast<size_t>(o.loop_target_keyframes);
+  const std::vector<Eigen::Vector3f> source = Submap(keyframes, i, i >= ws ? i - ws : 0, std::min(n - 1, i + ws),
+                                                     o.loop_voxel_m);
+  // The target stays clear of the later keyframe's own time, so the match is
+  // against what was mapped on the earlier pass only.
+  size_t last = std::min(n - 1, j + wt);
+  while (last > j && keyframes[i].stamp_ns - keyframes[last].stamp_ns < gap_ns / 2) --last;
+  const std::vector<Eigen::Vector3f> target_points = Submap(keyframes, j, j >= wt ? j - wt : 0, last, o.loop_voxel_m);
+  IkdTree target;
+  target.Build(target_points);
+
+  PointToPlaneOptions icp;
+  icp.max_iterations = o.loop_max_iterations;
+  icp.plane_neighbours = o.plane_neighbours;
+  icp.plane_max_neighbour_distance_m = o.plane_max_neighbour_distance_m;
+  icp.plane_max_thickness_m = o.plane_max_thickness_m;
+  icp.inlier_distance_m = o.loop_inlier_distance_m;
+  icp.max_residual_m = std::max(o.loop_inlier_distance_m, 0.5 * o.loop_max_correction_m);
+  const Eigen::Isometry3d guess = keyframes[j].world_from_body.inverse() * keyframes[i].world_from_body;
+  loop->registration = RegisterPointToPlane(source, target, guess, icp);
+  loop->earlier_from_later = loop->registration.target_from_source;
+  loop->correction_m = (guess.inverse() * loop->earlier_from_later).translation().norm();
+  const PointToPlaneResult& r = loop->registration;
+  if (r.inlier_fraction < o.loop_min_inlier_fraction) {
+    loop->verdict = fmt::format("inlier fraction {:.2f} < {:.2f}", r.inlier_fraction, o.loop_min_inlier_fraction);
+  } else if (r.rms_m > o.loop_max_rms_m) {
+    loop->verdict = fmt::format("rms {:.3f} m > {:.3f} m", r.rms_m, o.loop_max_rms_m);
+  } else if (r.min_constraint < o.loop_min_constraint) {
+    loop->verdict = fmt::format("ambiguous: weakest direction {:.3f} < {:.3f}", r.min_constraint, o.loop_min_constraint);
+  } else if (loop->correction_m > o.loop_max_correction_m) {
+    loop->verdict = fmt::format("correction {:.2f} m > {:.2f} m", loop->correction_m, o.loop_max_correction_m);
+  } else {
+    loop->accepted = true;
+    loop->verdict = "accepted";
+  }
+}
+
+}  // namespace
+
+std::vector<LoopClosure> FindLoopClosures(const std::vector<KeyframeCloud>& keyframes,
+                                          const config::OdometryOptions& o) {
+  std::vector<LoopClosure> loops;
+  const int64_t gap_ns = static_cast<int64_t>(o.loop_min_time_gap_s * 1e9);
+  for (size_t i = 0; i < keyframes.size(); ++i) {
+    const Eigen::Vector3d p = keyframes[i].world_from_body.translation();
+    double best = o.loop_search_radius_m;
+    size_t best_j = i;
+    for (size_t j = 0; j < i; ++j) {
+      if (keyframes[i].stamp_ns - keyframes[j].stamp_ns < gap_ns) break;  // stamps increase with j
+      const double d = (keyframes[j].world_from_body.translation() - p).norm();
+      if (d <= best) {  // ties go to the later keyframe: the one with less drift in between
+        best = d;
+        best_j = j;
+      }
+    }
+    if (best_j == i) continue;
+    LoopClosure loop;
+    loop.earlier = best_j;
+    loop.later = i;
+    loop.guess_distance_m = best;
+    loops.push_back(loop);
+  }
+  tbb::parallel_for(size_t{0}, loops.size(), [&](size_t k) { Verify(keyframes, o, &loops[k]); });
+  return loops;
+}
+
+}  // namespace forestinv::odometry
