@@ -6,8 +6,8 @@
 
 namespace forestinv::app {
 
-// Blocks SIGINT and SIGTERM in this thread and every thread started after it
-// (call it first in main) and starts the thread that waits for them.
+// Installs the SIGINT and SIGTERM handlers and starts the thread that acts on
+// them (call it first in main).
 void InstallStopSignalWatcher();
 
 // Registers the run that a signal stops (nullptr: none) for the lifetime of

@@ -112,19 +112,27 @@ TEST_F(RunFaultsTest, SigkillAnywhereThenRerunGivesTheOutputsOfAnUninterruptedRu
   EXPECT_TRUE(fs::is_empty(work + "/.tmp")) << "leftovers in .tmp/";
   r = RunForestinv(args);
   EXPECT_THAT(r.output, HasSubstr("nothing to do"));
+}
 
+TEST_F(RunFaultsTest, SigkillMidCommitThenTheNextRunPutsThePreviousOutputsBack) {
+  const std::string work = dir_ / "work", log = dir_ / "out.txt";
+  const std::string args = "--quiet " + e2e::RunArguments(Map(), work);
+  auto r = RunForestinv(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto expected = e2e::DeterministicOutputs(work);
   // Killed between moving the previous outputs aside and moving the new ones
   // in: the next run puts the previous ones back before anything else.
   const pid_t pid = e2e::StartForestinv(args + " --force --from cluster", log, "FORESTINV_TEST_KILL_AT=cluster:mid-commit");
-  EXPECT_EQ(e2e::Wait(pid).signal, SIGKILL);
+  EXPECT_EQ(e2e::Wait(pid).signal, SIGKILL) << ReadFile(log);
   EXPECT_FALSE(fs::exists(work + "/cluster")) << "the hook fired before the previous outputs were moved";
   EXPECT_EQ(e2e::CheckNoStageLooksFalselyComplete(work), "");
   r = RunForestinv(args + " --to normalize-dem");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(fs::exists(work + "/cluster/stems.csv"));
+  EXPECT_EQ(e2e::DeterministicOutputs(work), expected) << "cluster/ not restored";
   r = RunForestinv(args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(e2e::DeterministicOutputs(work), expected);
+  EXPECT_TRUE(fs::is_empty(work + "/.tmp")) << "leftovers in .tmp/";
 }
 
 TEST_F(RunFaultsTest, SigtermAndSigintStopCleanlySayWhereAndTheNextRunResumes) {
