@@ -174,8 +174,9 @@ std::string AsUnprivileged(const std::string& arguments) {
 }
 
 TEST_F(RunFaultsTest, UnwritableWorkDirectoryIsOneLineErrorAndTouchesNothing) {
-  if (geteuid() == 0 && RunCommand("setpriv --reuid=65534 --regid=65534 --clear-groups true").exit_code != 0) {
-    GTEST_SKIP() << "running as root without setpriv: cannot test permissions";
+  if (RunCommand(AsUnprivileged("--version")).exit_code != 0) {
+    GTEST_SKIP() << "running as root and cannot run forestinv as user nobody (no setpriv, or the build tree "
+                    "is not readable by others): permission test skipped";
   }
   // A new work directory in a folder the user may not write.
   const std::string locked = dir_ / "locked";
