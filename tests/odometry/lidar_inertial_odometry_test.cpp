@@ -1,7 +1,10 @@
 // The odometry on short simulated paper-birch-25m surveys (MID360 on a small
 // vehicle, 20 s, a reduced point rate) against the simulator's IMU-rate truth
 // poses: ATE after a rigid alignment, keyframes, the map's fields, the same
-// output on 1 and 2 threads, and a clear error for a log that starts moving.
+// output on 1 and 2 threads, and robustness — a clear error for a log that
+// starts moving, a 2 s IMU dropout survived, a 20 ms IMU–LiDAR time offset
+// detected (and not reported when there is none), a log without IMU run
+// LiDAR-only.
 #include "forestinv/odometry/lidar_inertial_odometry.hpp"
 
 #include <gtest/gtest.h>
@@ -43,6 +46,13 @@ Eigen::Isometry3d ImuFromLidar(const config::InputOptions& input) {
   t.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
   t.linear() = Eigen::Quaterniond(e[6], e[3], e[4], e[5]).toRotationMatrix();
   return t;
+}
+
+bool Mentions(const std::vector<std::string>& warnings, const std::string& text) {
+  for (const auto& w : warnings) {
+    if (w.find(text) != std::string::npos) return true;
+  }
+  return false;
 }
 
 OdometryResult RunOnSurvey(const std::string& survey, int threads) {
@@ -159,6 +169,101 @@ TEST_F(OdometrySurveyTest, ALogThatStartsMovingIsAClearError) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("starts moving"), std::string::npos) << e.what();
   }
+}
+
+// A reader that edits the log as it is read: drops IMU samples in a window,
+// drops the IMU altogether (and its topic), or shifts the LiDAR stamps.
+class EditedLog final : public io::SurveyReader {
+ public:
+  explicit EditedLog(std::unique_ptr<io::SurveyReader> inner) : inner_(std::move(inner)), summary_(inner_->Summary()) {}
+  const io::LogSummary& Summary() const override { return summary_; }
+  const io::ReadStats& Stats() const override { return inner_->Stats(); }
+  bool Next(io::LogMessage* message) override {
+    while (inner_->Next(message)) {
+      if (message->kind == io::LogMessage::Kind::kImu) {
+        if (no_imu_) continue;
+        const double t_s = (message->stamp_ns - summary_.start_ns) * 1e-9;
+        if (t_s >= drop_from_s_ && t_s < drop_to_s_) continue;
+      } else if (message->kind == io::LogMessage::Kind::kScan) {
+        message->stamp_ns += lidar_shift_ns_;
+        message->scan.stamp_ns += lidar_shift_ns_;
+      }
+      return true;
+    }
+    return false;
+  }
+  void DropImu(double from_s, double to_s) {
+    drop_from_s_ = from_s;
+    drop_to_s_ = to_s;
+  }
+  void RemoveImu() {
+    no_imu_ = true;
+    summary_.imu_topic.clear();
+  }
+  void ShiftLidar(double seconds) { lidar_shift_ns_ = static_cast<int64_t>(seconds * 1e9); }
+
+ private:
+  std::unique_ptr<io::SurveyReader> inner_;
+  io::LogSummary summary_;
+  double drop_from_s_ = 0, drop_to_s_ = 0;
+  bool no_imu_ = false;
+  int64_t lidar_shift_ns_ = 0;
+};
+
+// Two seconds without IMU in mid-drive (bumps, a turn): the filter coasts at
+// constant velocity with a growing covariance and registration carries it.
+TEST_F(OdometrySurveyTest, SurvivesATwoSecondImuDropout) {
+  const config::InputOptions input = SimInput();
+  EditedLog reader(io::OpenSurvey(survey_ + "/survey.bag", input));
+  reader.DropImu(9.0, 11.0);
+  const OdometryResult r = RunOdometry(reader, config::OdometryOptions(), ImuFromLidar(input));
+  const testing::Ate ate = testing::ComputeAte(r.trajectory, io::ReadTum(survey_ + "/trajectory.tum"));
+  std::printf("IMU dropout 9-11 s: ATE RMSE %.2f cm, max %.2f cm (no dropout: %.2f cm)\n", ate.rmse_m * 100,
+              ate.max_m * 100, testing::ComputeAte(result_->trajectory, io::ReadTum(survey_ + "/trajectory.tum")).rmse_m * 100);
+  EXPECT_EQ(r.trajectory.size(), result_->trajectory.size());
+  EXPECT_GE(r.longest_imu_gap_s, 1.9);
+  EXPECT_TRUE(Mentions(r.warnings, "IMU stream has a gap")) << ::testing::PrintToString(r.warnings);
+  EXPECT_LE(ate.rmse_m, 0.03);
+  EXPECT_LE(ate.max_m, 0.10);
+}
+
+// The LiDAR stamps 20 ms behind the IMU's clock and not configured: the
+// check finds the offset and says which option to change; the log as
+// simulated (offset 0, or configured correctly) raises no warning.
+TEST_F(OdometrySurveyTest, DetectsAnUnconfiguredTwentyMillisecondTimeOffset) {
+  const config::InputOptions input = SimInput();
+  EditedLog reader(io::OpenSurvey(survey_ + "/survey.bag", input));
+  reader.ShiftLidar(-0.020);  // LiDAR clock = IMU clock - 20 ms
+  const OdometryResult r = RunOdometry(reader, config::OdometryOptions(), ImuFromLidar(input));
+  std::printf("time offset: 20 ms unconfigured -> estimate %.1f ms (misfit %.2f -> %.2f mrad); configured -> %.1f ms\n",
+              r.time_offset.offset_s * 1e3, r.time_offset.rms_at_zero_rad * 1e3, r.time_offset.rms_at_offset_rad * 1e3,
+              result_->time_offset.offset_s * 1e3);
+  ASSERT_TRUE(r.time_offset.valid);
+  // Shrunk towards zero by the filter's trust in the gyro, but clearly there.
+  EXPECT_GE(r.time_offset.offset_s, 0.007);
+  EXPECT_LE(r.time_offset.offset_s, 0.025);
+  EXPECT_TRUE(Mentions(r.warnings, "input.lidar_time_offset_s")) << ::testing::PrintToString(r.warnings);
+  ASSERT_TRUE(result_->time_offset.valid);
+  EXPECT_LT(std::abs(result_->time_offset.offset_s), 0.003);
+  EXPECT_FALSE(Mentions(result_->warnings, "time offset")) << ::testing::PrintToString(result_->warnings);
+}
+
+// No IMU topic: constant-velocity prediction, LiDAR only. The map frame is
+// the first scan's body frame, which the rigid alignment absorbs.
+TEST_F(OdometrySurveyTest, RunsLidarOnlyWithoutImu) {
+  const config::InputOptions input = SimInput();
+  EditedLog reader(io::OpenSurvey(survey_ + "/survey.bag", input));
+  reader.RemoveImu();
+  const OdometryResult r = RunOdometry(reader, config::OdometryOptions(), ImuFromLidar(input));
+  const testing::Ate ate = testing::ComputeAte(r.trajectory, io::ReadTum(survey_ + "/trajectory.tum"));
+  std::printf("LiDAR-only: %zu scans, ATE RMSE %.2f cm, max %.2f cm, rotation RMSE %.3f deg\n", r.trajectory.size(),
+              ate.rmse_m * 100, ate.max_m * 100, ate.rotation_rmse_deg);
+  EXPECT_TRUE(r.lidar_only);
+  EXPECT_TRUE(Mentions(r.warnings, "LiDAR-only")) << ::testing::PrintToString(r.warnings);
+  EXPECT_GE(r.trajectory.size(), result_->trajectory.size());
+  EXPECT_GT(r.distance_m, 5.0);
+  EXPECT_LE(ate.rmse_m, 0.05);
+  EXPECT_LE(ate.max_m, 0.15);
 }
 
 }  // namespace

@@ -109,7 +109,9 @@ struct OdometryOptions {
   // --- Time offset check ---
   // The IMU–LiDAR time offset left in the data is estimated from the scan
   // poses' rotation increments against the gyro; above this (s) a warning.
-  double time_offset_warn_s = 0.008;
+  // The estimate is shrunk towards zero (about half: the filter blends the
+  // gyro into the poses), so the threshold is set below the offsets to catch.
+  double time_offset_warn_s = 0.005;
 
   // --- LiDAR-only mode (a log without IMU): constant-velocity prediction ---
   // Prior 1-sigma of the prediction per scan (m, deg).

@@ -43,8 +43,11 @@ class Odometry {
  public:
   Odometry(const config::OdometryOptions& options, const Eigen::Isometry3d& imu_from_lidar, bool lidar_only)
       : o_(options), imu_from_lidar_(imu_from_lidar), lidar_only_(lidar_only), noise_(ImuNoise::FromOptions(options)),
-        init_(options), output_map_(options.output_voxel_m) {
+        init_(options), output_map_(options.output_voxel_m), registration_options_(options) {
     result_.lidar_only = lidar_only;
+    // Without the IMU the prediction can be several centimetres off (a bump):
+    // registration gets more iterations to get there.
+    if (lidar_only) registration_options_.max_iterations = std::max(options.max_iterations, 15);
   }
 
   void Add(io::LogMessage& message) {
@@ -253,7 +256,7 @@ class Odometry {
     const std::vector<Eigen::Vector3d> sparse = VoxelCentroids(kept, o_.scan_voxel_m);
     d.registered_points = sparse.size();
     if (!still && map_.size() > 0) {
-      const RegistrationResult r = RegisterScan(sparse, map_, o_, &x_, &p_);
+      const RegistrationResult r = RegisterScan(sparse, map_, registration_options_, &x_, &p_);
       d.inliers = r.num_inliers;
       d.rms_residual_m = r.rms_residual_m;
       d.degeneracy = r.degeneracy;
@@ -333,9 +336,11 @@ class Odometry {
     result_.time_offset = EstimateTimeOffset(result_.front_end_trajectory, imu_log_, init_.Result().gyro_bias_rad_s);
     const TimeOffsetEstimate& t = result_.time_offset;
     if (t.valid && std::abs(t.offset_s) > o_.time_offset_warn_s) {
+      // The filter blends the gyro into the poses, so the shift found is
+      // smaller than the true offset (about half on the simulated surveys).
       result_.warnings.push_back(fmt::format(
           "the scan poses turn {:.1f} ms {} the gyro (misfit {:.2f} -> {:.2f} mrad per scan when shifted): the "
-          "IMU-LiDAR time offset looks wrong; add about {:+.3f} s to input.lidar_time_offset_s",
+          "IMU-LiDAR time offset looks wrong, by {:+.3f} s or more; check input.lidar_time_offset_s",
           std::abs(t.offset_s) * 1e3, t.offset_s > 0 ? "after" : "before", t.rms_at_zero_rad * 1e3,
           t.rms_at_offset_rad * 1e3, t.offset_s));
     }
@@ -386,6 +391,7 @@ class Odometry {
   std::vector<KeyframeCloud> keyframe_clouds_;
   std::vector<Eigen::Vector3d> keyframe_points_;  // the open keyframe's, in its frame
   Eigen::Isometry3d keyframe_from_world_ = Eigen::Isometry3d::Identity();
+  config::OdometryOptions registration_options_;
   OdometryResult result_;
 };
 

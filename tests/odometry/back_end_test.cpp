@@ -1,0 +1,144 @@
+// The back-end on a simulated MID360 loop survey (paper-birch-25m shrunk to a
+// 14 × 14 m plot and driven at 1 m/s, so that one figure-eight lap, 56 s,
+// closes its loops in a test's time; the full 180 s survey is measured by
+// bench/odometry_lio_bench): loops are found and verified, the corrected
+// trajectory meets the bar (ATE RMSE ≤ 2 cm, max ≤ 10 cm), the map is rebuilt
+// from the corrected poses with every scan's points, the result is the same
+// on 1 and 2 threads; and the trajectory/map correction itself on a hand-made
+// case.
+#include "forestinv/odometry/back_end.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "forestinv/config/sectioned_config.hpp"
+#include "forestinv/odometry/lidar_inertial_odometry.hpp"
+#include "forestinv/pipeline/simulate.hpp"
+#include "odometry/trajectory_alignment.hpp"
+#include "support/test_support.hpp"
+
+namespace forestinv::odometry {
+namespace {
+
+Eigen::Isometry3d Pose(double x, double y, double yaw) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(x, y, 0);
+  t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return t;
+}
+
+TEST(CorrectTrajectoryAndMap, InterpolatesBetweenKeyframesAndMovesMapPoints) {
+  // Keyframes at 0 and 10 s; the second moved 1 m along x by the optimisation.
+  const std::vector<int64_t> stamps = {0, 10'000'000'000};
+  const std::vector<Eigen::Isometry3d> odometry = {Pose(0, 0, 0), Pose(5, 0, 0)};
+  const std::vector<Eigen::Isometry3d> optimised = {Pose(0, 0, 0), Pose(6, 0, 0)};
+  std::vector<io::StampedPose> trajectory = {
+      {0, Pose(0, 0, 0)}, {5'000'000'000, Pose(2.5, 0, 0)}, {10'000'000'000, Pose(5, 0, 0)}, {12'000'000'000, Pose(6, 0, 0)}};
+  PointCloud map;
+  map.xyz = {{2.52, 1.02, 0}, {2.53, 1.03, 0}, {6, 1, 0}};  // two from scan 1 in one voxel, one from scan 3
+  map.AddField("intensity", FieldType::kFloat32) = {1, 2, 3};
+  map.AddField("scan_index", FieldType::kUInt32) = {1, 1, 3};
+  CorrectTrajectoryAndMap(stamps, odometry, optimised, 0.05, &trajectory, &map);
+  EXPECT_NEAR(trajectory[1].world_from_body.translation().x(), 3.0, 1e-9);  // half the correction
+  EXPECT_NEAR(trajectory[2].world_from_body.translation().x(), 6.0, 1e-9);
+  EXPECT_NEAR(trajectory[3].world_from_body.translation().x(), 7.0, 1e-9);  // the last correction held
+  ASSERT_EQ(map.size(), 2u);  // the voxel keeps its first point
+  EXPECT_NEAR(map.xyz[0].x(), 3.02, 1e-9);
+  EXPECT_EQ(map.Field("intensity")[0], 1.0);
+  EXPECT_NEAR(map.xyz[1].x(), 7.0, 1e-9);
+  EXPECT_EQ(map.Field("intensity")[1], 3.0);
+  EXPECT_EQ(map.Field("scan_index")[1], 3.0);
+}
+
+class LoopSurveyTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new ::forestinv::testing::ScratchDir();
+    survey_ = *dir_ / "loop";
+    pipeline::Simulate(config::ResolveSections<config::SimConfig>(
+                           pipeline::FindSimPreset("paper-birch-25m"),
+                           {"run.seed=3", "run.threads=2", "scene.plot_size_x_m=14", "scene.plot_size_y_m=14",
+                            "platform.speed_m_s=1.0", "platform.duration_s=56", "sensor.points_per_second=40000"}),
+                       survey_, false);
+    const auto t0 = std::chrono::steady_clock::now();
+    result_ = new OdometryResult(Run(2));
+    elapsed_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete dir_;
+  }
+  static OdometryResult Run(int threads) {
+    tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+    config::InputOptions input;
+    input.imu_from_lidar_xyz_qxyzw = {0, 0, 0.1, 0, 0, 0, 1};  // the simulator's default
+    Eigen::Isometry3d imu_from_lidar = Eigen::Isometry3d::Identity();
+    imu_from_lidar.translation() = Eigen::Vector3d(0, 0, 0.1);
+    auto reader = io::OpenSurvey(survey_ + "/survey.bag", input);
+    return RunOdometry(*reader, config::OdometryOptions(), imu_from_lidar);
+  }
+  static ::forestinv::testing::ScratchDir* dir_;
+  static std::string survey_;
+  static OdometryResult* result_;
+  static double elapsed_s_;
+};
+::forestinv::testing::ScratchDir* LoopSurveyTest::dir_ = nullptr;
+std::string LoopSurveyTest::survey_;
+OdometryResult* LoopSurveyTest::result_ = nullptr;
+double LoopSurveyTest::elapsed_s_ = 0;
+
+TEST_F(LoopSurveyTest, ClosesLoopsAndMeetsTheBar) {
+  const OdometryResult& r = *result_;
+  const auto truth = io::ReadTum(survey_ + "/trajectory.tum");
+  const testing::Ate front = testing::ComputeAte(r.front_end_trajectory, truth);
+  const testing::Ate ate = testing::ComputeAte(r.trajectory, truth);
+  size_t rejected = 0;
+  for (const auto& loop : r.loops) rejected += loop.accepted ? 0 : 1;
+  std::printf("loop survey: %zu scans, %.1f m, %zu keyframes, %zu loop candidates, %zu closed, %zu rejected, "
+              "largest correction %.2f cm; ATE RMSE %.2f -> %.2f cm, max %.2f -> %.2f cm; %.1f s\n",
+              r.trajectory.size(), r.distance_m, r.keyframes.size(), r.loops.size(), r.loops_closed, rejected,
+              r.max_loop_correction_m * 100, front.rmse_m * 100, ate.rmse_m * 100, front.max_m * 100,
+              ate.max_m * 100, elapsed_s_);
+  EXPECT_GT(r.distance_m, 40.0);
+  EXPECT_GE(r.loops_closed, 3u);
+  for (const auto& loop : r.loops) {
+    EXPECT_GE(r.keyframes[loop.later].stamp_ns - r.keyframes[loop.earlier].stamp_ns, int64_t{20'000'000'000});
+    if (loop.accepted) {
+      EXPECT_LT(loop.correction_m, 0.2) << loop.earlier << "-" << loop.later;
+    }
+  }
+  EXPECT_LE(ate.rmse_m, 0.02);
+  EXPECT_LE(ate.max_m, 0.10);
+  EXPECT_LE(ate.rmse_m, front.rmse_m + 1e-3);  // loop closure does not make it worse
+}
+
+TEST_F(LoopSurveyTest, MapRebuiltFromTheCorrectedPoses) {
+  const OdometryResult& r = *result_;
+  ASSERT_TRUE(r.map.HasField("scan_index"));
+  r.map.CheckConsistent();
+  EXPECT_GT(r.map.size(), 50000u);
+  // Each map point sits where its scan's corrected pose puts it: no point is
+  // farther from its scan's sensor position than the LiDAR's range.
+  const auto& scan = r.map.Field("scan_index");
+  for (size_t i = 0; i < r.map.size(); i += 97) {
+    const auto s = static_cast<size_t>(scan[i]);
+    ASSERT_LT(s, r.trajectory.size());
+    EXPECT_LT((r.map.xyz[i] - r.trajectory[s].world_from_body.translation()).norm(), 70.0);
+  }
+}
+
+TEST_F(LoopSurveyTest, SameResultOnOneThread) {
+  const OdometryResult one = Run(1);
+  ASSERT_EQ(one.trajectory.size(), result_->trajectory.size());
+  EXPECT_EQ(one.loops_closed, result_->loops_closed);
+  for (size_t i = 0; i < one.trajectory.size(); ++i) {
+    EXPECT_TRUE(one.trajectory[i].world_from_body.isApprox(result_->trajectory[i].world_from_body, 0)) << i;
+  }
+  EXPECT_EQ(one.map.size(), result_->map.size());
+}
+
+}  // namespace
+}  // namespace forestinv::odometry
