@@ -12,6 +12,10 @@
 #include <functional>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/io/db3_reader.hpp"
+#include "forestinv/io/db3_writer.hpp"
+#include "forestinv/io/mcap_compression.hpp"
+#include "forestinv/io/ros2_metadata.hpp"
 #include "forestinv/io/ros2_writer.hpp"
 #include "forestinv/io/survey_reader.hpp"
 #include "support/bag_writer.hpp"
@@ -287,6 +291,44 @@ TEST(Ros2Reader, BrokenBagsGiveOneLineErrorsNamingTheFile) {
   // An empty folder is not a survey log.
   fs::create_directories(s.dir / "empty");
   EXPECT_THAT(ErrorOf([&] { OpenSurvey(s.dir / "empty", {}); }), HasSubstr("not a survey log"));
+}
+
+// rosbag2's compression_mode MESSAGE: each message a zstd frame.
+TEST(Ros2Reader, PerMessageZstdIsUndone) {
+  SurveySpec spec;
+  spec.duration_s = 1.0;
+  Survey s(spec);
+  Ros2WriterOptions o;
+  o.storage = Ros2Storage::kSqlite3;
+  const std::string plain = s.Convert("plain", o);
+  const std::string folder = s.dir / "zstd";
+  fs::create_directories(folder);
+  {
+    Db3Reader in(plain + "/plain_0.db3");
+    Db3Writer out(folder + "/zstd_0.db3");
+    std::vector<int64_t> ids;
+    for (const auto& t : in.topics()) {
+      ids.push_back(t.id);
+      EXPECT_EQ(out.AddTopic(t.name, t.type, t.serialization_format), t.id);
+    }
+    in.Start(ids);
+    int64_t id = 0, ts = 0;
+    const uint8_t* data = nullptr;
+    size_t size = 0;
+    while (in.Next(&id, &ts, &data, &size)) {
+      const std::vector<uint8_t> z = Compress("zstd", data, size);
+      out.Write(id, ts, z.data(), z.size());
+    }
+    out.Close();
+  }
+  Ros2BagMetadata meta = ReadRos2Metadata(plain + "/metadata.yaml");
+  meta.relative_file_paths = {"zstd_0.db3"};
+  meta.compression_format = "zstd";
+  meta.compression_mode = "MESSAGE";
+  WriteRos2Metadata(folder + "/metadata.yaml", meta);
+  ExpectSameMessages(s.truth, Drain(folder));
+  ExpectSameMessages(s.truth, Drain(folder + "/zstd_0.db3"));  // the folder's metadata.yaml still applies
+  EXPECT_EQ(OpenSurvey(folder, {})->Summary().compression, "zstd (per message)");
 }
 
 TEST(Ros2Reader, ImuInGIsDetected) {

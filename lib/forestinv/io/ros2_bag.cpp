@@ -1,6 +1,7 @@
 #include "forestinv/io/ros2_bag.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -215,6 +216,18 @@ Ros2BagBackend::Ros2BagBackend(const std::string& path) : path_(path) {
   } else {
     dir = fs::path(path).parent_path();
     files = {fs::path(path).filename().string()};
+    // A file of a bag folder: its metadata.yaml still says how messages are compressed.
+    const fs::path yaml = dir / "metadata.yaml";
+    if (fs::is_regular_file(yaml, ec)) {
+      try {
+        meta = ReadRos2Metadata(yaml.string());
+        have_meta = std::find(meta.relative_file_paths.begin(), meta.relative_file_paths.end(), files.front()) !=
+                    meta.relative_file_paths.end();
+      } catch (const Error&) {
+        have_meta = false;  // the file is read on its own
+      }
+      if (!have_meta) meta = Ros2BagMetadata();
+    }
   }
   if (have_meta && meta.compression_mode == "FILE") {
     throw Error(path + ": compressed per file (" + meta.compression_format +
