@@ -37,6 +37,7 @@ double SeedShare(const std::vector<Eigen::Vector3d>& points, const config::Segme
 TEST(BarkVoxelsTest, DenseTubesAreBarkAtTheFineScale) {
   const auto tube = Tube(0.1, 60000);
   config::SegmentOptions o;
+  o.trunk_tube_min_linearity = 0;  // the fine scale alone
   const double with_fine = SeedShare(tube, o);
   o.fine_scale_min_points = 0;
   const double coarse_only = SeedShare(tube, o);
@@ -46,6 +47,30 @@ TEST(BarkVoxelsTest, DenseTubesAreBarkAtTheFineScale) {
   // it reaches across the tube (its ends, sparse spots).
   EXPECT_GT(with_fine, 0.65);
   EXPECT_LT(coarse_only, 0.1);  // the reason for the fine scale
+}
+
+// A sparse real stem (TreeLS pine plot: ~150 points per 0.5 m of a 16 cm stem)
+// fills the 0.2 m ball as a round tube: the tube rule makes it bark; a foliage
+// clump (points throughout a volume) and a horizontal branch stay out.
+TEST(BarkVoxelsTest, SparseThinStemIsBarkByTheTubeRule) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto stem = Tube(0.08, 600);
+  std::vector<Eigen::Vector3d> clump, branch;
+  for (int i = 0; i < 600; ++i) {
+    clump.emplace_back(0.6 * u(rng), 0.6 * u(rng), 0.6 * u(rng));
+    const double a = 2 * kPi * u(rng);
+    branch.emplace_back(2 * u(rng), 0.05 * std::cos(a), 1 + 0.05 * std::sin(a));
+  }
+  config::SegmentOptions o;
+  const double with_rule = SeedShare(stem, o);
+  EXPECT_LT(SeedShare(clump, o), 0.05);
+  EXPECT_LT(SeedShare(branch, o), 0.05);
+  o.trunk_tube_min_linearity = 0;
+  const double without = SeedShare(stem, o);
+  std::printf("bark seed share of a sparse 8 cm tube: %.3f with the tube rule, %.3f without\n", with_rule, without);
+  EXPECT_GT(with_rule, 0.6);
+  EXPECT_LT(without, 0.2);
 }
 
 TEST(BarkVoxelsTest, OneSidedStemIsBarkAndTiltedPlaneIsNot) {

@@ -44,6 +44,13 @@ bool SegmentOptions::Check(std::string* why) const {
     return Reject(why, "trunk_max_height_m", "> trunk_min_height_m");
   }
   if (!(trunk_max_tilt_deg > 0 && trunk_max_tilt_deg < 90)) return Reject(why, "trunk_max_tilt_deg", "in (0, 90)");
+  if (!(trunk_tube_min_linearity >= 0 && trunk_tube_min_linearity < 1)) {
+    return Reject(why, "trunk_tube_min_linearity", "in [0, 1)");
+  }
+  if (!(trunk_tube_min_roundness >= 0 && trunk_tube_min_roundness <= 1)) {
+    return Reject(why, "trunk_tube_min_roundness", "in [0, 1]");
+  }
+  if (!(trunk_tube_max_radius_m > 0)) return Reject(why, "trunk_tube_max_radius_m", "> 0");
   if (!(trunk_max_scatter > 0 && trunk_max_scatter <= 1.0 / 3)) {
     return Reject(why, "trunk_max_scatter", "in (0, 1/3]");
   }

@@ -53,6 +53,14 @@ struct SegmentOptions {
   double trunk_max_tilt_deg = 20.0;
   // Largest scatter λ3 / (λ1 + λ2 + λ3) of a bark patch: foliage is volumetric.
   double trunk_max_scatter = 0.06;
+  // A stem thinner than the PCA ball fills it as a tube: elongated along a near
+  // vertical axis (linearity at least trunk_tube_min_linearity), round across it
+  // (λ3 ≥ trunk_tube_min_roundness · λ2), with the radius √(λ2 + λ3) of a stem
+  // (at most trunk_tube_max_radius_m). Sparse single scans of real stems look
+  // like that more often than like a bark patch. 0 linearity turns it off.
+  double trunk_tube_min_linearity = 0.45;
+  double trunk_tube_min_roundness = 0.6;
+  double trunk_tube_max_radius_m = 0.15;
   // A connected set of trunk voxels is kept when it spans at least this height (m):
   // branch-free stem sections are long and vertical, leaves that happen to be
   // vertical are isolated.
@@ -90,6 +98,10 @@ struct SegmentOptions {
     v("trunk_max_height_m", trunk_max_height_m, "highest height above ground of trunk seeds (m)");
     v("trunk_max_tilt_deg", trunk_max_tilt_deg, "largest tilt of a bark patch from vertical (deg)");
     v("trunk_max_scatter", trunk_max_scatter, "largest scatter l3/(l1+l2+l3) of a bark patch");
+    v("trunk_tube_min_linearity", trunk_tube_min_linearity,
+      "a thin stem filling the PCA ball: least linearity (0 = no tube rule)");
+    v("trunk_tube_min_roundness", trunk_tube_min_roundness, "a thin stem filling the PCA ball: least l3/l2");
+    v("trunk_tube_max_radius_m", trunk_tube_max_radius_m, "a thin stem filling the PCA ball: largest radius (m)");
     v("trunk_min_span_m", trunk_min_span_m, "smallest height span of a kept trunk piece (m)");
     v("trunk_min_points", trunk_min_points, "fewest points of a kept trunk piece");
     v("trunk_grow_tilt_deg", trunk_grow_tilt_deg, "largest tilt of voxels trunk grows into (deg)");

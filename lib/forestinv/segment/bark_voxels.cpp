@@ -14,8 +14,11 @@ constexpr double kDegToRad = M_PI / 180.0;
 
 uint8_t Flags(const VoxelFeatures& f, const config::SegmentOptions& options) {
   const double grow_scatter = std::min(1.0 / 3, 2 * options.trunk_max_scatter);
-  return (IsBarkLike(f, options.trunk_max_tilt_deg, options.trunk_max_scatter) ? kBarkSeed : 0) |
-         (IsBarkLike(f, options.trunk_grow_tilt_deg, grow_scatter) ? kBarkGrow : 0);
+  const bool seed = IsBarkLike(f, options.trunk_max_tilt_deg, options.trunk_max_scatter) ||
+                    IsTubeLike(f, options.trunk_max_tilt_deg, options);
+  const bool grow = IsBarkLike(f, options.trunk_grow_tilt_deg, grow_scatter) ||
+                    IsTubeLike(f, options.trunk_grow_tilt_deg, options);
+  return (seed ? kBarkSeed : 0) | (grow ? kBarkGrow : 0);
 }
 
 }  // namespace
@@ -24,6 +27,19 @@ bool IsBarkLike(const VoxelFeatures& f, double tilt_deg, double max_scatter) {
   if (!f.valid() || f.scatter > max_scatter) return false;
   if (f.linear()) return f.axis_z >= std::cos(tilt_deg * kDegToRad);
   return f.normal_z <= std::sin(tilt_deg * kDegToRad);
+}
+
+bool IsTubeLike(const VoxelFeatures& f, double tilt_deg, const config::SegmentOptions& options) {
+  if (!f.valid() || options.trunk_tube_min_linearity <= 0 || f.linearity < options.trunk_tube_min_linearity) {
+    return false;
+  }
+  if (f.axis_z < std::cos(tilt_deg * kDegToRad)) return false;
+  // λ2 / λ1 and λ3 / λ1 from linearity = (λ1 − λ2) / λ1, planarity = (λ2 − λ3) / λ1.
+  const double l2 = 1.0 - f.linearity, l3 = l2 - f.planarity;
+  if (!(l2 > 0) || l3 < options.trunk_tube_min_roundness * l2) return false;
+  // A tube of radius r: λ2 + λ3 = r² (r²/2 across each horizontal axis).
+  const double radius = f.sigma_m * std::sqrt(std::max(0.0, l2 + l3));
+  return radius <= options.trunk_tube_max_radius_m;
 }
 
 BarkVoxels FindBarkVoxels(const std::vector<Eigen::Vector3d>& points, const VoxelGrid& grid,

@@ -4,6 +4,9 @@
 // near vertical (a thin stem). Two strictnesses: the seed test of trunk pieces
 // and the looser test trunk grows into (trunk_voxels.hpp).
 //
+// A stem thinner than the PCA ball fills it as a round tube along a near
+// vertical axis; that is bark too (IsTubeLike).
+//
 // Dense maps (multi-scan TLS) see stems all round; a stem thinner than the PCA
 // ball is then a tube inside it, neither a surface nor a line. Voxels with
 // many points in their neighbourhood are therefore judged a second time at
@@ -27,6 +30,10 @@ inline constexpr uint8_t kBarkGrow = 2;  // passes the growing test (trunk_grow_
 // of horizontal (for a line: the line within tilt_deg of vertical) and scatter
 // at most max_scatter.
 bool IsBarkLike(const VoxelFeatures& f, double tilt_deg, double max_scatter);
+
+// True when the features look like a thin stem filling the PCA ball: a tube
+// whose axis lies within tilt_deg of vertical (trunk_tube_* options).
+bool IsTubeLike(const VoxelFeatures& f, double tilt_deg, const config::SegmentOptions& options);
 
 struct BarkVoxels {
   std::vector<uint8_t> flags;  // per voxel of the grid: kBarkSeed | kBarkGrow
