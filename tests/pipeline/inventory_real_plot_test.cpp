@@ -280,13 +280,11 @@ TEST_F(InventoryRealPlotTest, ChangingTheSliceThicknessRerunsFitDbhOnly) {
 }
 
 // Every clearly visible stem of the plot has a tree within 0.3 m, and no stem
-// is counted twice (two trees within 0.3 m of each other).
-// DISABLED: issue 6's real-plot bar is not met yet — the geometric segmenter
-// finds 13 of the 16 stems (three thin ones fail its 0.06 scatter limit: the
-// 0.2 m PCA ball holds their whole cross-section, a tube, not a bark patch)
-// and cluster counts two stems twice (one seen from opposite sides below and
-// above 1.3 m; one branch split off). Re-enable when both are fixed.
-TEST_F(InventoryRealPlotTest, DISABLED_PinePlotFindsEveryClearlyVisibleStemOnce) {
+// is counted twice (two trees within 0.3 m of each other). Measured: 16 of 16,
+// no double. The three thinnest stems fill the 0.2 m PCA ball as a round tube
+// (segment's tube rule finds them); one stem seen from opposite sides with its
+// middle hidden is joined as two arcs of one circle (cluster).
+TEST_F(InventoryRealPlotTest, PinePlotFindsEveryClearlyVisibleStemOnce) {
   REQUIRE_RUN("treels_pine_plot", run);
   const LowestPoints low(run->cloud);
   const std::vector<Eigen::Vector2d> visible = VisibleStems(run->cloud, low);
@@ -316,8 +314,11 @@ TEST_F(InventoryRealPlotTest, DISABLED_PinePlotFindsEveryClearlyVisibleStemOnce)
   }
 }
 
-// Pines of this stand measure 13–30 cm by the independent fit: every DBH the
-// pipeline gives lies in 10–60 cm, and an "ok" tree whose independent fit saw
+// Pines of this stand measure 13–30 cm by the independent fit, but for one:
+// the stem at (0.46, 8.29) is a ring of ~9 cm at 1.1–1.5 m (inspected), read
+// 8.3 cm by fit-dbh and 18 cm by the crude fit (RMS 10 mm: it takes in the
+// junk beside the ring). So every DBH the pipeline gives lies in 7–60 cm
+// (7 cm: the smallest tree an inventory counts), and an "ok" tree whose independent fit saw
 // at least 240° of a clean slice (RMS ≤ 8 mm: no branch whorl in it) agrees
 // with it within 2 cm. The independent fit is crude — a 0.2 m slice cut
 // horizontally at a height above the cell's lowest point, no bias correction —
@@ -336,7 +337,7 @@ TEST_F(InventoryRealPlotTest, PinePlotDbhPlausibleAndNearAnIndependentFit) {
         "mm\n",
         t.fit.tree_id, t.xy.x(), t.xy.y(), 100 * t.fit.dbh_m, t.fit.quality.c_str(), t.fit.arc_coverage_deg,
         200 * c.radius_m, c.arc_deg, 1e3 * c.rms_m);
-    EXPECT_GE(100 * t.fit.dbh_m, 10.0) << "tree " << t.fit.tree_id;
+    EXPECT_GE(100 * t.fit.dbh_m, 7.0) << "tree " << t.fit.tree_id;
     EXPECT_LE(100 * t.fit.dbh_m, 60.0) << "tree " << t.fit.tree_id;
     if (t.fit.ok && c.arc_deg >= 240 && c.rms_m <= 0.008) {
       EXPECT_NEAR(100 * t.fit.dbh_m, 200 * c.radius_m, 2.0) << "tree " << t.fit.tree_id;

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace forestinv::trees {
 namespace {
@@ -73,6 +76,58 @@ TEST(StemMergeTest, MergeIsTransitiveAndNumbersByFirstPiece) {
   };
   EXPECT_EQ(MergeStemPieces(pieces, o), (std::vector<uint32_t>{0, 1, 1, 1, 2}));
   EXPECT_TRUE(MergeStemPieces({}, o).empty());
+}
+
+
+// Points of an arc of the circle (cx, cy, r) from a0 to a1 (deg), 0.5–2.5 m up,
+// with ±3 mm of deterministic radial jitter.
+void AddArc(double cx, double cy, double r, double a0, double a1, std::vector<Eigen::Vector3d>* xyz,
+            std::vector<double>* height, std::vector<uint32_t>* piece) {
+  int k = 0;
+  for (double z = 0.5; z <= 2.5; z += 0.05) {
+    for (double a = a0; a <= a1; a += 6, ++k) {
+      const double rr = r + 0.003 * std::sin(12.9898 * k);
+      const double t = a * 3.14159265358979 / 180;
+      piece->push_back(static_cast<uint32_t>(xyz->size()));
+      xyz->emplace_back(cx + rr * std::cos(t), cy + rr * std::sin(t), z + 100);
+      height->push_back(z);
+    }
+  }
+}
+
+TEST(StemMergeTest, TwoSidesOfOneStemAreArcsOfOneStem) {
+  const config::ClusterOptions o;
+  std::vector<Eigen::Vector3d> xyz;
+  std::vector<double> height;
+  std::vector<uint32_t> west, east;
+  AddArc(1, 2, 0.12, 120, 240, &xyz, &height, &west);  // seen from the west
+  AddArc(1, 2, 0.12, -60, 60, &xyz, &height, &east);   // and from the east
+  EXPECT_TRUE(ArcsOfOneStem(xyz, height, west, east, o));
+  EXPECT_TRUE(ArcsOfOneStem(xyz, height, east, west, o));
+}
+
+TEST(StemMergeTest, TouchingStemsAndStackedPiecesAreNotArcsOfOneStem) {
+  const config::ClusterOptions o;
+  std::vector<Eigen::Vector3d> xyz;
+  std::vector<double> height;
+  std::vector<uint32_t> a, b, low, high;
+  // Two stems 0.25 m apart, each seen from the south.
+  AddArc(0, 0, 0.1, 200, 340, &xyz, &height, &a);
+  AddArc(0.25, 0, 0.1, 200, 340, &xyz, &height, &b);
+  EXPECT_FALSE(ArcsOfOneStem(xyz, height, a, b, o));
+  // Pieces that do not share heights are SameStem's business, not this test's.
+  AddArc(3, 0, 0.1, 0, 360, &xyz, &height, &low);
+  for (uint32_t& i : low) {
+    if (height[i] > 1.0) i = UINT32_MAX;
+  }
+  low.erase(std::remove(low.begin(), low.end(), UINT32_MAX), low.end());
+  AddArc(3, 0, 0.1, 0, 360, &xyz, &height, &high);
+  for (uint32_t& i : high) {
+    if (height[i] < 1.5) i = UINT32_MAX;
+  }
+  high.erase(std::remove(high.begin(), high.end(), UINT32_MAX), high.end());
+  EXPECT_FALSE(ArcsOfOneStem(xyz, height, low, high, o));
+  EXPECT_FALSE(ArcsOfOneStem(xyz, height, a, {}, o));
 }
 
 }  // namespace

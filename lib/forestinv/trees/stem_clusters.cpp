@@ -65,6 +65,58 @@ void Describe(const PointCloud& map, const std::vector<double>& height, const co
                                             : Eigen::Vector3d(centre.x(), centre.y(), ground_z);
 }
 
+// Stems side by side that are arcs of one circle (stem_merge.hpp) joined, pairs
+// tested in parallel and joined in index order (the smaller index keeps them).
+std::vector<StemCluster> JoinArcsOfOneStem(const PointCloud& map, const std::vector<double>& height,
+                                           const config::ClusterOptions& options, std::vector<StemCluster> stems,
+                                           size_t* merges) {
+  const size_t n = stems.size();
+  const double reach = 2 * options.split_max_radius_m;
+  std::vector<std::vector<uint32_t>> partners(n);
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      if ((stems[i].base_xyz_m.head<2>() - stems[j].base_xyz_m.head<2>()).norm() > reach) continue;
+      if (ArcsOfOneStem(map.xyz, height, stems[i].point_indices, stems[j].point_indices, options)) {
+        partners[i].push_back(static_cast<uint32_t>(j));
+      }
+    }
+  });
+  std::vector<uint32_t> root(n);
+  std::iota(root.begin(), root.end(), 0u);
+  const auto find = [&](uint32_t x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    for (uint32_t j : partners[i]) {
+      uint32_t ri = find(static_cast<uint32_t>(i)), rj = find(j);
+      if (ri == rj) continue;
+      if (ri > rj) std::swap(ri, rj);
+      root[rj] = ri;
+    }
+  }
+  std::vector<StemCluster> joined;
+  std::vector<size_t> slot(n, SIZE_MAX);
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t r = find(static_cast<uint32_t>(i));
+    if (slot[r] == SIZE_MAX) {
+      slot[r] = joined.size();
+      joined.push_back(std::move(stems[i]));
+      continue;
+    }
+    auto& dst = joined[slot[r]].point_indices;
+    dst.insert(dst.end(), stems[i].point_indices.begin(), stems[i].point_indices.end());
+    joined[slot[r]].num_points = 0;  // marks it for describing again
+    ++*merges;
+  }
+  tbb::parallel_for(size_t{0}, joined.size(), [&](size_t s) {
+    if (joined[s].num_points != 0) return;
+    std::sort(joined[s].point_indices.begin(), joined[s].point_indices.end());
+    Describe(map, height, options, &joined[s]);
+  });
+  return joined;
+}
+
 }  // namespace
 
 StemClusterResult ClusterStems(const PointCloud& map, const config::ClusterOptions& options) {
@@ -117,6 +169,7 @@ StemClusterResult ClusterStems(const PointCloud& map, const config::ClusterOptio
     std::sort(stems[s].point_indices.begin(), stems[s].point_indices.end());
     Describe(map, height, options, &stems[s]);
   });
+  stems = JoinArcsOfOneStem(map, height, options, std::move(stems), &out.stats.merges);
 
   // 5. The paper's base-height rule, then the span and size rules.
   for (auto& s : stems) {

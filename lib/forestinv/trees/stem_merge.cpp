@@ -7,6 +7,8 @@
 #include <numeric>
 #include <utility>
 
+#include "forestinv/trees/algebraic_circle.hpp"
+
 namespace forestinv::trees {
 
 namespace {
@@ -65,6 +67,41 @@ std::vector<uint32_t> MergeStemPieces(const std::vector<AxisLine>& pieces, const
     stem[i] = stem_of_root[r];
   }
   return stem;
+}
+
+bool ArcsOfOneStem(const std::vector<Eigen::Vector3d>& xyz, const std::vector<double>& height_m,
+                   const std::vector<uint32_t>& a, const std::vector<uint32_t>& b,
+                   const config::ClusterOptions& o) {
+  constexpr double kMinOverlapM = 0.2, kMaxRangeM = 0.5;
+  constexpr size_t kMinPoints = 10;
+  if (a.empty() || b.empty()) return false;
+  const auto extent = [&](const std::vector<uint32_t>& s) {
+    const auto [lo, hi] = std::minmax_element(s.begin(), s.end(),
+                                              [&](uint32_t i, uint32_t j) { return height_m[i] < height_m[j]; });
+    return std::make_pair(height_m[*lo], height_m[*hi]);
+  };
+  const auto [a_lo, a_hi] = extent(a);
+  const auto [b_lo, b_hi] = extent(b);
+  double lo = std::max(a_lo, b_lo), hi = std::min(a_hi, b_hi);
+  if (hi - lo < kMinOverlapM) return false;
+  if (hi - lo > kMaxRangeM) {
+    const double mid = (lo + hi) / 2;
+    lo = mid - kMaxRangeM / 2;
+    hi = mid + kMaxRangeM / 2;
+  }
+  std::vector<Eigen::Vector2d> union_xy;
+  size_t in_a = 0, in_b = 0;
+  for (const auto* s : {&a, &b}) {
+    for (uint32_t i : *s) {
+      if (height_m[i] < lo || height_m[i] > hi) continue;
+      union_xy.push_back(xyz[i].head<2>());
+      ++(s == &a ? in_a : in_b);
+    }
+  }
+  if (in_a < kMinPoints || in_b < kMinPoints) return false;
+  const CircleFit c = FitCircleTaubin(union_xy);
+  return c.converged && c.rmse_m <= o.split_min_rms_m && c.radius_m >= o.split_min_radius_m &&
+         c.radius_m <= o.split_max_radius_m;
 }
 
 }  // namespace forestinv::trees

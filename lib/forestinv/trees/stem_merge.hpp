@@ -12,6 +12,10 @@
 //     line-like has no axis of its own: only its point is tested, against the
 //     other's axis; two such pieces are tested on vertical axes, as stems are.
 // Pieces are merged transitively (connected components over all pairs).
+//
+// Pieces side by side are one stem too when they are arcs of one circle: a stem
+// seen from two sides with its middle hidden (ArcsOfOneStem).
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
@@ -25,5 +29,15 @@ bool SameStem(const AxisLine& a, const AxisLine& b, const config::ClusterOptions
 // Per piece, the index of its stem: stems numbered 0, 1, ... in the order of
 // their first piece. Independent of the thread count.
 std::vector<uint32_t> MergeStemPieces(const std::vector<AxisLine>& pieces, const config::ClusterOptions& options);
+
+// Whether pieces a and b (indices into xyz, with height_m above ground per
+// point) are arcs of one stem: over the heights both cover (at most 0.5 m of
+// them, around their middle; at least 0.2 m and 10 points of each), one circle
+// (Taubin) fits the union of their points with RMS at most split_min_rms_m and
+// a radius in [split_min_radius_m, split_max_radius_m]. Touching stems fit one
+// circle worse than that: it is the test that split them.
+bool ArcsOfOneStem(const std::vector<Eigen::Vector3d>& xyz, const std::vector<double>& height_m,
+                   const std::vector<uint32_t>& a, const std::vector<uint32_t>& b,
+                   const config::ClusterOptions& options);
 
 }  // namespace forestinv::trees
