@@ -114,11 +114,11 @@ TEST(BatchWorkflowTest, FolderAndSheetOfSurveysMergeIntoOneInventory) {
   fs::create_symlink(dir / "sim-b/truth_map.pcd", logs + "/plot-b.pcd");
   WriteFile(logs + "/field-notes.txt", "not a survey\n");
   const std::string out = dir / "out";
-  auto r = RunCommand(BatchCommand(logs, out, "--config 'run_args=" + boundary + "'"));
+  auto r = RunCommand(BatchCommand(logs, out, "--config threads=1 'run_args=" + boundary + "'"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(CheckMerged(out, {"plot-a", "plot-b"}), (std::vector<std::string>{"plot-a", "plot-b"}));
   EXPECT_THAT(ReadFile(out + "/logs/plot-a.log"), HasSubstr("report: plots/plot-a/report/report.html"));
-  r = RunCommand(BatchCommand(logs, out, "--config 'run_args=" + boundary + "'"));
+  r = RunCommand(BatchCommand(logs, out, "--config threads=1 'run_args=" + boundary + "'"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("Nothing to be done"));
 
@@ -128,7 +128,7 @@ TEST(BatchWorkflowTest, FolderAndSheetOfSurveysMergeIntoOneInventory) {
                                "south-12," + (dir / "sim-b/truth_map.pcd") + ",\"" + boundary +
                                " --set cluster.min_cluster_points=35\"\n");
   const std::string out2 = dir / "out2";
-  r = RunCommand(BatchCommand(dir / "plots.csv", out2, ""));
+  r = RunCommand(BatchCommand(dir / "plots.csv", out2, "--config threads=1"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(CheckMerged(out2, {"north-07", "south-12"}), (std::vector<std::string>{"north-07", "south-12"}));
   EXPECT_THAT(ReadFile(out2 + "/plots/south-12/config.resolved.json"), HasSubstr("\"min_cluster_points\": 35"));
