@@ -11,12 +11,24 @@
 //          on 1 thread, 26 ms on 2 (p95 45 / 38 ms), 2.6× / 3.4× real time.
 //   180 s: 1800 scans, 104 m, ATE RMSE 3.88 cm, max 6.28 cm (no loop closure
 //          yet); ~30 ms CPU per scan, wall time dominated by the machine's load.
+// With the back-end (loop closure + pose graph), 2026-12-13 evening:
+//   180 s: 125 keyframes, 24 loop candidates, 24 closed (largest keyframe
+//          correction 3.2 cm); ATE RMSE 3.88 -> 3.65 cm, max 6.2 cm. What is
+//          left is not drift: a Sim(3) alignment finds a 0.37 % scale
+//          difference to the truth (ATE 0.73 cm after it), also LiDAR-only
+//          (0.44 %), so it comes from the LiDAR geometry, not the IMU; loops
+//          cannot remove a scale. ~76 ms CPU per scan on the loaded machine.
+//   56 s on a 14 m plot at 1 m/s (the CTest loop survey): 44 loops closed,
+//          ATE RMSE 1.52 -> 1.42 cm, max 3.1 cm.
+// FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
+// prints the error every 10 s and how much of it is a time lag.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
 #include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <unistd.h>
@@ -32,8 +44,12 @@ namespace {
 namespace fs = std::filesystem;
 using namespace forestinv;
 
+// FORESTINV_BENCH_SURVEY=DIR uses an existing simulated survey (DIR/survey.bag, DIR/trajectory.tum).
+bool OwnSurvey() { return std::getenv("FORESTINV_BENCH_SURVEY") == nullptr; }
+
 const std::string& Survey() {
   static const std::string dir = [] {
+    if (!OwnSurvey()) return std::string(std::getenv("FORESTINV_BENCH_SURVEY"));
     const std::string out = (fs::temp_directory_path() / ("odometry_lio_bench_" + std::to_string(getpid()))).string();
     const char* duration = std::getenv("FORESTINV_BENCH_DURATION_S");
     const std::string seconds = duration != nullptr ? duration : "30";
@@ -54,8 +70,10 @@ Eigen::Vector3d TruthPosition(const std::vector<io::StampedPose>& truth, int64_t
   return it->world_from_body.translation();
 }
 
-// ATE RMSE and max after the rigid (Umeyama) alignment.
-std::pair<double, double> Ate(const std::vector<io::StampedPose>& estimate, const std::vector<io::StampedPose>& truth) {
+// ATE RMSE and max after the rigid (Umeyama) alignment; with `profile`, the
+// error every 10 s to stderr.
+std::pair<double, double> Ate(const std::vector<io::StampedPose>& estimate, const std::vector<io::StampedPose>& truth,
+                              bool profile = false) {
   std::vector<Eigen::Vector3d> a, b;
   Eigen::Vector3d ma = Eigen::Vector3d::Zero(), mb = Eigen::Vector3d::Zero();
   for (const auto& p : estimate) {
@@ -73,10 +91,26 @@ std::pair<double, double> Ate(const std::vector<io::StampedPose>& estimate, cons
   if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) s(2, 2) = -1;
   const Eigen::Matrix3d r = svd.matrixU() * s * svd.matrixV().transpose();
   double ss = 0, worst = 0;
+  if (profile) {
+    // How much of the error is a time lag: error ≈ δ · v (truth velocity).
+    double num = 0, den = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const Eigen::Vector3d v = (TruthPosition(truth, estimate[i].stamp_ns + 5000000) -
+                                 TruthPosition(truth, estimate[i].stamp_ns - 5000000)) / 0.01;
+      num += v.dot(r * (a[i] - ma) + mb - b[i]);
+      den += v.squaredNorm();
+    }
+    std::fprintf(stderr, "  error along the velocity: a lag of %.1f ms\n", 1e3 * num / den);
+  }
   for (size_t i = 0; i < a.size(); ++i) {
     const double e = (r * (a[i] - ma) + mb - b[i]).norm();
     ss += e * e;
     worst = std::max(worst, e);
+    if (profile && i % 100 == 0) {
+      const Eigen::Vector3d d = r * (a[i] - ma) + mb - b[i];
+      std::fprintf(stderr, "  t %6.1f s  error %6.2f %6.2f %6.2f cm\n",
+                   (estimate[i].stamp_ns - estimate[0].stamp_ns) * 1e-9, d.x() * 100, d.y() * 100, d.z() * 100);
+    }
   }
   return {std::sqrt(ss / double(a.size())), worst};
 }
@@ -104,7 +138,9 @@ void BM_OdometryPaperBirch(benchmark::State& state) {
   }
   std::sort(ms.begin(), ms.end());
   const auto truth = io::ReadTum(survey + "/trajectory.tum");
-  const auto [rmse, worst] = Ate(result.trajectory, truth);
+  const bool profile = std::getenv("FORESTINV_BENCH_PROFILE") != nullptr;
+  const auto [front_rmse, front_worst] = Ate(result.front_end_trajectory, truth, profile);
+  const auto [rmse, worst] = Ate(result.trajectory, truth, profile);
   const double log_s = (result.trajectory.back().stamp_ns - result.trajectory.front().stamp_ns) * 1e-9;
   state.counters["scans"] = static_cast<double>(ms.size());
   state.counters["points_per_scan"] = points / static_cast<double>(ms.size());
@@ -114,6 +150,10 @@ void BM_OdometryPaperBirch(benchmark::State& state) {
   state.counters["real_time_factor"] = log_s / wall_s;
   state.counters["ate_rmse_cm"] = rmse * 100;
   state.counters["ate_max_cm"] = worst * 100;
+  state.counters["front_end_ate_rmse_cm"] = front_rmse * 100;
+  state.counters["front_end_ate_max_cm"] = front_worst * 100;
+  state.counters["loops_closed"] = static_cast<double>(result.loops_closed);
+  state.counters["loop_candidates"] = static_cast<double>(result.loops.size());
   state.counters["distance_m"] = result.distance_m;
 }
 
@@ -126,6 +166,6 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   std::error_code ec;
-  fs::remove_all(Survey(), ec);
+  if (OwnSurvey()) fs::remove_all(Survey(), ec);
   return 0;
 }
