@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "forestinv/core/error.hpp"
-#include "forestinv/odometry/voxel_grid.hpp"
 
 namespace forestinv::odometry {
 
@@ -65,7 +64,7 @@ BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, con
 }
 
 void CorrectTrajectoryAndMap(const std::vector<int64_t>& stamps, const std::vector<Eigen::Isometry3d>& odometry,
-                             const std::vector<Eigen::Isometry3d>& optimised, double voxel_m,
+                             const std::vector<Eigen::Isometry3d>& optimised,
                              std::vector<io::StampedPose>* trajectory, PointCloud* map) {
   if (stamps.empty() || stamps.size() != odometry.size() || stamps.size() != optimised.size()) {
     throw Error("odometry: keyframe corrections need one stamp, odometry pose and optimised pose per keyframe");
@@ -88,25 +87,11 @@ void CorrectTrajectoryAndMap(const std::vector<int64_t>& stamps, const std::vect
   }
   if (map == nullptr || map->empty()) return;
   const std::vector<double>& scan = map->Field("scan_index");
-  const PointField* intensity_field = map->FindField("intensity");
-  VoxelMap moved(voxel_m);
-  std::vector<Eigen::Vector3d> points;
-  std::vector<double> intensity;
-  for (size_t begin = 0; begin < map->size();) {
-    size_t end = begin;
-    while (end < map->size() && scan[end] == scan[begin]) ++end;
-    const size_t s = static_cast<size_t>(scan[begin]);
+  for (size_t i = 0; i < map->size(); ++i) {
+    const auto s = static_cast<size_t>(scan[i]);
     if (s >= scan_correction.size()) throw Error("odometry: map point with scan index beyond the trajectory");
-    points.clear();
-    intensity.clear();
-    for (size_t i = begin; i < end; ++i) {
-      points.push_back(scan_correction[s] * map->xyz[i]);
-      if (intensity_field != nullptr) intensity.push_back(intensity_field->values[i]);
-    }
-    moved.Add(points, intensity, static_cast<uint32_t>(s));
-    begin = end;
+    map->xyz[i] = scan_correction[s] * map->xyz[i];
   }
-  *map = moved.ToCloud();
 }
 
 }  // namespace forestinv::odometry

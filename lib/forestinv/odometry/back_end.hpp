@@ -9,8 +9,11 @@
 // interpolated in time between C_k and C_{k+1} (linear in translation, slerp
 // in rotation), so its corrected pose is C · T^odo. A map point keeps its
 // place in its scan's body frame (deskewed) and moves with its scan's
-// correction; the moved map is voxelised again, so two passes over the same
-// stem that drift had kept apart now share voxels.
+// correction. The moved map is not voxelised again: the corrections differ
+// from scan to scan by millimetres, which would push a voxel's point into
+// its neighbour's and thin the map (13 % of the points on the demo survey,
+// and thin stems with them), while the duplicates it would remove are the
+// few centimetres of drift apart that the front-end's voxels already merge.
 #include <Eigen/Geometry>
 #include <vector>
 
@@ -38,11 +41,11 @@ BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, con
 
 // Applies the keyframe corrections (odometry → optimised poses, both sorted
 // by stamp) to every pose of `trajectory`, interpolated in time, and to every
-// map point by its "scan_index" (an index into `trajectory`), then
-// voxelises the map again at voxel_m (first point per voxel, in map order).
+// map point by its "scan_index" (an index into `trajectory`); the map keeps
+// its points, order and fields.
 void CorrectTrajectoryAndMap(const std::vector<int64_t>& keyframe_stamps_ns,
                              const std::vector<Eigen::Isometry3d>& keyframes_odometry,
-                             const std::vector<Eigen::Isometry3d>& keyframes_optimised, double voxel_m,
+                             const std::vector<Eigen::Isometry3d>& keyframes_optimised,
                              std::vector<io::StampedPose>* trajectory, PointCloud* map);
 
 }  // namespace forestinv::odometry

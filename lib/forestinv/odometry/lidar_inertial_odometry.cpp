@@ -360,7 +360,7 @@ class Odometry {
       stamps.push_back(k.stamp_ns);
       odometry.push_back(k.world_from_body);
     }
-    CorrectTrajectoryAndMap(stamps, odometry, optimised, o_.output_voxel_m, &result_.trajectory, &result_.map);
+    CorrectTrajectoryAndMap(stamps, odometry, optimised, &result_.trajectory, &result_.map);
     for (size_t k = 0; k < result_.keyframes.size(); ++k) result_.keyframes[k].world_from_body = optimised[k];
     result_.distance_m = 0;
     for (size_t i = 1; i < result_.trajectory.size(); ++i) {
