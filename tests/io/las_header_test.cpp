@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstring>
+#include <vector>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/io/crs.hpp"
 #include "forestinv/io/las.hpp"
 #include "io/las_fixtures.hpp"
 #include "support/test_support.hpp"
@@ -88,6 +91,74 @@ TEST(Las, ReadLasHeaderDescribesTheFile) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()), dir / "absent.las" + ": no such file");
   }
+}
+
+TEST(LasCrs, WktVlrRoundTripsAndLocalFilesHaveNone) {
+  ScratchDir dir;
+  const std::string wkt = CrsWktOfEpsg(25832);  // ETRS89 / UTM 32N
+  ASSERT_FALSE(wkt.empty());
+  EXPECT_EQ(EpsgOfCrsWkt(wkt), 25832);
+  const PointCloud cloud = SyntheticCloud(false);
+  WriteLas(dir / "geo.las", cloud, wkt);
+  EXPECT_EQ(ReadLasHeader(dir / "geo.las").crs_wkt, wkt);
+  LasHeader header;
+  const PointCloud back = ReadLas(dir / "geo.las", &header);
+  EXPECT_EQ(header.crs_wkt, wkt);
+  EXPECT_EQ(back.size(), cloud.size());
+  WriteLas(dir / "local.las", cloud);
+  EXPECT_EQ(ReadLasHeader(dir / "local.las").crs_wkt, "");
+  EXPECT_EQ(EpsgOfCrsWkt(""), 0);
+  EXPECT_EQ(EpsgOfCrsWkt("not wkt"), 0);
+}
+
+// LAS 1.2 files name their CRS with GeoTIFF keys: the projected key (3072)
+// wins over the geographic one (2048); "user-defined" (32767) names nothing.
+TEST(LasCrs, GeoKeyDirectoryGivesTheEpsgCode) {
+  const auto directory = [](std::vector<std::array<uint16_t, 4>> keys) {
+    std::string b(8 + 8 * keys.size(), '\0');
+    Put<uint16_t>(b, 0, 1);
+    Put<uint16_t>(b, 2, 1);
+    Put<uint16_t>(b, 6, uint16_t(keys.size()));
+    for (size_t k = 0; k < keys.size(); ++k) {
+      for (int f = 0; f < 4; ++f) Put<uint16_t>(b, 8 + 8 * k + 2 * f, keys[k][f]);
+    }
+    return b;
+  };
+  const std::string both = directory({{1024, 0, 1, 1}, {2048, 0, 1, 4258}, {3072, 0, 1, 25833}});
+  EXPECT_EQ(EpsgOfCrsWkt(las::CrsFromGeoKeys(both.data(), both.size())), 25833);
+  const std::string geographic = directory({{2048, 0, 1, 4326}});
+  EXPECT_EQ(EpsgOfCrsWkt(las::CrsFromGeoKeys(geographic.data(), geographic.size())), 4326);
+  const std::string user = directory({{3072, 0, 1, 32767}});
+  EXPECT_EQ(las::CrsFromGeoKeys(user.data(), user.size()), "");
+  EXPECT_EQ(las::CrsFromGeoKeys(both.data(), 4), "");  // too short to hold a directory
+}
+
+// A GeoKeyDirectory VLR in a real LAS 1.2 file is found and read.
+TEST(LasCrs, Las12WithGeoKeysHasACrs) {
+  ScratchDir dir;
+  std::string b = HandMadeLas12();
+  // Insert a GeoKeyDirectory VLR after the Extra Bytes VLR: one more VLR, the
+  // points move back by its size.
+  std::string keys(8 + 8, '\0');
+  Put<uint16_t>(keys, 0, 1);
+  Put<uint16_t>(keys, 6, 1);
+  Put<uint16_t>(keys, 8, 3072);
+  Put<uint16_t>(keys, 12, 1);
+  Put<uint16_t>(keys, 14, 32633);
+  std::string vlr(54, '\0');
+  std::memcpy(&vlr[2], "LASF_Projection", 15);
+  Put<uint16_t>(vlr, 18, 34735);
+  Put<uint16_t>(vlr, 20, uint16_t(keys.size()));
+  vlr += keys;
+  const uint32_t point_offset = las_test::Get<uint32_t>(b, 96);
+  b.insert(point_offset, vlr);
+  Put<uint32_t>(b, 96, point_offset + uint32_t(vlr.size()));
+  Put<uint32_t>(b, 100, 2);
+  WriteFile(dir / "keys.las", b);
+  LasHeader header;
+  const PointCloud cloud = ReadLas(dir / "keys.las", &header);
+  EXPECT_EQ(EpsgOfCrsWkt(header.crs_wkt), 32633);
+  EXPECT_EQ(cloud.size(), 2u);
 }
 
 }  // namespace

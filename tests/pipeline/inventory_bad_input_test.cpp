@@ -9,6 +9,8 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
+#include "forestinv/io/crs.hpp"
+#include "forestinv/io/geotiff.hpp"
 #include "forestinv/io/las.hpp"
 #include "forestinv/io/pcd.hpp"
 #include "forestinv/pipeline/runner.hpp"
@@ -161,6 +163,57 @@ TEST(InventoryBadInputTest, GroundOnlyLasClassificationFindsTrunksGeometrically)
   const auto fits = StemFitsFromJson(nlohmann::json::parse(ReadFile(path)), path);
   ASSERT_EQ(fits.size(), 1u);
   EXPECT_NEAR(fits[0].dbh_m, 0.30, 0.01) << fits[0].quality << ": " << fits[0].reason;
+}
+
+// A georeferenced LAS map (UTM 33N, EPSG:32633, eastings of 5e5 m): its
+// coordinate system reaches the DEM GeoTIFF, the LAS map, trees.geojson and
+// the manifest, and the tree stays where it is.
+TEST(InventoryBadInputTest, GeoreferencedLasKeepsItsCrsThroughTheReport) {
+  ScratchDir dir;
+  PointCloud local;
+  AddGround(&local);
+  AddStem(&local, 6, 6, 0.15, 0.01, 90);
+  PointCloud c = local;
+  for (auto& p : c.xyz) p += Eigen::Vector3d(500000, 5500000, 300);
+  std::vector<double>& cls = c.AddField("classification", FieldType::kUInt8);
+  const auto& label = c.Field("label");
+  for (size_t i = 0; i < c.size(); ++i) cls[i] = label[i] == 1 ? 2 : 64;  // ground, trunk (LAS codes)
+  c.RemoveField("label");
+  const std::string utm33 = io::CrsWktOfEpsg(32633);
+  ASSERT_FALSE(utm33.empty()) << "GDAL does not know EPSG:32633";
+  io::WriteLas(dir / "map.las", c, utm33);
+  RunStages(dir / "work", dir / "map.las");
+
+  std::string dem_crs;
+  io::ReadGeoTiff(dir / "work/normalize-dem/dem.tif", &dem_crs);
+  EXPECT_EQ(io::EpsgOfCrsWkt(dem_crs), 32633);
+  io::LasHeader las;
+  io::ReadLas(dir / "work/report/map.las", &las);
+  EXPECT_EQ(io::EpsgOfCrsWkt(las.crs_wkt), 32633);
+  EXPECT_THAT(ReadFile(dir / "work/report/trees.geojson"), HasSubstr("urn:ogc:def:crs:EPSG::32633"));
+  const auto manifest = nlohmann::json::parse(ReadFile(dir / "work/manifest.json"));
+  EXPECT_EQ(manifest["stages"]["normalize-dem"]["metrics"]["crs_epsg"], 32633);
+  const std::string path = dir / "work/fit-dbh/stems.json";
+  const auto fits = StemFitsFromJson(nlohmann::json::parse(ReadFile(path)), path);
+  ASSERT_EQ(fits.size(), 1u);
+  EXPECT_NEAR(fits[0].dbh_m, 0.30, 0.01) << fits[0].quality << ": " << fits[0].reason;
+  EXPECT_NEAR(fits[0].base_m.x(), 500006, 0.02);
+  EXPECT_NEAR(fits[0].base_m.y(), 5500006, 0.02);
+}
+
+// A local map (no coordinate system) stays local: no CRS anywhere.
+TEST(InventoryBadInputTest, LocalLasMapHasNoCrs) {
+  ScratchDir dir;
+  PointCloud c;
+  AddGround(&c);
+  AddStem(&c, 6, 6, 0.15, 0.01, 90);
+  io::WriteLas(dir / "map.las", c);
+  RunStages(dir / "work", dir / "map.las");
+  std::string dem_crs = "x";
+  io::ReadGeoTiff(dir / "work/normalize-dem/dem.tif", &dem_crs);
+  EXPECT_EQ(dem_crs, "");
+  const auto manifest = nlohmann::json::parse(ReadFile(dir / "work/manifest.json"));
+  EXPECT_EQ(manifest["stages"]["normalize-dem"]["metrics"]["georeferenced"], false);
 }
 
 }  // namespace

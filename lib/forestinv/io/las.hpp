@@ -28,6 +28,9 @@ struct LasHeader {
   Eigen::Vector3d min_xyz = Eigen::Vector3d::Zero();  // bounds as the header states them
   Eigen::Vector3d max_xyz = Eigen::Vector3d::Zero();
   std::vector<std::string> extra_fields;  // fields described by the Extra Bytes VLR, in order
+  // The coordinate system as OGC WKT: the OGC WKT (E)VLR, else the EPSG code of
+  // the GeoTIFF keys (LAS 1.2/1.3) turned into WKT; empty for a local frame.
+  std::string crs_wkt;
 };
 
 // Reads and checks the header and VLRs only. Throws Error "<path>: not a LAS
@@ -44,7 +47,7 @@ PointCloud ReadLas(const std::string& path, LasHeader* header = nullptr);
 // written as an Extra Bytes field with its own type, so it survives a round
 // trip. Throws Error naming the path when the cloud cannot be stored (extent
 // beyond the int32 range at 0.001 m, non-finite coordinates, names over 32
-// characters).
-void WriteLas(const std::string& path, const PointCloud& cloud);
+// characters). A non-empty `crs_wkt` is written as the OGC WKT VLR.
+void WriteLas(const std::string& path, const PointCloud& cloud, const std::string& crs_wkt = "");
 
 }  // namespace forestinv::io

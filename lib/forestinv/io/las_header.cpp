@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/io/crs.hpp"
 
 namespace forestinv::io {
 namespace las {
@@ -20,7 +21,43 @@ void ReadAt(std::ifstream& in, uint64_t offset, char* dst, size_t n, const std::
   if (!in) throw Error(path + ": read error at byte " + std::to_string(offset));
 }
 
+constexpr uint16_t kWktRecord = 2112, kGeoKeysRecord = 34735;
+
+bool IsCrsRecord(const char* record_header) {
+  const uint16_t id = Get<uint16_t>(record_header + 18);
+  return FixedString(record_header + 2, 16) == "LASF_Projection" && (id == kWktRecord || id == kGeoKeysRecord);
+}
+
+// Keeps the payload of a CRS record: WKT text (up to its NUL) or the GeoKey bytes.
+void TakeCrs(const char* record_header, const char* payload, size_t size, std::string* wkt,
+             std::vector<char>* geokeys) {
+  if (!IsCrsRecord(record_header)) return;
+  if (Get<uint16_t>(record_header + 18) == kWktRecord) {
+    *wkt = FixedString(payload, size);
+  } else {
+    geokeys->assign(payload, payload + size);
+  }
+}
+
 }  // namespace
+
+std::string CrsFromGeoKeys(const char* data, size_t size) {
+  constexpr uint16_t kProjected = 3072, kGeographic = 2048;
+  if (size < 8) return "";
+  const size_t keys = Get<uint16_t>(data + 6);
+  int projected = 0, geographic = 0;
+  for (size_t k = 0; k < keys && 8 + 8 * (k + 1) <= size; ++k) {
+    const char* e = data + 8 + 8 * k;
+    // Key id, tag location (0: the value is in the entry), count, value.
+    if (Get<uint16_t>(e + 2) != 0) continue;
+    const uint16_t id = Get<uint16_t>(e), value = Get<uint16_t>(e + 6);
+    if (id == kProjected) projected = value;
+    if (id == kGeographic) geographic = value;
+  }
+  // 32767 is "user-defined": no code to look up.
+  const int code = projected > 0 && projected != 32767 ? projected : geographic != 32767 ? geographic : 0;
+  return code > 0 ? CrsWktOfEpsg(code) : "";
+}
 
 ParsedHeader ParseHeader(const std::string& path, std::ifstream& in) {
   std::error_code ec;
@@ -89,6 +126,8 @@ ParsedHeader ParseHeader(const std::string& path, std::ifstream& in) {
   std::vector<char> vlrs(p.point_offset - header_size);
   if (!vlrs.empty()) ReadAt(in, header_size, vlrs.data(), vlrs.size(), path);
   size_t pos = 0;
+  std::string wkt;
+  std::vector<char> geokeys;
   for (uint32_t i = 0; i < vlr_count; ++i) {
     if (pos + kVlrHeaderSize > vlrs.size()) {
       BadHeader(path, "VLR " + std::to_string(i) + " of " + std::to_string(vlr_count) +
@@ -103,6 +142,7 @@ ParsedHeader ParseHeader(const std::string& path, std::ifstream& in) {
     if (IsExtraBytesRecord(v)) {
       p.extras = ParseExtraBytes(path, v + kVlrHeaderSize, length, standard_length, hdr.record_length);
     }
+    TakeCrs(v, v + kVlrHeaderSize, length, &wkt, &geokeys);
     pos += kVlrHeaderSize + length;
   }
   // LAS 1.4 may keep the Extra Bytes descriptors in an extended VLR after the points.
@@ -117,15 +157,19 @@ ParsedHeader ParseHeader(const std::string& path, std::ifstream& in) {
       if (length > file_size - evlr_pos - kEvlrHeaderSize) {
         BadHeader(path, "EVLR " + std::to_string(i) + " (" + std::to_string(length) + " bytes) runs past the end");
       }
-      if (IsExtraBytesRecord(e)) {
+      if (IsExtraBytesRecord(e) || IsCrsRecord(e)) {
         std::vector<char> payload(length);
         ReadAt(in, evlr_pos + kEvlrHeaderSize, payload.data(), payload.size(), path);
-        p.extras = ParseExtraBytes(path, payload.data(), payload.size(), standard_length, hdr.record_length);
+        if (IsExtraBytesRecord(e)) {
+          p.extras = ParseExtraBytes(path, payload.data(), payload.size(), standard_length, hdr.record_length);
+        }
+        TakeCrs(e, payload.data(), payload.size(), &wkt, &geokeys);
       }
       evlr_pos += kEvlrHeaderSize + length;
     }
   }
   for (const ExtraField& f : p.extras) hdr.extra_fields.push_back(f.name);
+  hdr.crs_wkt = !wkt.empty() ? wkt : CrsFromGeoKeys(geokeys.data(), geokeys.size());
   return p;
 }
 

@@ -21,6 +21,11 @@ struct ParsedHeader {
   std::vector<ExtraField> extras;
 };
 
+// The coordinate system of a GeoKeyDirectory record (GeoTIFF keys, uint16
+// values): its projected (3072) or else geographic (2048) EPSG code as WKT;
+// empty when it names neither or GDAL does not know the code.
+std::string CrsFromGeoKeys(const char* data, size_t size);
+
 // Throws Error "<path>: no such file" or "<path>: cannot open for reading".
 std::ifstream OpenForReading(const std::string& path);
 

@@ -37,7 +37,7 @@ int ClampedInt(double v, int lo, int hi) {
 
 }  // namespace
 
-void WriteLas(const std::string& path, const PointCloud& cloud) {
+void WriteLas(const std::string& path, const PointCloud& cloud, const std::string& crs_wkt) {
   cloud.CheckConsistent();
   const size_t n = cloud.size();
   const PointField* intensity = cloud.FindField("intensity");
@@ -99,9 +99,13 @@ void WriteLas(const std::string& path, const PointCloud& cloud) {
   std::memcpy(h + 26, "forestinv", 9);
   std::memcpy(h + 58, "forestinv", 9);
   Put<uint16_t>(h + 94, kHeaderSize14);
-  const size_t vlr_bytes = extras.empty() ? 0 : kVlrHeaderSize + kDescriptorSize * extras.size();
+  const size_t extras_bytes = extras.empty() ? 0 : kVlrHeaderSize + kDescriptorSize * extras.size();
+  // The OGC WKT VLR: the text with its terminating NUL.
+  if (crs_wkt.size() + 1 > 65535) throw Error(path + ": coordinate system WKT over 65534 characters");
+  const size_t wkt_bytes = crs_wkt.empty() ? 0 : kVlrHeaderSize + crs_wkt.size() + 1;
+  const size_t vlr_bytes = extras_bytes + wkt_bytes;
   Put<uint32_t>(h + 96, uint32_t(kHeaderSize14 + vlr_bytes));
-  Put<uint32_t>(h + 100, extras.empty() ? 0 : 1);
+  Put<uint32_t>(h + 100, (extras.empty() ? 0 : 1) + (crs_wkt.empty() ? 0 : 1));
   h[104] = char(format);
   Put<uint16_t>(h + 105, uint16_t(record_length));
   // Legacy 32-bit counts stay 0, as LAS 1.4 requires for formats 6–10.
@@ -114,9 +118,15 @@ void WriteLas(const std::string& path, const PointCloud& cloud) {
   Put<uint64_t>(h + 247, n);
   for (int r = 0; r < 15; ++r) Put<uint64_t>(h + 255 + 8 * r, by_return[r]);
 
-  if (!extras.empty()) {
-    head.resize(kHeaderSize14 + vlr_bytes, '\0');
-    las::WriteExtraBytesVlr(extras, head.data() + kHeaderSize14);
+  head.resize(kHeaderSize14 + vlr_bytes, '\0');
+  if (!extras.empty()) las::WriteExtraBytesVlr(extras, head.data() + kHeaderSize14);
+  if (!crs_wkt.empty()) {
+    char* v = head.data() + kHeaderSize14 + extras_bytes;
+    std::memcpy(v + 2, "LASF_Projection", 15);
+    Put<uint16_t>(v + 18, 2112);
+    Put<uint16_t>(v + 20, uint16_t(crs_wkt.size() + 1));
+    std::memcpy(v + 22, "OGC WKT", 7);
+    std::memcpy(v + kVlrHeaderSize, crs_wkt.data(), crs_wkt.size());
   }
 
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -6,6 +6,7 @@
 #include "forestinv/dem/dem_builder.hpp"
 #include "forestinv/dem/height_normalize.hpp"
 #include "forestinv/dem/hillshade.hpp"
+#include "forestinv/io/crs.hpp"
 #include "forestinv/io/geotiff.hpp"
 #include "forestinv/io/png.hpp"
 #include "forestinv/pipeline/stages/stage_maps.hpp"
@@ -28,7 +29,7 @@ class NormalizeDemStage : public Stage {
   nlohmann::json Params(const config::Config& config) const override {
     return {{"dem", config.ToJson()["dem"]}};
   }
-  int Version() const override { return 1; }
+  int Version() const override { return 2; }
 
   StageResult Run(const StageContext& context) const override {
     const config::DemOptions& options = context.config->dem;
@@ -55,7 +56,8 @@ class NormalizeDemStage : public Stage {
       if (!std::isfinite(height[i])) ++without_height;
     }
 
-    io::WriteGeoTiff(context.OutputPath("dem.tif"), built.dem);
+    const std::string crs = InputCrsWkt(context);
+    io::WriteGeoTiff(context.OutputPath("dem.tif"), built.dem, crs);
     const dem::HillshadeImage shade =
         dem::Hillshade(built.dem, options.hillshade_azimuth_deg, options.hillshade_altitude_deg);
     io::WritePng(context.OutputPath("hillshade.png"), shade.width, shade.height, 1, shade.values);
@@ -64,6 +66,8 @@ class NormalizeDemStage : public Stage {
     StageResult result;
     const size_t cells = static_cast<size_t>(built.dem.width) * built.dem.height;
     result.metrics = {{"points", map.size()},
+                      {"crs_epsg", io::EpsgOfCrsWkt(crs)},
+                      {"georeferenced", !crs.empty()},
                       {"ground_points", built.ground_points_in},
                       {"ground_points_used", built.ground_points_used},
                       {"rejected_above_neighbours", built.rejected_above_neighbours},

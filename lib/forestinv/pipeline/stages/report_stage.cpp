@@ -9,6 +9,7 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
+#include "forestinv/io/crs.hpp"
 #include "forestinv/io/geotiff.hpp"
 #include "forestinv/io/las.hpp"
 #include "forestinv/io/las_classes.hpp"
@@ -91,7 +92,7 @@ PointCloud MapForLas(const PointCloud& map) {
 
 // One LAS per tree: its stem points and the crown points nearest its axis.
 size_t WriteTreeClouds(const std::string& folder, const PointCloud& map, const std::vector<trees::StemFit>& fits,
-                       const config::Config& config) {
+                       const config::Config& config, const std::string& crs_wkt) {
   std::filesystem::create_directories(folder);
   const auto& tree_id = map.Field(kTreeIdField);
   const auto& label = map.Field(kLabelField);
@@ -124,7 +125,7 @@ size_t WriteTreeClouds(const std::string& folder, const PointCloud& map, const s
     for (uint32_t i : stem.point_indices) tree.PushBackFrom(las_map, i);
     char name[32];
     std::snprintf(name, sizeof(name), "tree_%04d.las", stem.tree_id);
-    io::WriteLas((std::filesystem::path(folder) / name).string(), tree);
+    io::WriteLas((std::filesystem::path(folder) / name).string(), tree, crs_wkt);
   }
   return stems.size();
 }
@@ -145,7 +146,7 @@ class ReportStage : public Stage {
   nlohmann::json Params(const config::Config& config) const override {
     return {{"report", config.ToJson()["report"]}};
   }
-  int Version() const override { return 1; }
+  int Version() const override { return 2; }
 
   StageResult Run(const StageContext& context) const override {
     const config::ReportOptions& options = context.config->report;
@@ -158,12 +159,19 @@ class ReportStage : public Stage {
     }
     report::ReportInputs inputs;
     for (const auto& f : fits) inputs.trees.push_back(RowFromFit(f));
-    inputs.dem = io::ReadGeoTiff(context.InputPath(kDem));
+    // The map's coordinate system travels in the DEM (normalize-dem writes it there).
+    std::string crs;
+    inputs.dem = io::ReadGeoTiff(context.InputPath(kDem), &crs);
+    config::ReportOptions report_options = options;
+    const int epsg = io::EpsgOfCrsWkt(crs);
+    if (report_options.crs_name.empty() && epsg > 0) {
+      report_options.crs_name = "urn:ogc:def:crs:EPSG::" + std::to_string(epsg);
+    }
     inputs.hillshade = dem::Hillshade(inputs.dem, context.config->dem.hillshade_azimuth_deg,
                                       context.config->dem.hillshade_altitude_deg);
     inputs.subtitle = context.log_path + " · " + NowIso8601();
     inputs.run_info = RunInfo(context);
-    const report::ReportProducts products = report::BuildReport(inputs, options);
+    const report::ReportProducts products = report::BuildReport(inputs, report_options);
 
     WriteFileAtomic(context.OutputPath("trees.csv"), products.trees_csv);
     WriteFileAtomic(context.OutputPath("trees.geojson"), products.trees_geojson);
@@ -176,10 +184,10 @@ class ReportStage : public Stage {
     WriteFileAtomic(context.OutputPath("report.html"), products.report_html);
 
     const PointCloud map = ReadStageMap(context.InputPath(kMap), kTreeIdField);
-    io::WriteLas(context.OutputPath("map.las"), MapForLas(map));
+    io::WriteLas(context.OutputPath("map.las"), MapForLas(map), crs);
     StageResult result;
     if (options.write_tree_clouds) {
-      result.metrics["tree_clouds"] = WriteTreeClouds(context.OutputPath("trees"), map, fits, *context.config);
+      result.metrics["tree_clouds"] = WriteTreeClouds(context.OutputPath("trees"), map, fits, *context.config, crs);
     }
     const report::PlotStats& s = products.stats;
     result.metrics["trees"] = s.n_trees;

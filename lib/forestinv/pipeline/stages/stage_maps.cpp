@@ -1,9 +1,13 @@
 #include "forestinv/pipeline/stages/stage_maps.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cctype>
+#include <filesystem>
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
+#include "forestinv/io/las.hpp"
 #include "forestinv/io/pcd.hpp"
 
 namespace forestinv::pipeline {
@@ -45,6 +49,13 @@ nlohmann::json ClassCounts(const PointCloud& map) {
     out[SemanticClassName(static_cast<SemanticClass>(c))] = counts[c];
   }
   return out;
+}
+
+std::string InputCrsWkt(const StageContext& context) {
+  if (context.input_kind != InputKind::kMap || context.log_path.empty()) return "";
+  std::string ext = std::filesystem::path(context.log_path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".las" ? io::ReadLasHeader(context.log_path).crs_wkt : "";
 }
 
 }  // namespace forestinv::pipeline

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "forestinv/core/point_cloud.hpp"
+#include "forestinv/pipeline/stage.hpp"
 
 namespace forestinv::pipeline {
 
@@ -23,5 +24,10 @@ void WriteStageMap(const std::string& path, const PointCloud& map);
 
 // {"ground": n, "trunk": n, ...} from the label field (every class, zeros included).
 nlohmann::json ClassCounts(const PointCloud& map);
+
+// The coordinate system of the run's input as OGC WKT: a LAS map's own
+// (las.hpp LasHeader::crs_wkt); empty for other inputs (survey logs are mapped
+// in the frame of their first scan).
+std::string InputCrsWkt(const StageContext& context);
 
 }  // namespace forestinv::pipeline
