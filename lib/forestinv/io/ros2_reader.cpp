@@ -1,342 +1,57 @@
 #include "forestinv/io/ros2_reader.hpp"
 
-#include <cmath>
-#include <cstdio>
-#include <limits>
+#include <functional>
 #include <map>
-#include <optional>
 
 #include "forestinv/core/error.hpp"
-#include "forestinv/io/bag_scanner.hpp"
-#include "forestinv/io/imu_units.hpp"
-#include "forestinv/io/pointcloud2_decode.hpp"
+#include "forestinv/io/message_log_reader.hpp"
 #include "forestinv/io/ros2_bag.hpp"
 #include "forestinv/io/ros2_messages.hpp"
 
 namespace forestinv::io {
 namespace {
 
-// As in the ROS 1 reader (rosbag_reader.cpp): the IMU unit is judged on the
-// first seconds, and messages are held for a second of header time so that a
-// sweep published at its end is released before later IMU samples.
-constexpr int64_t kImuProbeNs = 2'000'000'000;
-constexpr int64_t kReorderWindowNs = 1'000'000'000;
-
-std::string TopicList(const std::vector<TopicSummary>& topics) {
-  std::string s;
-  for (const auto& t : topics) s += (s.empty() ? "" : ", ") + t.name + " [" + t.type + "]";
-  return s.empty() ? "none" : s;
+bool KnownType(const std::string& type) {
+  return type == kRos2PointCloud2 || type == kRos2Imu || type == kRos2NavSatFix;
 }
 
-bool Decodable(const Ros2TopicInfo& t) {
-  return t.serialization_format == "cdr" &&
-         (t.summary.type == kRos2PointCloud2 || t.summary.type == kRos2Imu || t.summary.type == kRos2NavSatFix);
+bool Decodable(const Ros2TopicInfo& t) { return t.serialization_format == "cdr" && KnownType(t.summary.type); }
+
+// Topics that are never read, counted so that a user sees what was left out,
+// with a hint for the common case of Livox's own message type.
+void ReportUndecodable(const std::vector<Ros2TopicInfo>& topics, std::vector<std::string>* warnings) {
+  std::string list;
+  uint64_t messages = 0;
+  bool livox = false;
+  for (const auto& t : topics) {
+    if (Decodable(t)) continue;
+    list += (list.empty() ? "" : ", ") + t.summary.name + " [" +
+            (t.summary.type.empty() ? "unknown type" : t.summary.type) +
+            (KnownType(t.summary.type) ? ", " + t.serialization_format + " encoding" : "") + "] " +
+            std::to_string(t.summary.message_count) + " msgs";
+    messages += t.summary.message_count;
+    livox = livox || t.summary.type == "livox_ros_driver2/msg/CustomMsg";
+  }
+  if (list.empty()) return;
+  warnings->push_back("skipped " + std::to_string(messages) + " messages of types forestinv does not decode: " +
+                      list);
+  if (livox) {
+    warnings->push_back(
+        "livox_ros_driver2/msg/CustomMsg is not read: record with xfer_format 0 (sensor_msgs/msg/PointCloud2)");
+  }
 }
 
-class Ros2Reader : public SurveyReader {
- public:
-  Ros2Reader(const config::InputOptions& options, std::unique_ptr<Ros2BagBackend> backend)
-      : options_(options), backend_(std::move(backend)) {
-    summary_.path = backend_->path();
-    summary_.format = backend_->format();
-    summary_.size_bytes = backend_->size_bytes();
-    summary_.topics = backend_->Topics();
-    summary_.compression = CompressionSummary(backend_->Compressions());
-    bool any = false;
-    for (const auto& t : summary_.topics) {
-      if (t.message_count == 0) continue;
-      summary_.start_ns = any ? std::min(summary_.start_ns, t.first_stamp_ns) : t.first_stamp_ns;
-      summary_.end_ns = any ? std::max(summary_.end_ns, t.last_stamp_ns) : t.last_stamp_ns;
-      any = true;
-    }
-    for (const auto& n : backend_->notes()) summary_.warnings.push_back(n);
-    if (!backend_->truncation().empty()) {
-      stats_.truncated = true;
-      stats_.truncation = backend_->truncation();
-    }
-    ReportUndecodable();
-    summary_.lidar_topic = ChooseTopic(kRos2PointCloud2, options.lidar_topic, "lidar");
-    summary_.imu_topic = ChooseTopic(kRos2Imu, options.imu_topic, "imu");
-    summary_.gnss_topic = ChooseTopic(kRos2NavSatFix, options.gnss_topic, "gnss");
-    if (summary_.lidar_topic.empty() && options.lidar_topic != "none" && problem_.empty()) {
-      summary_.warnings.push_back("no sensor_msgs/msg/PointCloud2 topic: nothing to map (topics: " +
-                                  TopicList(summary_.topics) + ")");
-    }
-    if (!summary_.lidar_topic.empty()) InspectFirstScan();
-    if (!summary_.imu_topic.empty()) InspectImu();
-    CheckClocks();
-    std::vector<std::string> topics;
-    for (const auto* t : {&summary_.lidar_topic, &summary_.imu_topic, &summary_.gnss_topic}) {
-      if (!t->empty()) topics.push_back(*t);
-    }
-    backend_->Start(topics);
-  }
-
-  const LogSummary& Summary() const override { return summary_; }
-  const ReadStats& Stats() const override { return stats_; }
-
-  bool Next(LogMessage* message) override {
-    if (!problem_.empty()) throw Error(problem_);
-    if (summary_.lidar_topic.empty() && options_.lidar_topic != "none") {
-      throw Error(summary_.path + ": no sensor_msgs/msg/PointCloud2 topic (topics: " + TopicList(summary_.topics) +
-                  ")");
-    }
-    while (!exhausted_ &&
-           (pending_.empty() || pending_.begin()->first.first > newest_ns_ - kReorderWindowNs)) {
-      exhausted_ = !Pull();
-    }
-    if (pending_.empty()) return false;
-    auto node = pending_.extract(pending_.begin());
-    *message = std::move(node.mapped());
-    switch (message->kind) {
-      case LogMessage::Kind::kScan:
-        ++stats_.scans;
-        break;
-      case LogMessage::Kind::kImu:
-        ++stats_.imu_samples;
-        break;
-      case LogMessage::Kind::kGnss:
-        ++stats_.gnss_fixes;
-        break;
-    }
-    return true;
-  }
-
- private:
-  // Topics that are never read, counted so that a user sees what was left
-  // out, with a hint for the common case of Livox's own message type.
-  void ReportUndecodable() {
-    std::string list;
-    uint64_t messages = 0;
-    bool livox = false;
-    for (const auto& t : backend_->TopicInfo()) {
-      if (Decodable(t)) continue;
-      const bool known_type = t.summary.type == kRos2PointCloud2 || t.summary.type == kRos2Imu ||
-                              t.summary.type == kRos2NavSatFix;
-      list += (list.empty() ? "" : ", ") + t.summary.name + " [" +
-              (t.summary.type.empty() ? "unknown type" : t.summary.type) +
-              (known_type ? ", " + t.serialization_format + " encoding" : "") + "] " +
-              std::to_string(t.summary.message_count) + " msgs";
-      messages += t.summary.message_count;
-      livox = livox || t.summary.type == "livox_ros_driver2/msg/CustomMsg";
-    }
-    if (list.empty()) return;
-    summary_.warnings.push_back("skipped " + std::to_string(messages) +
-                                " messages of types forestinv does not decode: " + list);
-    if (livox) {
-      summary_.warnings.push_back(
-          "livox_ros_driver2/msg/CustomMsg is not read: record with xfer_format 0 (sensor_msgs/msg/PointCloud2)");
-    }
-  }
-
-  std::string ChooseTopic(const char* type, const std::string& requested, const char* kind) {
-    if (requested == "none") return "";
-    const std::string option = std::string("input.") + kind + "_topic";
-    const std::string flag = std::string("--") + kind + "-topic";
-    std::string problem, chosen;
-    std::vector<std::string> candidates;
-    for (const auto& t : backend_->TopicInfo()) {
-      if (t.summary.type == type && Decodable(t)) candidates.push_back(t.summary.name);
-      if (!requested.empty() && t.summary.name == requested) {
-        chosen = requested;
-        if (t.summary.type != type) {
-          problem = option + " = " + requested + " is a " + t.summary.type + ", not a " + type;
-        } else if (!Decodable(t)) {
-          problem = option + " = " + requested + " is serialized as " + t.serialization_format + ", not cdr";
-        }
-      }
-    }
-    if (!requested.empty() && chosen.empty()) {
-      problem = option + " = " + requested + ": no such topic (topics: " + TopicList(summary_.topics) + ")";
-    } else if (requested.empty() && candidates.size() == 1) {
-      chosen = candidates.front();
-    } else if (requested.empty() && candidates.size() > 1) {
-      problem = "several " + std::string(type) + " topics (";
-      for (size_t i = 0; i < candidates.size(); ++i) problem += (i ? ", " : "") + candidates[i];
-      problem += "); choose one with " + flag + " or " + option;
-    }
-    if (!problem.empty()) {
-      problem = summary_.path + ": " + problem;
-      summary_.warnings.push_back(problem);
-      if (problem_.empty()) problem_ = problem;
-      return "";
-    }
-    return chosen;
-  }
-
-  PointCloud2DecodeOptions DecodeOptions() const {
-    PointCloud2DecodeOptions o;
-    o.point_time = options_.point_time;
-    o.min_range_m = options_.min_range_m;
-    o.time_layout = time_layout_;
-    return o;
-  }
-
-  // CDR parse errors carry no place; this names the file, topic and message.
-  template <class Parse>
-  auto Parsed(const RawBagMessage& m, Parse parse) -> decltype(parse(m.data, size_t(m.size))) {
+// A CDR parser's Error (no place in it) is a BadMessage.
+template <class T>
+std::function<T(const RawBagMessage&)> CdrParser(T (*parse)(const uint8_t*, size_t)) {
+  return [parse](const RawBagMessage& m) {
     try {
       return parse(m.data, size_t(m.size));
     } catch (const Error& e) {
-      throw Error(Where(m, topic_state_[*m.topic].count + 1, 0) + ": " + e.what());
+      throw BadMessage(e.what());
     }
-  }
-
-  void InspectFirstScan() {
-    backend_->Start({summary_.lidar_topic});
-    RawBagMessage m;
-    if (!backend_->Next(&m)) return;
-    try {
-      const RawPointCloud2 raw = Parsed(m, ParsePointCloud2Cdr);
-      for (const auto& f : raw.fields) {
-        summary_.point_fields.push_back(
-            {f.name, std::string(PointFieldCodeName(f.datatype)) +
-                         (f.count > 1 ? "[" + std::to_string(f.count) + "]" : "")});
-      }
-      first_scan_stamp_ns_ = raw.stamp_ns;
-      const PointCloud2DecodeResult r = DecodePointCloud2(raw, DecodeOptions(), Where(m, 1, raw.stamp_ns));
-      summary_.point_time_convention = r.time.description;
-      if (!r.time.warning.empty()) summary_.warnings.push_back(r.time.warning);
-      if (!r.time.present && options_.point_time != "none") {
-        summary_.warnings.push_back("NO PER-POINT TIME in " + summary_.lidar_topic + " (" + r.time.description +
-                                    "): scans cannot be deskewed, so motion "
-                                    "during each sweep will smear the map");
-      }
-    } catch (const std::exception& e) {
-      summary_.warnings.push_back(e.what());  // Next() meets the same scan and throws
-    }
-  }
-
-  void InspectImu() {
-    backend_->Start({summary_.imu_topic});
-    std::vector<Eigen::Vector3d> accel, gyro;
-    RawBagMessage m;
-    int64_t first_ns = 0;
-    try {
-      while (backend_->Next(&m)) {
-        if (accel.empty()) first_ns = m.receive_ns;
-        if (m.receive_ns - first_ns > kImuProbeNs) break;
-        const ImuSample imu = Parsed(m, ParseImuCdr);
-        if (accel.empty()) first_imu_stamp_ns_ = imu.stamp_ns;
-        accel.push_back(imu.accel_m_s2);
-        gyro.push_back(imu.gyro_rad_s);
-      }
-      const AccelUnitResult r =
-          DetectAccelUnit(accel, gyro, options_.imu_accel_unit, summary_.path + ": " + summary_.imu_topic);
-      accel_to_ms2_ = AccelUnitToMs2(r.unit);
-      summary_.imu_accel_unit = AccelUnitName(r.unit);
-      summary_.imu_gravity_norm = r.gravity_norm;
-    } catch (const std::exception& e) {
-      const std::string what = dynamic_cast<const Error*>(&e)
-                                   ? e.what()
-                                   : summary_.path + ": " + summary_.imu_topic + ": " + e.what();
-      summary_.warnings.push_back(what);
-      if (problem_.empty()) problem_ = what;
-    }
-  }
-
-  // A LiDAR on its own clock puts its scans seconds from the IMU samples.
-  void CheckClocks() {
-    if (!first_scan_stamp_ns_ || !first_imu_stamp_ns_) return;
-    const double apart_s =
-        (*first_scan_stamp_ns_ + std::llround(options_.lidar_time_offset_s * 1e9) - *first_imu_stamp_ns_) * 1e-9;
-    if (std::abs(apart_s) <= 1.0) return;
-    char buf[96];
-    std::snprintf(buf, sizeof(buf), "%.3f s", apart_s);
-    summary_.warnings.push_back("the first scan's header stamp is " + std::string(buf) +
-                                " from the first IMU sample's: the LiDAR and IMU clocks differ; set "
-                                "input.lidar_time_offset_s");
-  }
-
-  std::string Where(const RawBagMessage& m, uint64_t index, int64_t stamp_ns) const {
-    char buf[160];
-    std::snprintf(buf, sizeof(buf), " message %llu at %.3f s into the bag (header stamp %.9f s)",
-                  static_cast<unsigned long long>(index), (m.receive_ns - summary_.start_ns) * 1e-9,
-                  stamp_ns * 1e-9);
-    return summary_.path + ": " + *m.topic + buf;
-  }
-
-  struct TopicState {
-    uint64_t count = 0;
-    int64_t last_stamp_ns = 0;
   };
-
-  uint64_t CheckOrder(const RawBagMessage& m, int64_t stamp_ns, bool is_imu) {
-    TopicState& t = topic_state_[*m.topic];
-    const uint64_t index = ++t.count;
-    if (index > 1 && stamp_ns < t.last_stamp_ns) {
-      throw Error(Where(m, index, stamp_ns) + ": header stamp goes backwards by " +
-                  std::to_string((t.last_stamp_ns - stamp_ns) * 1e-9) + " s");
-    }
-    if (is_imu && index > 1 && (stamp_ns - t.last_stamp_ns) * 1e-9 > options_.max_imu_gap_s) {
-      throw Error(Where(m, index, stamp_ns) + ": IMU gap of " + std::to_string((stamp_ns - t.last_stamp_ns) * 1e-9) +
-                  " s exceeds input.max_imu_gap_s = " + std::to_string(options_.max_imu_gap_s));
-    }
-    t.last_stamp_ns = stamp_ns;
-    return index;
-  }
-
-  bool Pull() {
-    RawBagMessage m;
-    if (!backend_->Next(&m)) return false;
-    LogMessage out;
-    if (*m.topic == summary_.lidar_topic) {
-      if (!PullScan(m, &out)) return true;
-    } else if (*m.topic == summary_.imu_topic) {
-      out.kind = LogMessage::Kind::kImu;
-      out.imu = Parsed(m, ParseImuCdr);
-      out.stamp_ns = out.imu.stamp_ns;
-      CheckOrder(m, out.stamp_ns, true);
-      out.imu.accel_m_s2 *= accel_to_ms2_;
-    } else {
-      out.kind = LogMessage::Kind::kGnss;
-      out.gnss = Parsed(m, ParseNavSatFixCdr);
-      out.stamp_ns = out.gnss.stamp_ns;
-      CheckOrder(m, out.stamp_ns, false);
-    }
-    newest_ns_ = std::max(newest_ns_, out.stamp_ns);
-    pending_.emplace(std::make_pair(out.stamp_ns, sequence_++), std::move(out));
-    return true;
-  }
-
-  bool PullScan(const RawBagMessage& m, LogMessage* out) {
-    const RawPointCloud2 raw = Parsed(m, ParsePointCloud2Cdr);
-    const uint64_t index = CheckOrder(m, raw.stamp_ns, false);
-    const std::string where = Where(m, index, raw.stamp_ns);
-    PointCloud2DecodeResult r = DecodePointCloud2(raw, DecodeOptions(), where);
-    if (!time_layout_ && r.time.present) time_layout_ = r.time;
-    stats_.dropped_invalid_points += r.scan.dropped_invalid;
-    stats_.dropped_near_points += r.dropped_near;
-    if (r.scan.cloud.empty()) {
-      if (!options_.skip_empty_scans) {
-        throw Error(where + ": scan has no valid points (" + std::to_string(raw.width * raw.height) + " points, " +
-                    std::to_string(r.scan.dropped_invalid) + " NaN/inf, " + std::to_string(r.dropped_near) +
-                    " closer than input.min_range_m); set input.skip_empty_scans to skip such scans");
-      }
-      ++stats_.skipped_empty_scans;
-      return false;
-    }
-    out->kind = LogMessage::Kind::kScan;
-    out->scan = std::move(r.scan);
-    out->scan.stamp_ns += std::llround(options_.lidar_time_offset_s * 1e9);
-    out->stamp_ns = out->scan.stamp_ns;
-    return true;
-  }
-
-  config::InputOptions options_;
-  std::unique_ptr<Ros2BagBackend> backend_;
-  LogSummary summary_;
-  ReadStats stats_;
-  std::string problem_;
-  double accel_to_ms2_ = 1.0;
-  std::optional<PointTimeLayout> time_layout_;
-  std::optional<int64_t> first_scan_stamp_ns_, first_imu_stamp_ns_;
-  std::map<std::string, TopicState> topic_state_;
-  std::map<std::pair<int64_t, uint64_t>, LogMessage> pending_;
-  int64_t newest_ns_ = std::numeric_limits<int64_t>::min() / 2;
-  uint64_t sequence_ = 0;
-  bool exhausted_ = false;
-};
+}
 
 }  // namespace
 
@@ -347,7 +62,31 @@ std::unique_ptr<SurveyReader> OpenRos2Bag(const std::string& path, const config:
   if (!backend->truncation().empty() && !options.allow_truncated) {
     throw Error(backend->truncation() + "; rerun with --allow-truncated to process the readable part");
   }
-  return std::make_unique<Ros2Reader>(options, std::move(backend));
+  BagCodec codec;
+  codec.point_cloud2_type = kRos2PointCloud2;
+  codec.imu_type = kRos2Imu;
+  codec.nav_sat_fix_type = kRos2NavSatFix;
+  codec.point_cloud2 = CdrParser(ParsePointCloud2Cdr);
+  codec.imu = CdrParser(ParseImuCdr);
+  codec.nav_sat_fix = CdrParser(ParseNavSatFixCdr);
+  std::map<std::string, std::string> why_not;
+  for (const auto& t : backend->TopicInfo()) {
+    if (KnownType(t.summary.type) && !Decodable(t)) {
+      why_not[t.summary.name] = "serialized as " + t.serialization_format + ", not cdr";
+    }
+  }
+  codec.undecodable = [why_not](const std::string& topic) {
+    const auto it = why_not.find(topic);
+    return it == why_not.end() ? std::string() : it->second;
+  };
+  LogSummary seed;
+  seed.path = backend->path();
+  seed.format = backend->format();
+  seed.size_bytes = backend->size_bytes();
+  seed.warnings = backend->notes();
+  ReportUndecodable(backend->TopicInfo(), &seed.warnings);
+  const std::string truncation = backend->truncation();
+  return MakeMessageLogReader(options, std::move(backend), std::move(codec), std::move(seed), truncation);
 }
 
 }  // namespace forestinv::io
