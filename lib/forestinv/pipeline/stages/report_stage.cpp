@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -57,6 +58,29 @@ report::TreeRow RowFromFit(const trees::StemFit& f) {
   return row;
 }
 
+// A copy of `j` with every floating-point number at 4 significant digits: the
+// manifest keeps full precision, a person reads 0.7662, not 0.7661931952932117.
+nlohmann::json ForReading(const nlohmann::json& j) {
+  if (j.is_number_float()) {
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) return j;
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.4g", v);
+    return std::strtod(buf, nullptr);
+  }
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = j.begin(); it != j.end(); ++it) out[it.key()] = ForReading(it.value());
+    return out;
+  }
+  if (j.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& e : j) out.push_back(ForReading(e));
+    return out;
+  }
+  return j;
+}
+
 // The run so far, for report.html: stage timings, each stage's figures, the settings.
 nlohmann::ordered_json RunInfo(const StageContext& context) {
   nlohmann::ordered_json info = nlohmann::ordered_json::object();
@@ -67,7 +91,7 @@ nlohmann::ordered_json RunInfo(const StageContext& context) {
     const auto it = manifest.stages.find(stage);
     if (it == manifest.stages.end() || it->second.status != "ok") continue;
     timings[stage] = std::round(it->second.duration_s * 100.0) / 100.0;
-    figures[stage] = it->second.metrics;
+    figures[stage] = ForReading(it->second.metrics);
   }
   info["Input"] = {{"log", context.log_path}, {"kind", InputKindName(context.input_kind)}};
   info["Timings (s)"] = timings;
