@@ -40,14 +40,7 @@ std::vector<LogMessage> Drain(const std::string& path, const config::InputOption
   return out;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::forestinv::testing::ErrorOf;
 
 bool AnyContains(const std::vector<std::string>& lines, const std::string& text) {
   for (const auto& l : lines) {
@@ -270,6 +263,19 @@ TEST(Ros2Reader, CutShortMessageNamesFileTopicAndMessage) {
   const std::string e = ErrorOf([&] { Drain(folder); });
   EXPECT_THAT(e, AllOf(StartsWith(folder + ": /points message 1"), HasSubstr("cut short")));
   EXPECT_EQ(e.find('\n'), std::string::npos);
+}
+
+// A file named .mcap or .db3 that is neither gets the ROS 2 reader's error, not
+// "not a ROS1 bag" (the guess for files of any other name).
+TEST(Ros2Reader, FilesNamedAsRos2BagsGetTheRos2Error) {
+  ScratchDir dir;
+  testing::WriteFile(dir / "survey.mcap", "not a bag at all");
+  EXPECT_THAT(ErrorOf([&] { OpenSurvey(dir / "survey.mcap", {}); }),
+              StartsWith(dir / "survey.mcap" + ": not an MCAP file"));
+  testing::WriteFile(dir / "survey.db3", "not a bag at all");
+  const std::string e = ErrorOf([&] { OpenSurvey(dir / "survey.db3", {}); });
+  EXPECT_THAT(e, StartsWith(dir / "survey.db3" + ": "));
+  EXPECT_THAT(e, ::testing::Not(HasSubstr("ROS1")));
 }
 
 TEST(Ros2Reader, BrokenBagsGiveOneLineErrorsNamingTheFile) {

@@ -31,7 +31,11 @@ std::unique_ptr<SurveyReader> OpenSurvey(const std::string& path, const config::
     throw Error(path + ": not a ROS1 bag v2.0 (found \"" + head.magic +
                 "\"; only bag format 2.0 is supported)");
   }
-  // Let OpenRosbag phrase the error: a survey log that is a file is a bag.
+  // A file named as a ROS 2 bag gets the ROS 2 reader's error (bad magic, ...);
+  // any other file is taken for a ROS 1 bag, whose reader phrases the error.
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const std::string name = std::filesystem::path(path).filename().string();
+  if (ext == ".mcap" || ext == ".db3" || name == "metadata.yaml") return OpenRos2Bag(path, options);
   return OpenRosbag(path, options);
 }
 
