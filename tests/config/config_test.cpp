@@ -13,14 +13,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::forestinv::testing::ErrorOf;
 
 TEST(ConfigTest, DefaultsRoundTripThroughJson) {
   const Config defaults;

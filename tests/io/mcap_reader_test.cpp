@@ -75,14 +75,7 @@ void ExpectSame(McapReader& r, const std::vector<Written>& written) {
   }
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::forestinv::testing::ErrorOf;
 
 std::string ReadAllError(const std::string& path) {
   return ErrorOf([&] {

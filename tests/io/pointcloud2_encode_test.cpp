@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "forestinv/core/error.hpp"
+#include "support/test_support.hpp"
 
 namespace forestinv::io {
 namespace {
@@ -20,14 +21,7 @@ using ::testing::StartsWith;
 
 constexpr int64_t kStampNs = 1'700'000'000'123'456'789;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::forestinv::testing::ErrorOf;
 
 // n points 2-30 m away with values that use every bit of a float, offsets
 // spanning ~0.1 s that are not multiples of anything, rings 0-63 and tags.

@@ -39,15 +39,7 @@ Drained Drain(SurveyReader& reader) {
   return d;
 }
 
-// The message of the Error `f` throws, or "" when it does not throw.
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::forestinv::testing::ErrorOf;
 
 std::string DrainError(const std::string& path, const config::InputOptions& options = {}) {
   return ErrorOf([&] {

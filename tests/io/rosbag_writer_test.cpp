@@ -36,14 +36,7 @@ constexpr size_t kPointsPerScan = 400;
 constexpr int kImuSamples = 200;  // 1 s
 constexpr int kFixes = 2;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::forestinv::testing::ErrorOf;
 
 // Scan k of a survey: points 2-30 m away, offsets over ~0.1 s that are not
 // multiples of anything, rings 0-63 and Livox tags, all varying with k.

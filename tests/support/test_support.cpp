@@ -8,6 +8,8 @@
 #include <random>
 #include <sstream>
 
+#include "forestinv/core/error.hpp"
+
 namespace forestinv::testing {
 
 std::string SharedDataDir() {
@@ -54,6 +56,15 @@ CommandResult RunCommand(const std::string& command_line) {
 
 CommandResult RunForestinv(const std::string& arguments) {
   return RunCommand(std::string("'") + FORESTINV_BINARY + "' " + arguments);
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 std::string ReadFile(const std::string& path) {

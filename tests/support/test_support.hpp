@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace forestinv::testing {
@@ -41,6 +42,9 @@ struct CommandResult {
 CommandResult RunCommand(const std::string& command_line);
 // Runs the built forestinv binary with `arguments` (already shell-quoted).
 CommandResult RunForestinv(const std::string& arguments);
+
+// The message of the forestinv::Error `f` throws, or "" when it does not throw.
+std::string ErrorOf(const std::function<void()>& f);
 
 std::string ReadFile(const std::string& path);
 void WriteFile(const std::string& path, const std::string& contents);
