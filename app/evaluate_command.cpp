@@ -1,4 +1,4 @@
-// `forestinv evaluate inventory|trajectory`: outputs against ground truth.
+// `forestinv evaluate inventory|trajectory` (segmentation: evaluate_segmentation_command.cpp): outputs against ground truth.
 // Reading the files and printing are here; the figures come from eval/.
 #include <fmt/format.h>
 
@@ -293,7 +293,7 @@ int RunTrajectory(TrajectoryArgs a) {
 
 void AddEvaluateCommand(CLI::App* app, int* exit_code) {
   CLI::App* cmd =
-      app->add_subcommand("evaluate", "Compare outputs with ground truth (inventory, trajectory)");
+      app->add_subcommand("evaluate", "Compare outputs with ground truth (inventory, trajectory, segmentation)");
   cmd->require_subcommand(1);
 
   auto inv = std::make_shared<InventoryArgs>();
@@ -343,6 +343,8 @@ void AddEvaluateCommand(CLI::App* app, int* exit_code) {
   t->add_flag("--no-align", traj->no_align, "Compare in the given frames, no alignment");
   t->add_flag("--json", traj->json, "Print JSON instead of text");
   t->callback([traj, exit_code] { *exit_code = RunTrajectory(*traj); });
+
+  AddEvaluateSegmentationCommand(cmd, exit_code);
 }
 
 }  // namespace forestinv::app

@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   forestinv::app::AddPipelineCommands(&app, &exit_code);
   forestinv::app::AddSimulateCommand(&app, &exit_code);
   forestinv::app::AddEvaluateCommand(&app, &exit_code);
+  std::string command_line = "forestinv";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  forestinv::app::AddTrainSegCommand(&app, &exit_code, command_line);
 
   try {
     app.parse(argc, argv);

@@ -26,7 +26,7 @@ forestinv_module(trees PUBLIC forestinv_config TBB::tbb PRIVATE Ceres::ceres)
 
 # LiDAR-inertial odometry and mapping; range-image and geometric segmentation.
 forestinv_module(odometry PUBLIC forestinv_config TBB::tbb PRIVATE Ceres::ceres)
-forestinv_module(segment PUBLIC forestinv_config TBB::tbb PRIVATE forestinv_io)
+forestinv_module(segment PUBLIC forestinv_config TBB::tbb PRIVATE forestinv_io ${TORCH_LIBRARIES})
 # Plot statistics, plots and the HTML report; comparisons with ground truth.
 forestinv_module(report PUBLIC forestinv_config TBB::tbb PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 forestinv_module(eval PUBLIC forestinv_config TBB::tbb)
@@ -35,4 +35,5 @@ forestinv_module(pipeline PUBLIC forestinv_io forestinv_sim forestinv_dem forest
   forestinv_odometry forestinv_segment forestinv_report forestinv_eval TBB::tbb)
 # Where `simulate --preset NAME` finds configs/sim/NAME.json when the binary
 # runs from the build tree.
-target_compile_definitions(forestinv_pipeline PRIVATE FORESTINV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+target_compile_definitions(forestinv_pipeline PRIVATE FORESTINV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
+  FORESTINV_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

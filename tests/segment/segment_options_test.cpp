@@ -36,7 +36,9 @@ TEST(SegmentOptionsTest, DefaultsPassAndTheBandHoldsBreastHeight) {
 
 TEST(SegmentOptionsTest, RejectsBadValuesNamingTheKey) {
   using F = std::function<void(SegmentOptions&)>;
-  ExpectRejected(F([](auto& o) { o.method = "network"; }), "method");
+  ExpectRejected(F([](auto& o) { o.method = "neural"; }), "method");
+  ExpectRejected(F([](auto& o) { o.network_scan_stride = 0; }), "network_scan_stride");
+  ExpectRejected(F([](auto& o) { o.fusion_voxel_m = 0; }), "fusion_voxel_m");
   ExpectRejected(F([](auto& o) { o.ground_cell_size_m = 0; }), "ground_cell_size_m");
   ExpectRejected(F([](auto& o) { o.ground_cell_size_m = NAN; }), "ground_cell_size_m");
   ExpectRejected(F([](auto& o) { o.ground_window_m = 0.1; }), "ground_window_m");

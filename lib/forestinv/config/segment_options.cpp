@@ -19,9 +19,14 @@ bool NonNegative(double x) { return x >= 0 && std::isfinite(x); }
 }  // namespace
 
 bool SegmentOptions::Check(std::string* why) const {
-  if (method != "auto" && method != "geometric" && method != "labels") {
-    return Reject(why, "method", "auto, geometric or labels");
+  if (method != "auto" && method != "network" && method != "geometric" && method != "labels") {
+    return Reject(why, "method", "auto, network, geometric or labels");
   }
+  if (sensor.empty()) return Reject(why, "sensor", "auto or a sensor name");
+  if (network_scan_stride < 1) return Reject(why, "network_scan_stride", ">= 1");
+  if (network_min_points < 0) return Reject(why, "network_min_points", ">= 0");
+  if (!Positive(fusion_voxel_m)) return Reject(why, "fusion_voxel_m", "> 0");
+  if (!Positive(fusion_range_scale_m)) return Reject(why, "fusion_range_scale_m", "> 0");
   if (!Positive(ground_cell_size_m)) return Reject(why, "ground_cell_size_m", "> 0");
   if (!(ground_window_m >= ground_cell_size_m) || !std::isfinite(ground_window_m)) {
     return Reject(why, "ground_window_m", ">= ground_cell_size_m");

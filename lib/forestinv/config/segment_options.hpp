@@ -8,10 +8,27 @@
 namespace forestinv::config {
 
 struct SegmentOptions {
-  // "auto": the cloud's own labels when it has a `label` field or a LAS
-  // classification with real classes in it, else geometric; "geometric"; "labels"
-  // (an error when the cloud has none).
+  // "auto": for a survey log, the range-image network when a model for its
+  // sensor is found, else geometric; for a map, the cloud's own labels when it
+  // has a `label` field or a LAS classification with real classes in it, else
+  // geometric. "network" (survey logs only; an error without a model),
+  // "geometric", "labels" (an error when the cloud has none).
   std::string method = "auto";
+
+  // --- Range-image network (survey logs) ---
+  // Model file; empty takes the shipped models/<sensor>.pt.
+  std::string model;
+  // The log's sensor, naming the shipped model: "auto" (from the point layout:
+  // Livox → mid360, Velodyne → vlp16, Ouster → os1-64) or a name.
+  std::string sensor = "auto";
+  // Label every n-th scan (1 = all): fewer scans are faster and still vote in
+  // every voxel a neighbouring scan saw.
+  int network_scan_stride = 1;
+  // Scans with fewer points are labelled other without the network (counted).
+  int network_min_points = 100;
+  // Voting voxels of the label fusion (m) and the range at which a vote counts half (m).
+  double fusion_voxel_m = 0.08;
+  double fusion_range_scale_m = 15.0;
 
   // --- Ground ---
   // Side of the square cells whose lowest points seed the ground (m): small
@@ -83,7 +100,14 @@ struct SegmentOptions {
 
   template <class V>
   void Visit(V& v) {
-    v("method", method, "auto | geometric | labels (auto: the cloud's labels when it has them)");
+    v("method", method,
+      "auto | network | geometric | labels (auto: a log's network model, else a map's own labels, else geometric)");
+    v("model", model, "range-image model file; empty = the shipped models/<sensor>.pt");
+    v("sensor", sensor, "the log's sensor for the shipped model: auto | mid360 | vlp16 | os1-64 | ...");
+    v("network_scan_stride", network_scan_stride, "label every n-th scan with the network (1 = all)");
+    v("network_min_points", network_min_points, "scans with fewer points are labelled other without the network");
+    v("fusion_voxel_m", fusion_voxel_m, "voxel size of the per-scan label vote (m)");
+    v("fusion_range_scale_m", fusion_range_scale_m, "range at which a scan point's vote counts half (m)");
     v("ground_cell_size_m", ground_cell_size_m, "cell size of the lowest-point ground seeds (m)");
     v("ground_window_m", ground_window_m, "radius of the local ground plane fit (m)");
     v("ground_seed_tolerance_m", ground_seed_tolerance_m, "a cell's lowest point above the local plane by more is not ground (m)");

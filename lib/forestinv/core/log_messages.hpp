@@ -17,6 +17,8 @@ inline constexpr const char* kIntensity = "intensity";
 inline constexpr const char* kTimeOffsetNs = "time_offset_ns";
 inline constexpr const char* kRing = "ring";  // laser ring (Velodyne/Ouster/Hesai) or line (Livox)
 inline constexpr const char* kTag = "tag";    // Livox return tag
+// Per-point SemanticClass of a labelled log (the simulator's truth_labels.bag).
+inline constexpr const char* kLabel = "label";
 }  // namespace fields
 
 struct Scan {

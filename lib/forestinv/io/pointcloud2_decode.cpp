@@ -144,7 +144,8 @@ PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
   for (const auto& [source, name] : {std::pair{"intensity", fields::kIntensity},
                                      {"reflectivity", "reflectivity"},
                                      {FindRawField(cloud, "ring") ? "ring" : "line", fields::kRing},
-                                     {"tag", fields::kTag}}) {
+                                     {"tag", fields::kTag},
+                                     {"label", fields::kLabel}}) {
     if (const RawPointField* f = FindRawField(cloud, source)) {
       scan.cloud.AddField(name, CodeToFieldType(f->datatype));
       wanted.emplace_back(f, name);

@@ -54,6 +54,11 @@ std::vector<uint8_t> LabelsFromCloud(const PointCloud& cloud, LabelSource source
 MapLabels LabelMap(const PointCloud& map, const config::SegmentOptions& options) {
   std::string why;
   if (!options.Check(&why)) throw Error("segment." + why);
+  if (options.method == "network") {
+    throw Error(
+        "segment.method = network labels the scans of a survey log, and a point-cloud map has none; "
+        "use method auto, geometric or labels");
+  }
   MapLabels out;
   const LabelSource source = FindLabelSource(map);
   if (options.method == "labels" || (options.method == "auto" && source != LabelSource::kNone)) {

@@ -1,7 +1,12 @@
 #include "forestinv/pipeline/stages/segment_stage.hpp"
 
+#include <filesystem>
+
 #include "forestinv/core/error.hpp"
+#include "forestinv/core/hashing.hpp"
 #include "forestinv/io/cloud_file.hpp"
+#include "forestinv/io/tum.hpp"
+#include "forestinv/pipeline/network_labels.hpp"
 #include "forestinv/pipeline/stages/stage_maps.hpp"
 #include "forestinv/segment/map_labels.hpp"
 
@@ -12,26 +17,54 @@ namespace {
 // tree_id, another tool's heights) would be mistaken for theirs.
 constexpr const char* kPipelineFields[] = {kHeightField, kTreeIdField};
 constexpr const char* kOdometryMap = "odometry/map.pcd";
+constexpr const char* kTrajectory = "odometry/trajectory.tum";
+
+// The models a run could load, by content: a retrained model reruns the stage.
+nlohmann::json ModelFingerprints(const config::SegmentOptions& options) {
+  nlohmann::json out = nlohmann::json::object();
+  auto add = [&](const std::filesystem::path& p) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) return;
+    const Fingerprint f = FingerprintPath(p.string());
+    out[p.filename().string()] = f.head_tail_hash;
+  };
+  if (!options.model.empty()) {
+    add(options.model);
+    return out;
+  }
+  for (const std::string& dir : ModelDirs()) {
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+      if (e.path().extension() == ".pt" && !out.contains(e.path().filename().string())) add(e.path());
+    }
+  }
+  return out;
+}
 
 class SegmentStage : public Stage {
  public:
   std::string_view Name() const override { return "segment"; }
   std::string_view Description() const override {
-    return "Label every map point ground, trunk, foliage or other (the map's own labels or the geometric segmenter)";
+    return "Label every map point ground, trunk, foliage or other (range-image network on the scans, the map's own labels, or the geometric segmenter)";
   }
   std::vector<std::string> Inputs(InputKind kind) const override {
     if (kind == InputKind::kMap) return {kLogInput};
-    return {kOdometryMap};
+    return {kLogInput, kOdometryMap, kTrajectory};
   }
   std::vector<std::string> Outputs() const override { return {"segment/map.pcd"}; }
   nlohmann::json Params(const config::Config& config) const override {
-    return {{"segment", config.ToJson()["segment"]}};
+    nlohmann::json params = {{"segment", config.ToJson()["segment"]}};
+    if (config.segment.method == "auto" || config.segment.method == "network") {
+      params["models"] = ModelFingerprints(config.segment);
+    }
+    return params;
   }
-  int Version() const override { return 1; }
+  int Version() const override { return 2; }  // 2: the range-image network on survey logs
 
   StageResult Run(const StageContext& context) const override {
-    // A survey log's map is the odometry's (unlabelled until the range-image
-    // network lands: segment.method auto runs the geometric segmenter on it).
+    // A survey log's map is the odometry's, labelled through its scans by the
+    // network (or, without a model, by the geometric segmenter); a map input
+    // keeps its own labels or gets the geometric segmenter's.
     const std::string path =
         context.input_kind == InputKind::kMap ? context.log_path : context.InputPath(kOdometryMap);
     const config::SegmentOptions& options = context.config->segment;
@@ -47,17 +80,36 @@ class SegmentStage : public Stage {
     if (dropped > 0) map.Filter(finite);
     if (map.empty()) throw Error(path + ": no points with finite coordinates");
 
-    segment::MapLabels labelled;
-    try {
-      labelled = segment::LabelMap(map, options);
-    } catch (const Error& e) {
-      throw Error(path + ": " + e.what());  // which file's labels were wrong
-    }
-    const std::vector<uint8_t>& labels = labelled.labels;
     StageResult result;
-    result.metrics["labels_from"] = labelled.method == "geometric" ? std::string("geometric segmenter")
-                                                                   : segment::LabelSourceName(labelled.source);
-    if (labelled.method == "geometric") result.metrics["geometric_s"] = labelled.stats.elapsed_s;
+    std::vector<uint8_t> labels;
+    if (context.input_kind == InputKind::kSurveyLog && options.method != "geometric" && options.method != "labels") {
+      const ModelChoice model = FindSegmentationModel(*context.config, context.log_path);
+      if (!model.path.empty()) {
+        const auto trajectory = io::ReadTum(context.InputPath(kTrajectory));
+        NetworkLabels n = LabelMapWithNetwork(map, context.log_path, trajectory, *context.config, model,
+                                              context.threads);
+        labels = std::move(n.labels);
+        result.metrics["labels_from"] = "range-image network";
+        result.metrics["network"] = n.metrics;
+        for (auto& w : n.warnings) result.warnings.push_back(std::move(w));
+      } else if (options.method == "network") {
+        throw Error("segment.method = network: " + model.why);
+      } else {
+        result.warnings.push_back("geometric segmenter used: " + model.why);
+      }
+    }
+    if (labels.empty()) {
+      segment::MapLabels labelled;
+      try {
+        labelled = segment::LabelMap(map, options);
+      } catch (const Error& e) {
+        throw Error(path + ": " + e.what());  // which file's labels were wrong
+      }
+      labels = std::move(labelled.labels);
+      result.metrics["labels_from"] = labelled.method == "geometric" ? std::string("geometric segmenter")
+                                                                     : segment::LabelSourceName(labelled.source);
+      if (labelled.method == "geometric") result.metrics["geometric_s"] = labelled.stats.elapsed_s;
+    }
     map.RemoveField("classification");
     std::vector<double>& field = map.AddField(kLabelField, FieldType::kUInt8);
     for (size_t i = 0; i < map.size(); ++i) field[i] = labels[i];

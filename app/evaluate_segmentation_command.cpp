@@ -1,0 +1,110 @@
+// `forestinv evaluate segmentation`: the network's per-point labels on
+// labelled scans, scored like SemanticKITTI; optionally the geometric
+// segmenter on the same points of a simulated survey.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "forestinv/core/error.hpp"
+#include "forestinv/core/semantic_class.hpp"
+#include "forestinv/pipeline/evaluate_segmentation.hpp"
+#include "forestinv/pipeline/network_labels.hpp"
+
+namespace forestinv::app {
+namespace {
+
+struct SegmentationArgs {
+  std::vector<std::string> sources;
+  std::string model;
+  int stride = 1;
+  std::string lidar_topic;
+  std::string kitti_classes;
+  bool geometric = false;
+  bool json = false;
+  int threads = 1;
+};
+
+nlohmann::json MetricsJson(const eval::SegmentationMetrics& m) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json iou = nlohmann::json::object();
+  for (int c = 1; c < kNumSemanticClasses; ++c) iou[SemanticClassName(static_cast<SemanticClass>(c))] = num(m.iou[c]);
+  return {{"iou", iou},
+          {"miou", num(m.miou)},
+          {"overall_accuracy", num(m.overall_accuracy)},
+          {"evaluated_points", m.evaluated_points},
+          {"ignored_points", m.ignored_points}};
+}
+
+int RunSegmentation(const SegmentationArgs& a) {
+  pipeline::SegmentationEvalJob job;
+  job.sources = a.sources;
+  job.model_path = a.model;
+  if (job.model_path.empty()) {
+    for (const std::string& dir : pipeline::ModelDirs()) {
+      const std::string p = dir + "/mid360.pt";
+      if (std::ifstream(p).good()) {
+        job.model_path = p;
+        break;
+      }
+    }
+    if (job.model_path.empty()) throw Error("evaluate segmentation: no --model given and no shipped mid360.pt found");
+  }
+  job.stride = a.stride;
+  job.input.lidar_topic = a.lidar_topic;
+  job.kitti_class_map = a.kitti_classes;
+  job.threads = a.threads;
+  job.fuse_on_truth_map = a.geometric;
+  const pipeline::SegmentationEvalResult r = pipeline::EvaluateNetworkOnScans(job);
+  nlohmann::json j = {{"model", job.model_path},
+                      {"scans", r.scans},
+                      {"ms_per_scan_median", r.ms_per_scan_median},
+                      {"ms_per_scan_p95", r.ms_per_scan_p95},
+                      {"network", MetricsJson(r.metrics)}};
+  eval::SegmentationMetrics geometric;
+  if (a.geometric) {
+    geometric = pipeline::EvaluateGeometricOnTruthMap(a.sources.front(), config::SegmentOptions{});
+    j["geometric_on_truth_map"] = MetricsJson(geometric);
+    j["network_fused_on_truth_map"] = MetricsJson(r.fused_metrics);
+  }
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << fmt::format("segmentation: {} scans labelled by {} ({:.1f} ms per scan median, {:.1f} p95)\n",
+                           r.scans, job.model_path, r.ms_per_scan_median, r.ms_per_scan_p95);
+  std::cout << r.metrics.Format();
+  if (a.geometric) {
+    std::cout << "\nnetwork labels of every scan fused on " << a.sources.front() << "/truth_map.pcd:\n"
+              << r.fused_metrics.Format();
+    std::cout << "\ngeometric segmenter on the same map:\n" << geometric.Format();
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddEvaluateSegmentationCommand(CLI::App* evaluate, int* exit_code) {
+  auto a = std::make_shared<SegmentationArgs>();
+  CLI::App* s = evaluate->add_subcommand(
+      "segmentation",
+      "Per-class IoU, mIoU and overall accuracy (SemanticKITTI definitions) of the range-image network on labelled "
+      "scans");
+  s->add_option("DATA", a->sources, "Labelled sources: `forestinv simulate` folders or SemanticKITTI sequences")
+      ->required();
+  s->add_option("--model", a->model, "Model file (default: the shipped mid360.pt)");
+  s->add_option("--stride", a->stride, "Every n-th scan")->capture_default_str()->check(CLI::PositiveNumber);
+  s->add_option("--lidar-topic", a->lidar_topic, "PointCloud2 topic of the survey logs");
+  s->add_option("--kitti-classes", a->kitti_classes, "SemanticKITTI label ids to classes: \"id:class,...\"");
+  s->add_flag("--map", a->geometric,
+              "One simulated source: also score the network's labels of all scans fused on its truth_map.pcd, and "
+              "the geometric segmenter on the same map");
+  s->add_option("-j,--threads", a->threads, "Network threads")->capture_default_str()->check(CLI::PositiveNumber);
+  s->add_flag("--json", a->json, "Print JSON instead of text");
+  s->callback([a, exit_code] { *exit_code = RunSegmentation(*a); });
+}
+
+}  // namespace forestinv::app

@@ -1,0 +1,49 @@
+#pragma once
+// `forestinv evaluate segmentation`: the range-image network's per-point
+// labels on labelled scans (labelled_scans.hpp) against their truth, with the
+// SemanticKITTI scores (eval/segmentation_metrics.hpp), and its speed. For a
+// simulated folder with truth_map.pcd (every scan's points placed with the
+// true poses) the geometric segmenter can be scored on the same points, the
+// baseline the network has to beat.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "forestinv/config/input_options.hpp"
+#include "forestinv/config/segment_options.hpp"
+#include "forestinv/eval/segmentation_metrics.hpp"
+
+namespace forestinv::pipeline {
+
+struct SegmentationEvalJob {
+  std::vector<std::string> sources;
+  std::string model_path;
+  int stride = 1;               // every n-th scan
+  config::InputOptions input;
+  std::string kitti_class_map;  // overrides, "id:class,..."
+  int threads = 1;
+  // One simulated source with truth_map.pcd: also score the fused map labels
+  // (needs every scan: stride 1, and no point dropped by range).
+  bool fuse_on_truth_map = false;
+  double fusion_voxel_m = 0.08, fusion_range_scale_m = 15.0;
+};
+
+struct SegmentationEvalResult {
+  eval::SegmentationMetrics metrics;  // per scan point, as labelled from its own scan
+  // With fuse_on_truth_map: every truth-map point labelled by the votes of all
+  // scans (segment/label_fusion.hpp) placed with the true poses — what the
+  // segment stage makes of a survey when the odometry is exact.
+  bool fused = false;
+  eval::SegmentationMetrics fused_metrics;
+  size_t scans = 0;
+  double ms_per_scan_median = 0, ms_per_scan_p95 = 0;
+};
+
+SegmentationEvalResult EvaluateNetworkOnScans(const SegmentationEvalJob& job);
+
+// The geometric segmenter on a simulated folder's truth_map.pcd against its
+// labels. Throws Error naming the folder when it has no truth map.
+eval::SegmentationMetrics EvaluateGeometricOnTruthMap(const std::string& sim_folder,
+                                                      const config::SegmentOptions& options);
+
+}  // namespace forestinv::pipeline
