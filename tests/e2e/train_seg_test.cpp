@@ -1,0 +1,71 @@
+// `forestinv train-seg` and `forestinv evaluate segmentation` as a user runs
+// them: a tiny network trained for two epochs on a simulated survey, the
+// model's record of how it was made, resuming, and the one-line errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "e2e_support.hpp"
+#include "forestinv/segment/range_model.hpp"
+
+namespace forestinv::e2e {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using testing::RunForestinv;
+
+constexpr const char* kTiny =
+    " --set train.rows=8 --set train.cols=64 --set train.crop_cols=32 --set 'train.widths=[8,8,8,8]'"
+    " --set train.batch_size=4 --threads 1";
+
+TEST(TrainSegTest, TrainsResumesAndEvaluatesATinyNetwork) {
+  testing::ScratchDir dir;
+  ASSERT_EQ(SimulateTinySurvey(dir / "sim", 3, 3.0), "");
+  const std::string model = dir / "tiny.pt";
+
+  auto r = RunForestinv("--quiet train-seg " + Quote(dir / "sim") + " --out " + Quote(model) + " --epochs 2" + kTiny);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(model));
+  EXPECT_FALSE(fs::exists(model + ".ckpt")) << "the checkpoint goes once training completes";
+  const segment::RangeModelMeta meta = segment::ReadRangeModelMeta(model);
+  EXPECT_EQ(meta.sensor, "mid360");
+  EXPECT_EQ(meta.spec.cols, 64);
+  EXPECT_THAT(meta.training["command"].get<std::string>(), HasSubstr("train-seg"));
+  EXPECT_EQ(meta.training["epochs"].size(), 2u);
+  EXPECT_GT(meta.training["train_images"].get<int>(), 5);
+  EXPECT_GT(meta.training["validation_images"].get<int>(), 0);
+
+  // Nothing to resume from: a clear error, and the model stays as it was.
+  r = RunForestinv("--quiet train-seg " + Quote(dir / "sim") + " --out " + Quote(model) + " --resume" + kTiny);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("tiny.pt.ckpt: no checkpoint to resume from"));
+  EXPECT_EQ(segment::ReadRangeModelMeta(model).training["epochs"].size(), 2u);
+
+  r = RunForestinv("evaluate segmentation " + Quote(dir / "sim") + " --model " + Quote(model) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto json = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  EXPECT_GT(json["scans"].get<int>(), 10);
+  EXPECT_GT(json["network"]["evaluated_points"].get<int64_t>(), 10000);
+  EXPECT_TRUE(json["network"]["miou"].is_number());
+}
+
+TEST(TrainSegTest, BadSourcesAndModelsAreOneLineErrors) {
+  testing::ScratchDir dir;
+  auto r = RunForestinv("train-seg " + Quote(dir.path().string()) + " --out " + Quote(dir / "m.pt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("not a labelled source"));
+  EXPECT_FALSE(fs::exists(dir / "m.pt"));
+  testing::WriteFile(dir / "junk.pt", "not a model");
+  r = RunForestinv("evaluate segmentation " + Quote(dir.path().string()) + " --model " + Quote(dir / "junk.pt"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("junk.pt: not a forestinv range-image model"));
+  r = RunForestinv("train-seg x --out m.pt --set train.cols=100");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("train.cols"));
+}
+
+}  // namespace
+}  // namespace forestinv::e2e
