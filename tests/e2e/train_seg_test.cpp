@@ -44,6 +44,27 @@ TEST(TrainSegTest, TrainsResumesAndEvaluatesATinyNetwork) {
   EXPECT_THAT(r.output, HasSubstr("tiny.pt.ckpt: no checkpoint to resume from"));
   EXPECT_EQ(segment::ReadRangeModelMeta(model).training["epochs"].size(), 2u);
 
+  // The segment stage with method network: every scan labelled, the votes
+  // fused into the odometry map, the model recorded in the manifest.
+  const std::string work = dir / "work";
+  const std::string extrinsic = " --set 'input.imu_from_lidar_xyz_qxyzw=[0,0,0.1,0,0,0,1]'";
+  r = RunForestinv("--quiet odometry " + Quote(dir / "sim/survey.bag") + " --work " + Quote(work) + extrinsic);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunForestinv("--quiet segment --work " + Quote(work) + extrinsic + " --set segment.method=network --set " +
+                   Quote("segment.model=" + model));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto manifest = nlohmann::json::parse(testing::ReadFile(work + "/manifest.json"));
+  const auto& metrics = manifest["stages"]["segment"]["metrics"];
+  EXPECT_EQ(metrics["labels_from"], "range-image network");
+  EXPECT_GT(metrics["network"]["scans_labelled"].get<int>(), 10);
+  EXPECT_EQ(metrics["network"]["model"], model);
+  EXPECT_LT(metrics["network"]["map_points_unvoted"].get<int64_t>(), metrics["points"].get<int64_t>() / 100);
+  // A model for another sensor is refused, naming both.
+  r = RunForestinv("--quiet segment --work " + Quote(work) + extrinsic +
+                   " --set segment.method=network --set segment.sensor=vlp16 --set " + Quote("segment.model=" + model));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("model is for sensor mid360, but the log's sensor is vlp16"));
+
   r = RunForestinv("evaluate segmentation " + Quote(dir / "sim") + " --model " + Quote(model) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto json = nlohmann::json::parse(r.output.substr(r.output.find('{')));

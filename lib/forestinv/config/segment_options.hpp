@@ -8,11 +8,13 @@
 namespace forestinv::config {
 
 struct SegmentOptions {
-  // "auto": for a survey log, the range-image network when a model for its
-  // sensor is found, else geometric; for a map, the cloud's own labels when it
-  // has a `label` field or a LAS classification with real classes in it, else
-  // geometric. "network" (survey logs only; an error without a model),
-  // "geometric", "labels" (an error when the cloud has none).
+  // "auto": the cloud's own labels when it has a `label` field or a LAS
+  // classification with real classes in it, else geometric. "network": the
+  // range-image network on the scans of a survey log (an error for a map
+  // input or without a model). "geometric"; "labels" (an error when the cloud
+  // has none). auto does not pick the network yet: on held-out simulated
+  // surveys the shipped model's fused trunk IoU is below the geometric
+  // segmenter's (models/README.md), and auto takes the better of the two.
   std::string method = "auto";
 
   // --- Range-image network (survey logs) ---
@@ -101,7 +103,7 @@ struct SegmentOptions {
   template <class V>
   void Visit(V& v) {
     v("method", method,
-      "auto | network | geometric | labels (auto: a log's network model, else a map's own labels, else geometric)");
+      "auto | network | geometric | labels (auto: the cloud's own labels, else geometric)");
     v("model", model, "range-image model file; empty = the shipped models/<sensor>.pt");
     v("sensor", sensor, "the log's sensor for the shipped model: auto | mid360 | vlp16 | os1-64 | ...");
     v("network_scan_stride", network_scan_stride, "label every n-th scan with the network (1 = all)");

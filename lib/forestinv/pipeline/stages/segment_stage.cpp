@@ -54,7 +54,7 @@ class SegmentStage : public Stage {
   std::vector<std::string> Outputs() const override { return {"segment/map.pcd"}; }
   nlohmann::json Params(const config::Config& config) const override {
     nlohmann::json params = {{"segment", config.ToJson()["segment"]}};
-    if (config.segment.method == "auto" || config.segment.method == "network") {
+    if (config.segment.method == "network") {
       params["models"] = ModelFingerprints(config.segment);
     }
     return params;
@@ -62,9 +62,9 @@ class SegmentStage : public Stage {
   int Version() const override { return 2; }  // 2: the range-image network on survey logs
 
   StageResult Run(const StageContext& context) const override {
-    // A survey log's map is the odometry's, labelled through its scans by the
-    // network (or, without a model, by the geometric segmenter); a map input
-    // keeps its own labels or gets the geometric segmenter's.
+    // A survey log's map is the odometry's, labelled by the geometric
+    // segmenter or (method network) through its scans by the network; a map
+    // input keeps its own labels or gets the geometric segmenter's.
     const std::string path =
         context.input_kind == InputKind::kMap ? context.log_path : context.InputPath(kOdometryMap);
     const config::SegmentOptions& options = context.config->segment;
@@ -82,21 +82,16 @@ class SegmentStage : public Stage {
 
     StageResult result;
     std::vector<uint8_t> labels;
-    if (context.input_kind == InputKind::kSurveyLog && options.method != "geometric" && options.method != "labels") {
+    if (context.input_kind == InputKind::kSurveyLog && options.method == "network") {
       const ModelChoice model = FindSegmentationModel(*context.config, context.log_path);
-      if (!model.path.empty()) {
-        const auto trajectory = io::ReadTum(context.InputPath(kTrajectory));
-        NetworkLabels n = LabelMapWithNetwork(map, context.log_path, trajectory, *context.config, model,
-                                              context.threads);
-        labels = std::move(n.labels);
-        result.metrics["labels_from"] = "range-image network";
-        result.metrics["network"] = n.metrics;
-        for (auto& w : n.warnings) result.warnings.push_back(std::move(w));
-      } else if (options.method == "network") {
-        throw Error("segment.method = network: " + model.why);
-      } else {
-        result.warnings.push_back("geometric segmenter used: " + model.why);
-      }
+      if (model.path.empty()) throw Error("segment.method = network: " + model.why);
+      const auto trajectory = io::ReadTum(context.InputPath(kTrajectory));
+      NetworkLabels n =
+          LabelMapWithNetwork(map, context.log_path, trajectory, *context.config, model, context.threads);
+      labels = std::move(n.labels);
+      result.metrics["labels_from"] = "range-image network";
+      result.metrics["network"] = n.metrics;
+      for (auto& w : n.warnings) result.warnings.push_back(std::move(w));
     }
     if (labels.empty()) {
       segment::MapLabels labelled;
