@@ -27,6 +27,10 @@ forestinv_test_module(report forestinv_report forestinv_pipeline)
 forestinv_test_module(eval forestinv_eval forestinv_pipeline)
 forestinv_test_module(pipeline forestinv_pipeline)
 forestinv_test_module(e2e forestinv_pipeline)
+# The fault catalogue (issue 9): damaged inputs, files and runs end to end.
+forestinv_test_module(faults forestinv_pipeline)
+# Replays every crashing input the fuzzers found (tests/fuzz/regressions/).
+forestinv_test_module(fuzz forestinv_fuzz_targets)
 
 # The batch workflow's merge step (scripts/batch/merge_inventory.py): plain Python, no PyPI.
 find_package(Python3 COMPONENTS Interpreter)
