@@ -117,25 +117,62 @@ BagConnection ParseConnection(const Fields& header, const uint8_t* data, uint32_
   return c;
 }
 
-std::string Decompress(const std::string& compression, std::vector<uint8_t>& in, std::vector<uint8_t>* out) {
+// No LZ4 block expands more than 255 times (each extra byte of a match length
+// adds at most 255 bytes of output), plus room for the frame around it. A
+// chunk header that declares more is damaged, and trusting it would allocate
+// up to 4 GiB for a few bytes of file.
+constexpr uint64_t kLz4MaxRatio = 255;
+constexpr uint64_t kLz4FrameSlack = 64 * 1024;
+
+// bzip2 has no such bound (runs of equal bytes compress almost without
+// limit), so its output grows as the stream produces it, up to the declared size.
+std::string DecompressBz2(std::vector<uint8_t>& in, uint32_t declared, std::vector<uint8_t>* out) {
+  bz_stream s{};
+  if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) return "bz2 init failed";
+  s.next_in = reinterpret_cast<char*>(in.data());
+  s.avail_in = unsigned(in.size());
+  out->resize(std::min<uint64_t>(declared, std::max<uint64_t>(1 << 20, 4 * in.size())));
+  uint64_t produced = 0;
+  int rc = BZ_OK;
+  while (rc == BZ_OK) {
+    if (produced == out->size()) {
+      if (out->size() == declared) break;  // full, yet the stream goes on
+      out->resize(std::min<uint64_t>(declared, 2 * out->size()));
+    }
+    s.next_out = reinterpret_cast<char*>(out->data() + produced);
+    s.avail_out = unsigned(out->size() - produced);
+    rc = BZ2_bzDecompress(&s);
+    produced = out->size() - s.avail_out;
+    if (rc == BZ_OK && s.avail_in == 0 && s.avail_out > 0) break;  // input used up before the end
+  }
+  BZ2_bzDecompressEnd(&s);
+  if (rc != BZ_STREAM_END) return rc == BZ_OK ? "bz2 stream does not end where the chunk says" : "bz2 error " + std::to_string(rc);
+  if (produced != declared) return "decompressed size differs from the chunk header";
+  return "";
+}
+
+// Decompresses a chunk's data into `out` (`declared` bytes, from its header);
+// returns the reason when it cannot, before allocating what the header
+// cannot honestly hold.
+std::string Decompress(const std::string& compression, std::vector<uint8_t>& in, uint32_t declared,
+                       std::vector<uint8_t>* out) {
   if (compression == "none") {
-    if (in.size() != out->size()) return "uncompressed chunk size mismatch";
+    if (in.size() != declared) return "uncompressed chunk size mismatch";
     *out = in;
     return "";
   }
-  unsigned int out_size = unsigned(out->size());
-  char* src = reinterpret_cast<char*>(in.data());
-  char* dst = reinterpret_cast<char*>(out->data());
-  if (compression == "bz2") {
-    const int rc = BZ2_bzBuffToBuffDecompress(dst, &out_size, src, unsigned(in.size()), 0, 0);
-    if (rc != BZ_OK) return "bz2 error " + std::to_string(rc);
-  } else if (compression == "lz4") {
-    const int rc = roslz4_buffToBuffDecompress(src, unsigned(in.size()), dst, &out_size);
-    if (rc != ROSLZ4_OK) return "lz4 error " + std::to_string(rc);
-  } else {
-    return "unknown compression '" + compression + "'";
+  if (compression == "bz2") return DecompressBz2(in, declared, out);
+  if (compression != "lz4") return "unknown compression '" + compression + "'";
+  if (declared > kLz4MaxRatio * in.size() + kLz4FrameSlack) {
+    return "declares " + std::to_string(declared) + " bytes uncompressed from " + std::to_string(in.size()) +
+           ", more than LZ4 can expand to";
   }
-  if (out_size != out->size()) return "decompressed size differs from the chunk header";
+  out->assign(declared, 0);
+  unsigned int out_size = declared;
+  const int rc = roslz4_buffToBuffDecompress(reinterpret_cast<char*>(in.data()), unsigned(in.size()),
+                                             reinterpret_cast<char*>(out->data()), &out_size);
+  if (rc != ROSLZ4_OK) return "lz4 error " + std::to_string(rc);
+  if (out_size != declared) return "decompressed size differs from the chunk header";
   return "";
 }
 
@@ -233,9 +270,8 @@ void BagScanner::Scan() {
       chunk.compression = GetString(r.fields, "compression");
       Get(r.fields, "size", &chunk.uncompressed_size);
       compressed.resize(r.data_len);
-      bytes.assign(chunk.uncompressed_size, 0);
       std::string why = ReadAt(in, r.data_pos, r.data_len, compressed.data()) ? "" : "read error";
-      if (why.empty()) why = Decompress(chunk.compression, compressed, &bytes);
+      if (why.empty()) why = Decompress(chunk.compression, compressed, chunk.uncompressed_size, &bytes);
       if (!why.empty()) {
         stop_reason_ = "chunk at byte " + std::to_string(pos) + " unreadable (" + why + ")";
         break;
@@ -314,9 +350,9 @@ const std::vector<uint8_t>& BagScanner::ChunkBytes(uint32_t chunk) {
   if (cache_.size() >= kCachedChunks) cache_.pop_back();
   const Chunk& c = chunks_[chunk];
   std::vector<uint8_t> compressed(c.compressed_size);
-  std::vector<uint8_t> bytes(c.uncompressed_size);
+  std::vector<uint8_t> bytes;
   std::string why = ReadAt(file_, c.data_pos, c.compressed_size, compressed.data()) ? "" : "read error";
-  if (why.empty()) why = Decompress(c.compression, compressed, &bytes);
+  if (why.empty()) why = Decompress(c.compression, compressed, c.uncompressed_size, &bytes);
   // The first pass decompressed this chunk, so failing now means the file changed.
   if (!why.empty()) throw Error(path_ + ": chunk at byte " + std::to_string(c.data_pos) + ": " + why);
   cache_.push_front(Cached{chunk, std::move(bytes)});
