@@ -22,19 +22,36 @@ Message Deserialize(const RawBagMessage& m) {
   return msg;
 }
 
+// A serialized PointField takes at least 13 bytes (name length, offset,
+// datatype, count). roscpp's vector deserializer resizes to the stored count
+// before reading a byte, so a damaged count would allocate up to 4 G fields;
+// the count is checked against the bytes left first.
+constexpr uint32_t kMinPointFieldBytes = 13;
+
+std::vector<sensor_msgs::PointField> ReadFields(ser::IStream& s) {
+  uint32_t n = 0;
+  s.next(n);
+  if (n > s.getLength() / kMinPointFieldBytes) {
+    throw ser::StreamOverrunException(std::to_string(n) + " point fields in " + std::to_string(s.getLength()) +
+                                      " bytes");
+  }
+  std::vector<sensor_msgs::PointField> fields(n);
+  for (auto& f : fields) s.next(f);
+  return fields;
+}
+
 }  // namespace
 
 RawPointCloud2 ParsePointCloud2(const RawBagMessage& m) {
   ser::IStream s = StreamOf(m);
   std_msgs::Header header;
-  std::vector<sensor_msgs::PointField> fields;
   uint8_t is_bigendian = 0;
   uint32_t data_size = 0;
   RawPointCloud2 c;
   s.next(header);
   s.next(c.height);
   s.next(c.width);
-  s.next(fields);
+  const std::vector<sensor_msgs::PointField> fields = ReadFields(s);
   s.next(is_bigendian);
   s.next(c.point_step);
   s.next(c.row_step);
