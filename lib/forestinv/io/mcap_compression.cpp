@@ -72,10 +72,21 @@ void Decompressor::Decompress(const std::string& compression, const uint8_t* in,
   throw Error("unknown compression \"" + compression + "\" (MCAP defines none, zstd and lz4)");
 }
 
+uint64_t MaxDecompressedSize(const std::string& compression, uint64_t in_size) {
+  constexpr uint64_t kSlack = 1 << 17;  // frame headers, a last partial block
+  if (compression == "zstd") return in_size * ((uint64_t{128} << 10) / 4) + kSlack;
+  if (compression == "lz4") return in_size * 255 + kSlack;
+  return in_size;
+}
+
 std::vector<uint8_t> Decompressor::DecompressZstdFrame(const uint8_t* in, size_t in_size) {
   const unsigned long long size = ZSTD_getFrameContentSize(in, in_size);
   if (size == ZSTD_CONTENTSIZE_ERROR) throw Error("not zstd data");
   if (size == ZSTD_CONTENTSIZE_UNKNOWN) throw Error("zstd frame without its content size");
+  if (size > MaxDecompressedSize("zstd", in_size)) {
+    throw Error("zstd frame of " + std::to_string(in_size) + " bytes declares " + std::to_string(size) +
+                " bytes of content, more than zstd can expand to");
+  }
   std::vector<uint8_t> out(size);
   Decompress("zstd", in, in_size, out.data(), out.size());
   return out;

@@ -13,6 +13,11 @@ namespace forestinv::io {
 // Whether `name` is "", "zstd" or "lz4".
 bool IsKnownMcapCompression(const std::string& name);
 
+// The most `in_size` bytes of "", "zstd" or "lz4" data can decompress to: a
+// size declared beyond it is damage, checked before anything is allocated.
+// zstd: a 128 KiB block from a 4-byte RLE block; lz4: 255 bytes per byte.
+uint64_t MaxDecompressedSize(const std::string& compression, uint64_t in_size);
+
 // Holds the decompression contexts so that a reader reuses them chunk after chunk.
 class Decompressor {
  public:

@@ -53,6 +53,10 @@ McapReader::McapReader(const std::string& path)
     ::close(fd_);
     throw Error(path + ": cannot stat (" + std::strerror(errno) + ")");
   }
+  if (S_ISDIR(st.st_mode)) {
+    ::close(fd_);
+    throw Error(path + ": not an MCAP file (a directory)");
+  }
   size_ = uint64_t(st.st_size);
   if (size_ > 0) {
     void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
@@ -390,6 +394,10 @@ void McapReader::ScanRecords(const uint8_t* begin, const uint8_t* end, uint32_t 
 // mapping and the path, so it also runs on the prefetch thread.
 void McapReader::DecodeChunk(const McapChunk& c, Decompressor& decompressor, std::vector<uint8_t>* out) const {
   const std::string where = "chunk at byte " + std::to_string(c.record_pos);
+  if (c.uncompressed_size > MaxDecompressedSize(c.compression, c.compressed_size)) {
+    throw Error(path_ + ": " + where + ": declares " + std::to_string(c.uncompressed_size) + " bytes from " +
+                std::to_string(c.compressed_size) + " compressed, more than " + c.compression + " can expand to");
+  }
   out->resize(c.uncompressed_size);
   try {
     decompressor.Decompress(c.compression, map_ + c.records_pos, c.compressed_size, out->data(), out->size());
