@@ -131,7 +131,10 @@ PlyHeader ParseHeader(const std::string& path, std::ifstream& in) {
 // Hands out the body in pieces from a large buffer, so rows are not read one syscall each.
 class BinarySource {
  public:
-  BinarySource(std::ifstream& in, const std::string& path) : in_(in), path_(path), buffer_(kBlockBytes) {}
+  // `body_bytes`: what the file holds after the header, so that a damaged
+  // length never makes the buffer grow past the file.
+  BinarySource(std::ifstream& in, const std::string& path, uint64_t body_bytes)
+      : in_(in), path_(path), buffer_(std::min<uint64_t>(kBlockBytes, body_bytes)), left_(body_bytes) {}
 
   const char* Take(size_t n) {
     if (end_ - pos_ < n) Refill(n);
@@ -142,18 +145,21 @@ class BinarySource {
 
  private:
   void Refill(size_t n) {
+    if (n - (end_ - pos_) > left_) throw Error(path_ + ": PLY data ends early (truncated file?)");
     std::memmove(buffer_.data(), buffer_.data() + pos_, end_ - pos_);
     end_ -= pos_;
     pos_ = 0;
     if (buffer_.size() < n) buffer_.resize(n);
-    in_.read(buffer_.data() + end_, std::streamsize(buffer_.size() - end_));
+    in_.read(buffer_.data() + end_, std::streamsize(std::min<uint64_t>(buffer_.size() - end_, left_)));
     end_ += size_t(in_.gcount());
+    left_ -= uint64_t(in_.gcount());
     if (end_ < n) throw Error(path_ + ": PLY data ends early (truncated file?)");
   }
 
   std::ifstream& in_;
   const std::string& path_;
   std::vector<char> buffer_;
+  uint64_t left_;  // bytes of the file not read yet
   size_t pos_ = 0, end_ = 0;
 };
 
@@ -170,6 +176,7 @@ double LoadPly(FieldType type, const char* p, bool swap) {
 class AsciiSource {
  public:
   AsciiSource(std::string text, const std::string& path) : text_(std::move(text)), path_(path) {}
+  size_t size() const { return text_.size(); }
 
   double Next() {
     const char* end = text_.data() + text_.size();
@@ -196,6 +203,26 @@ class AsciiSource {
   size_t pos_ = 0;
 };
 
+// The fewest bytes one row of `element` can take: binary, its scalars and
+// list counts; ascii, one digit and a separator per value.
+uint64_t MinRowBytes(const PlyElement& element, PlyEncoding encoding) {
+  uint64_t bytes = 0;
+  for (const PlyProperty& p : element.properties) {
+    if (encoding == PlyEncoding::kAscii) bytes += 2;
+    else bytes += uint64_t(FieldTypeSize(p.is_list ? p.count_type : p.type));
+  }
+  return bytes;
+}
+
+// A list's length as stored (any numeric type): a whole number no larger than
+// the bytes that could hold its items.
+int64_t ListLength(double count, uint64_t limit, const std::string& path, const std::string& element) {
+  if (!(count >= 0) || count > double(limit) || count != std::floor(count)) {
+    throw Error(path + ": bad PLY list length " + std::to_string(count) + " in element '" + element + "'");
+  }
+  return int64_t(count);
+}
+
 }  // namespace
 
 PointCloud ReadPly(const std::string& path) {
@@ -207,6 +234,16 @@ PointCloud ReadPly(const std::string& path) {
                                       [](const PlyElement& e) { return e.name == "vertex"; });
   if (vertex_it == header.elements.end()) throw Error(path + ": PLY file has no vertex element");
   const PlyElement& vertex = *vertex_it;
+  // The count is checked against the file before anything is allocated for it.
+  std::error_code ec;
+  const uint64_t file_size = std::filesystem::file_size(path, ec);
+  const uint64_t body_bytes = file_size > header.body_offset ? file_size - header.body_offset : 0;
+  const uint64_t row_bytes = MinRowBytes(vertex, header.encoding);
+  if (row_bytes > 0 && vertex.count > body_bytes / row_bytes) {
+    throw Error(path + ": PLY header says " + std::to_string(vertex.count) + " vertices of at least " +
+                std::to_string(row_bytes) + " bytes but " + std::to_string(body_bytes) +
+                " bytes follow the header (truncated file?)");
+  }
 
   // Where each vertex property goes: -1 skipped, 0–2 x/y/z, 3+ field index + 3.
   PointCloud cloud;
@@ -254,7 +291,8 @@ PointCloud ReadPly(const std::string& path) {
           double v = source.Next();
           if (p.type == FieldType::kFloat32) v = double(float(v));  // as a binary file would hold it
           if (p.is_list) {
-            for (int64_t item = 0; item < int64_t(v); ++item) source.Next();
+            const int64_t items = ListLength(v, source.size(), path, element.name);
+            for (int64_t item = 0; item < items; ++item) source.Next();
           } else if (is_vertex) {
             store(row, target[k], v);
           }
@@ -266,7 +304,7 @@ PointCloud ReadPly(const std::string& path) {
   }
 
   const bool swap = header.encoding == PlyEncoding::kBinaryBigEndian;
-  BinarySource source(in, path);
+  BinarySource source(in, path, body_bytes);
   for (const PlyElement& element : header.elements) {
     const bool is_vertex = &element == &vertex;
     for (uint64_t row = 0; row < element.count; ++row) {
@@ -274,8 +312,7 @@ PointCloud ReadPly(const std::string& path) {
         const PlyProperty& p = element.properties[k];
         if (p.is_list) {
           const double count = LoadPly(p.count_type, source.Take(size_t(FieldTypeSize(p.count_type))), swap);
-          if (count < 0) throw Error(path + ": negative PLY list length in element '" + element.name + "'");
-          source.Take(size_t(count) * size_t(FieldTypeSize(p.type)));
+          source.Take(size_t(ListLength(count, body_bytes, path, element.name)) * size_t(FieldTypeSize(p.type)));
         } else {
           const char* bytes = source.Take(size_t(FieldTypeSize(p.type)));
           if (is_vertex) store(row, target[k], LoadPly(p.type, bytes, swap));
