@@ -1,6 +1,7 @@
 #include "forestinv/io/pcd.hpp"
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
 #include <algorithm>
@@ -88,10 +89,16 @@ PointCloud ReadPcd(const std::string& path) {
   Eigen::Quaternionf orientation;
   int version = 0;
   pcl::PCDReader reader;
+  // PCL prints its own complaints; the Error below is the one line a user sees.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   // The VIEWPOINT (origin, orientation) is not applied, as in PCL itself: the
   // points are taken as stored.
   if (reader.read(path, blob, origin, orientation, version) < 0) {
-    throw Error(path + ": not a readable PCD file (PCL's reader failed; see its message above)");
+    throw Error(path + ": not a readable PCD file (PCL's reader failed on its data)");
+  }
+  if (blob.data.size() < size_t(blob.row_step) * blob.height ||
+      size_t(blob.point_step) * blob.width > blob.row_step) {
+    throw Error(path + ": PCD data shorter than its header says (" + std::to_string(blob.data.size()) + " bytes)");
   }
 
   PointCloud cloud;

@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/io/cloud_file.hpp"
+#include "forestinv/io/pcd_header.hpp"
 
 namespace forestinv::io {
 namespace {
@@ -17,13 +17,7 @@ namespace {
 constexpr size_t kGrain = 1 << 14;
 constexpr size_t kBlockBytes = size_t{8} << 20;
 
-struct HeaderField {
-  std::string name;
-  char type = 'F';
-  int size = 4;
-  int count = 1;
-  size_t offset = 0;
-};
+using HeaderField = PcdHeaderField;
 
 // The storage type of a PCD (TYPE, SIZE) pair; 64-bit integers become float64.
 bool FieldTypeOf(char type, int size, FieldType* out) {
@@ -69,78 +63,22 @@ void ConvertColumn(const HeaderField& f, size_t offset, const char* data, size_t
   }
 }
 
-std::vector<std::string> Words(const std::string& line) {
-  std::istringstream in(line);
-  std::vector<std::string> words;
-  for (std::string w; in >> w;) words.push_back(w);
-  return words;
-}
-
 }  // namespace
 
 bool ReadBinaryPcd(const std::string& path, PointCloud* cloud) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::vector<HeaderField> fields;
-  size_t width = 0, height = 1, points = 0;
-  bool have_points = false;
-  std::vector<std::string> sizes, types, counts;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> w = Words(line);
-    if (w.empty()) continue;
-    const std::vector<std::string> rest(w.begin() + 1, w.end());
-    try {
-      if (w[0] == "FIELDS") {
-        for (const auto& name : rest) fields.push_back({name});
-      } else if (w[0] == "SIZE") {
-        sizes = rest;
-      } else if (w[0] == "TYPE") {
-        types = rest;
-      } else if (w[0] == "COUNT") {
-        counts = rest;
-      } else if (w[0] == "WIDTH" && rest.size() == 1) {
-        width = std::stoull(rest[0]);
-      } else if (w[0] == "HEIGHT" && rest.size() == 1) {
-        height = std::stoull(rest[0]);
-      } else if (w[0] == "POINTS" && rest.size() == 1) {
-        points = std::stoull(rest[0]);
-        have_points = true;
-      } else if (w[0] == "DATA") {
-        if (rest.size() != 1 || rest[0] != "binary") return false;
-        break;
-      }
-    } catch (const std::exception&) {
-      return false;  // a number PCL may still make sense of
-    }
-  }
-  if (!in || fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
-      (!counts.empty() && counts.size() != fields.size()) || !have_points || points != width * height) {
-    return false;
-  }
-  size_t stride = 0;
-  for (size_t k = 0; k < fields.size(); ++k) {
-    HeaderField& f = fields[k];
-    try {
-      f.size = std::stoi(sizes[k]);
-      f.count = counts.empty() ? 1 : std::stoi(counts[k]);
-    } catch (const std::exception&) {
-      return false;
-    }
-    f.type = types[k].size() == 1 ? types[k][0] : '?';
+  const PcdHeader header = ReadPcdHeader(path);
+  if (header.data != "binary") return false;
+  for (const HeaderField& f : header.fields) {
     FieldType t;
-    if (f.count < 1 || !FieldTypeOf(f.type, f.size, &t)) return false;
-    f.offset = stride;
-    stride += static_cast<size_t>(f.size) * f.count;
+    if (!FieldTypeOf(f.type, f.size, &t)) {
+      throw Error(path + ": bad PCD header: TYPE " + f.type + " SIZE " + std::to_string(f.size) + " of " + f.name);
+    }
   }
-  const std::streamoff data_start = in.tellg();
-  in.seekg(0, std::ios::end);
-  const std::streamoff file_size = in.tellg();
-  if (data_start < 0 || static_cast<size_t>(file_size - data_start) < points * stride) {
-    throw Error(path + ": truncated PCD: " + std::to_string(points) + " points of " + std::to_string(stride) +
-                " bytes need " + std::to_string(points * stride) + " bytes of data, the file has " +
-                std::to_string(file_size - data_start));
-  }
+  const std::vector<HeaderField>& fields = header.fields;
+  const size_t points = header.points, stride = header.stride;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open for reading");
+  const std::streamoff data_start = std::streamoff(header.data_start);
   // Columns first, then the data block by block: the file's bytes never sit
   // in memory whole next to the cloud they become.
   PointCloud out;

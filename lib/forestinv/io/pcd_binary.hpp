@@ -10,10 +10,11 @@
 
 namespace forestinv::io {
 
-// Reads `path` into `cloud` and returns true when it is a binary PCD this
-// reader handles; false (cloud untouched) for any other DATA kind or a header
-// it does not understand, so the caller can try PCL. Throws Error naming the
-// file when a binary PCD is truncated or lacks x, y or z.
+// Reads `path` into `cloud` and returns true when it is a binary PCD; false
+// (cloud untouched) for ascii and binary_compressed, whose header has then
+// been checked (ReadPcdHeader) for PCL to read the data. Throws Error naming
+// the file when the header is damaged, the data cut short, or x, y or z
+// missing.
 bool ReadBinaryPcd(const std::string& path, PointCloud* cloud);
 
 }  // namespace forestinv::io
