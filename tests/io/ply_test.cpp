@@ -205,7 +205,10 @@ TEST(Ply, ReportsBadFiles) {
   std::string cut = ReadFile(dir / "full.ply");
   cut.resize(cut.size() - 5);
   WriteFile(dir / "cut.ply", cut);
-  EXPECT_EQ(ErrorOf(dir / "cut.ply"), dir / "cut.ply" + ": PLY data ends early (truncated file?)");
+  // Caught from the header's vertex count and the file's size, before reading.
+  const std::string cut_error = ErrorOf(dir / "cut.ply");
+  const std::string expected = dir / "cut.ply" + ": PLY data ends early (truncated file?): the header says 1000";
+  EXPECT_EQ(cut_error.rfind(expected, 0), 0u) << cut_error;
   WritePly(dir / "full_ascii.ply", FieldZoo(), PlyEncoding::kAscii);
   std::string cut_ascii = ReadFile(dir / "full_ascii.ply");
   cut_ascii.resize(cut_ascii.size() / 2);
