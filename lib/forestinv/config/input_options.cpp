@@ -31,6 +31,14 @@ bool InputOptions::Check(std::string* why) const {
     *why = "min_range_m: must be >= 0";
     return false;
   }
+  if (max_points_per_scan < 1) {
+    *why = "max_points_per_scan: must be >= 1";
+    return false;
+  }
+  if (!(min_imu_rate_hz >= 0)) {
+    *why = "min_imu_rate_hz: must be >= 0";
+    return false;
+  }
   return true;
 }
 

@@ -32,6 +32,14 @@ struct InputOptions {
   bool allow_truncated = false;
   // Skip (and count) scans with no valid points instead of failing.
   bool skip_empty_scans = false;
+  // A scan of more points is refused before it is decoded (a whole map on the
+  // LiDAR topic, a damaged width): it bounds the memory one scan takes. The
+  // densest spinning LiDARs give under 0.7 million points a sweep.
+  int max_points_per_scan = 4'000'000;
+  // An IMU slower than this is an error: the odometry integrates it between
+  // and within scans, and at 10 Hz it cannot follow a walking platform's
+  // turns (survey IMUs give 100-400 Hz). 0 turns the check off.
+  double min_imu_rate_hz = 25;
 
   template <class V>
   void Visit(V& v) {
@@ -47,6 +55,8 @@ struct InputOptions {
     v("min_range_m", min_range_m, "drop points closer than this to the sensor (m)");
     v("allow_truncated", allow_truncated, "process the readable part of a truncated log");
     v("skip_empty_scans", skip_empty_scans, "skip scans with no valid points instead of failing");
+    v("max_points_per_scan", max_points_per_scan, "refuse scans with more points than this (bounds memory)");
+    v("min_imu_rate_hz", min_imu_rate_hz, "an IMU slower than this is an error (Hz; 0: no check)");
   }
   bool Check(std::string* why) const;
 };

@@ -140,6 +140,7 @@ class MessageLogReader : public SurveyReader {
     o.point_time = options_.point_time;
     o.min_range_m = options_.min_range_m;
     o.time_layout = time_layout_;
+    o.max_points = uint64_t(options_.max_points_per_scan);
     return o;
   }
 
@@ -183,13 +184,14 @@ class MessageLogReader : public SurveyReader {
     backend_->Start({summary_.imu_topic});
     std::vector<Eigen::Vector3d> accel, gyro;
     RawBagMessage m;
-    int64_t first_ns = 0;
+    int64_t first_ns = 0, last_stamp_ns = 0;
     try {
       while (backend_->Next(&m)) {
         if (accel.empty()) first_ns = m.receive_ns;
         if (m.receive_ns - first_ns > kImuProbeNs) break;
         const ImuSample imu = Parsed(m, codec_.imu);
         if (accel.empty()) first_imu_stamp_ns_ = imu.stamp_ns;
+        last_stamp_ns = imu.stamp_ns;
         accel.push_back(imu.accel_m_s2);
         gyro.push_back(imu.gyro_rad_s);
       }
@@ -198,6 +200,7 @@ class MessageLogReader : public SurveyReader {
       accel_to_ms2_ = AccelUnitToMs2(r.unit);
       summary_.imu_accel_unit = AccelUnitName(r.unit);
       summary_.imu_gravity_norm = r.gravity_norm;
+      CheckImuRate(accel.size(), last_stamp_ns);
     } catch (const std::exception& e) {
       const std::string what = dynamic_cast<const Error*>(&e)
                                    ? e.what()
@@ -205,6 +208,21 @@ class MessageLogReader : public SurveyReader {
       summary_.warnings.push_back(what);
       if (problem_.empty()) problem_ = what;
     }
+  }
+
+  // The rate over the probe's header stamps; a slow IMU fails here, with the
+  // rate, rather than later as an odometry that cannot keep up.
+  void CheckImuRate(size_t samples, int64_t last_stamp_ns) const {
+    if (options_.min_imu_rate_hz <= 0 || samples < 3 || !first_imu_stamp_ns_) return;
+    const double span_s = (last_stamp_ns - *first_imu_stamp_ns_) * 1e-9;
+    if (span_s <= 0) return;  // stamps going backwards are CheckOrder's to report
+    const double rate_hz = double(samples - 1) / span_s;
+    if (rate_hz >= options_.min_imu_rate_hz) return;
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), ": IMU at %.1f Hz, slower than input.min_imu_rate_hz = %g", rate_hz,
+                  options_.min_imu_rate_hz);
+    throw Error(summary_.path + ": " + summary_.imu_topic + buf +
+                " (the odometry integrates it between scans); set input.imu_topic=none to run LiDAR-only");
   }
 
   // A LiDAR stamping with its own clock (time since boot, or PTP without a
@@ -236,6 +254,15 @@ class MessageLogReader : public SurveyReader {
     int64_t last_stamp_ns = 0;
   };
 
+  // A message with the header stamp of the one before it on its topic is a
+  // copy (a recorder or a bag merge that stored it twice): dropped, counted.
+  bool IsDuplicate(const RawBagMessage& m, int64_t stamp_ns) {
+    const auto it = topic_state_.find(*m.topic);
+    if (it == topic_state_.end() || it->second.count == 0 || it->second.last_stamp_ns != stamp_ns) return false;
+    ++stats_.duplicate_messages;
+    return true;
+  }
+
   // Checks the order of header stamps on one topic; returns the message index.
   uint64_t CheckOrder(const RawBagMessage& m, int64_t stamp_ns, bool is_imu) {
     TopicState& t = topic_state_[*m.topic];
@@ -263,12 +290,14 @@ class MessageLogReader : public SurveyReader {
       out.kind = LogMessage::Kind::kImu;
       out.imu = Parsed(m, codec_.imu);
       out.stamp_ns = out.imu.stamp_ns;
+      if (IsDuplicate(m, out.stamp_ns)) return true;
       CheckOrder(m, out.stamp_ns, true);
       out.imu.accel_m_s2 *= accel_to_ms2_;
     } else {
       out.kind = LogMessage::Kind::kGnss;
       out.gnss = Parsed(m, codec_.nav_sat_fix);
       out.stamp_ns = out.gnss.stamp_ns;
+      if (IsDuplicate(m, out.stamp_ns)) return true;
       CheckOrder(m, out.stamp_ns, false);
     }
     newest_ns_ = std::max(newest_ns_, out.stamp_ns);
@@ -279,6 +308,7 @@ class MessageLogReader : public SurveyReader {
   // False when the scan is skipped (empty and skip_empty_scans).
   bool PullScan(const RawBagMessage& m, LogMessage* out) {
     const RawPointCloud2 raw = Parsed(m, codec_.point_cloud2);
+    if (IsDuplicate(m, raw.stamp_ns)) return false;
     const uint64_t index = CheckOrder(m, raw.stamp_ns, false);
     const std::string where = Where(m, index, raw.stamp_ns);
     PointCloud2DecodeResult r = DecodePointCloud2(raw, DecodeOptions(), where);

@@ -95,7 +95,9 @@ void CheckLayout(const RawPointCloud2& cloud, const std::string& where) {
     }
   }
   const uint64_t row_bytes = uint64_t(cloud.width) * cloud.point_step;
-  if (cloud.height > 1 && cloud.row_step < row_bytes) {
+  // One row needs no row_step to be read, and some drivers leave it 0 then;
+  // any other row_step shorter than its row contradicts the layout.
+  if (cloud.row_step < row_bytes && !(cloud.height == 1 && cloud.row_step == 0)) {
     throw Error(where + ": PointCloud2 row_step " + std::to_string(cloud.row_step) +
                 " is smaller than width * point_step = " + std::to_string(row_bytes));
   }
@@ -118,6 +120,11 @@ const char* PointFieldCodeName(uint8_t datatype) {
 PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
                                           const PointCloud2DecodeOptions& options, const std::string& where) {
   CheckLayout(cloud, where);
+  const uint64_t num_points = uint64_t(cloud.width) * cloud.height;
+  if (options.max_points > 0 && num_points > options.max_points) {
+    throw Error(where + ": scan of " + std::to_string(num_points) + " points exceeds input.max_points_per_scan = " +
+                std::to_string(options.max_points) + " (a whole map on the LiDAR topic?); raise it to read such scans");
+  }
   const RawPointField* fx = FindRawField(cloud, "x");
   const RawPointField* fy = FindRawField(cloud, "y");
   const RawPointField* fz = FindRawField(cloud, "z");

@@ -68,6 +68,8 @@ struct PointCloud2DecodeOptions {
   // The layout found on an earlier scan of the same topic: reused so that every
   // scan is read the same way (a sweep with constant time cannot flip the unit).
   std::optional<PointTimeLayout> time_layout;
+  // A cloud of more points is refused before it is decoded (input.max_points_per_scan); 0: no limit.
+  uint64_t max_points = 0;
 };
 
 struct PointCloud2DecodeResult {

@@ -64,6 +64,7 @@ struct ReadStats {
   uint64_t dropped_invalid_points = 0;  // NaN / inf, dropped and counted
   uint64_t dropped_near_points = 0;     // closer than min_range_m
   uint64_t skipped_empty_scans = 0;
+  uint64_t duplicate_messages = 0;      // same topic and header stamp as the one before: dropped
   bool truncated = false;               // read stopped at a truncation (allow_truncated)
   std::string truncation;               // how far it read, for the log
 };
