@@ -1,5 +1,6 @@
 #include "forestinv/config/config.hpp"
 
+#include <filesystem>
 #include <fstream>
 
 #include "forestinv/config/sectioned_config.hpp"
@@ -45,6 +46,8 @@ void ApplyOverrideTo(const std::string& assignment, const nlohmann::json& defaul
 }
 
 nlohmann::json ReadConfigFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": cannot read config file: it is a directory");
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot open config file");
   try {
