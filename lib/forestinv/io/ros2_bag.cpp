@@ -204,7 +204,9 @@ Ros2BagBackend::Ros2BagBackend(const std::string& path) : path_(path) {
       if (files.empty()) throw Error(yaml.string() + ": relative_file_paths lists no files");
       for (const auto& f : files) {
         if (!fs::is_regular_file(dir / f, ec)) {
-          throw Error(yaml.string() + ": lists " + f + ", which is missing from " + dir.string());
+          throw Error(yaml.string() + ": lists " + f + ", which is " +
+                      (fs::is_directory(dir / f, ec) ? "a directory, not a file, in " : "missing from ") +
+                      dir.string());
         }
       }
     } else {

@@ -421,8 +421,13 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
                            "frame is the first scan's body frame (not levelled)");
   }
   if (result.trajectory.empty()) {
+    // A LiDAR on another clock is the usual cause; the reader has said so.
+    std::string cause;
+    for (const auto& w : reader.Summary().warnings) {
+      if (w.find("input.lidar_time_offset_s") != std::string::npos) cause = "; " + w;
+    }
     throw Error("odometry: " + reader.Summary().path + ": no scan after the IMU initialisation (" +
-                std::to_string(result.scans_before_init) + " scans before it)");
+                std::to_string(result.scans_before_init) + " scans before it)" + cause);
   }
   return result;
 }
