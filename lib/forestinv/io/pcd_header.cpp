@@ -50,6 +50,14 @@ PcdHeader ReadPcdHeader(const std::string& path) {
     }
     read += line.size() + 1;
     if (line.empty() || line[0] == '#') continue;
+    // PCL splits header lines at spaces, tabs and CRs only: a line of other
+    // control characters (a vertical tab, say) that reads as blank here
+    // crashed pcl::PCDReader (pcd_fuzz). A header is printable text.
+    for (const char ch : line) {
+      if ((static_cast<unsigned char>(ch) < 0x20 && ch != '\t' && ch != '\r') || ch == 0x7f) {
+        throw bad("control character " + std::to_string(int(static_cast<unsigned char>(ch))) + " in a header line");
+      }
+    }
     const std::vector<std::string> w = Words(line);
     if (w.empty()) continue;
     const std::vector<std::string> rest(w.begin() + 1, w.end());
