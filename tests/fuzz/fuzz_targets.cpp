@@ -56,6 +56,8 @@ void DecodeAll(const io::RawPointCloud2& cloud, const std::string& point_time) {
   options.point_time = point_time;
   const io::PointCloud2DecodeResult r = io::DecodePointCloud2(cloud, options, "fuzz");
   r.scan.cloud.CheckConsistent();
+  // As the reader does (message_log_reader.cpp, PullScan) unless input.skip_empty_scans.
+  if (r.scan.cloud.empty()) throw Error("fuzz: scan has no valid points");
 }
 
 }  // namespace

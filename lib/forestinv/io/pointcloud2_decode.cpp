@@ -177,7 +177,10 @@ PointCloud2DecodeResult DecodePointCloud2(const RawPointCloud2& cloud,
   if (time_out) time_out->resize(n);
   const double min_range2 = options.min_range_m * options.min_range_m;
   size_t kept = 0;
-  for (uint32_t r = 0; r < cloud.height; ++r) {
+  // A cloud of width 0 has no points whatever its height (4 billion empty
+  // rows took seconds; cdr_messages_fuzz timeout) and no row to point into.
+  const uint32_t rows = n == 0 ? 0 : cloud.height;
+  for (uint32_t r = 0; r < rows; ++r) {
     const uint8_t* row = cloud.data + size_t(r) * cloud.row_step;
     for (uint32_t c = 0; c < cloud.width; ++c) {
       const uint8_t* p = row + size_t(c) * cloud.point_step;
