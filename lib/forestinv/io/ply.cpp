@@ -240,9 +240,9 @@ PointCloud ReadPly(const std::string& path) {
   const uint64_t body_bytes = file_size > header.body_offset ? file_size - header.body_offset : 0;
   const uint64_t row_bytes = MinRowBytes(vertex, header.encoding);
   if (row_bytes > 0 && vertex.count > body_bytes / row_bytes) {
-    throw Error(path + ": PLY header says " + std::to_string(vertex.count) + " vertices of at least " +
-                std::to_string(row_bytes) + " bytes but " + std::to_string(body_bytes) +
-                " bytes follow the header (truncated file?)");
+    throw Error(path + ": PLY data ends early (truncated file?): the header says " + std::to_string(vertex.count) +
+                " vertices of at least " + std::to_string(row_bytes) + " bytes, " + std::to_string(body_bytes) +
+                " bytes follow it");
   }
 
   // Where each vertex property goes: -1 skipped, 0–2 x/y/z, 3+ field index + 3.
