@@ -41,14 +41,17 @@ TEST_P(FuzzRegressionTest, EveryKeptInputIsRefusedWithAnError) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegressionTest, ::testing::ValuesIn(FuzzTargets()),
-                         [](const auto& info) { return std::string(info.param.name); });
+std::string TargetName(const ::testing::TestParamInfo<FuzzTarget>& target) { return target.param.name; }
+
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegressionTest, ::testing::ValuesIn(FuzzTargets()), TargetName);
 
 TEST(FuzzRegressionFolderTest, EveryFolderNamesATarget) {
   std::set<std::string> names;
   for (const FuzzTarget& t : FuzzTargets()) names.insert(t.name);
   for (const auto& e : fs::directory_iterator(kRegressions)) {
-    if (e.is_directory()) EXPECT_TRUE(names.count(e.path().filename().string())) << e.path();
+    if (e.is_directory()) {
+      EXPECT_TRUE(names.count(e.path().filename().string())) << e.path();
+    }
   }
 }
 
