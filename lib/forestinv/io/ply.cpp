@@ -238,11 +238,18 @@ PointCloud ReadPly(const std::string& path) {
   std::error_code ec;
   const uint64_t file_size = std::filesystem::file_size(path, ec);
   const uint64_t body_bytes = file_size > header.body_offset ? file_size - header.body_offset : 0;
-  const uint64_t row_bytes = MinRowBytes(vertex, header.encoding);
-  if (row_bytes > 0 && vertex.count > body_bytes / row_bytes) {
-    throw Error(path + ": PLY data ends early (truncated file?): the header says " + std::to_string(vertex.count) +
-                " vertices of at least " + std::to_string(row_bytes) + " bytes, " + std::to_string(body_bytes) +
-                " bytes follow it");
+  // Every element up to the vertices is read row by row; a row of no
+  // properties still counts a byte here, so a huge count of empty rows is
+  // refused rather than looped over (ply_fuzz: 'element vertex 4000000000'
+  // with its properties mangled allocated 96 GB).
+  for (const PlyElement& element : header.elements) {
+    const uint64_t row_bytes = std::max<uint64_t>(1, MinRowBytes(element, header.encoding));
+    if (element.count > body_bytes / row_bytes) {
+      throw Error(path + ": PLY data ends early (truncated file?): the header says " +
+                  std::to_string(element.count) + " " + element.name + " rows of at least " +
+                  std::to_string(row_bytes) + " bytes, " + std::to_string(body_bytes) + " bytes follow it");
+    }
+    if (&element == &vertex) break;
   }
 
   // Where each vertex property goes: -1 skipped, 0–2 x/y/z, 3+ field index + 3.
