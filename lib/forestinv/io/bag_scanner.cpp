@@ -223,6 +223,57 @@ std::vector<std::string> ReadChunkCompressions(const std::string& path, const Ba
   return result;
 }
 
+std::string IndexProblem(const std::string& path, const BagFileHead& head) {
+  std::ifstream in(path, std::ios::binary);
+  FileRecord r;
+  struct Info {
+    uint64_t chunk_pos;
+    uint32_t connections;
+  };
+  std::vector<Info> infos;
+  uint32_t connections = 0;
+  for (uint64_t pos = head.index_pos; pos < head.file_size; pos = r.end) {
+    const std::string problem = ReadRecord(in, pos, head.file_size, &r);
+    if (!problem.empty()) return problem + " in the index at byte " + std::to_string(pos);
+    const uint8_t op = Op(r.fields);
+    Info info{0, 0};
+    if (op == kOpConnection) {
+      ++connections;
+    } else if (op == kOpChunkInfo && Get(r.fields, "chunk_pos", &info.chunk_pos) &&
+               Get(r.fields, "count", &info.connections)) {
+      infos.push_back(info);
+    } else {
+      return "unexpected record op " + std::to_string(int(op)) + " in the index at byte " + std::to_string(pos);
+    }
+  }
+  if (connections != head.conn_count || infos.size() != head.chunk_count) {
+    return "the index holds " + std::to_string(connections) + " connections and " + std::to_string(infos.size()) +
+           " chunks, the header says " + std::to_string(head.conn_count) + " and " + std::to_string(head.chunk_count);
+  }
+  for (const Info& info : infos) {
+    const std::string at = " at byte " + std::to_string(info.chunk_pos);
+    if (info.chunk_pos >= head.index_pos || !ReadRecord(in, info.chunk_pos, head.file_size, &r).empty() ||
+        Op(r.fields) != kOpChunk) {
+      return "chunk info points at no chunk" + at;
+    }
+    uint32_t declared = 0;
+    Get(r.fields, "size", &declared);
+    const std::string compression = GetString(r.fields, "compression");
+    const uint64_t bound = compression == "none" ? r.data_len
+                           : compression == "lz4" ? kLz4MaxRatio * r.data_len + kLz4FrameSlack
+                                                  : std::max<uint64_t>(uint64_t{64} << 20, 1000 * uint64_t(r.data_len));
+    if (declared > bound) return "chunk" + at + " declares " + std::to_string(declared) + " bytes uncompressed";
+    // rosbag reads one index data record per connection after the chunk.
+    uint64_t pos = r.end;
+    for (uint32_t k = 0; k < info.connections; ++k, pos = r.end) {
+      if (!ReadRecord(in, pos, head.file_size, &r).empty() || Op(r.fields) != kOpIndexData) {
+        return "chunk" + at + " lacks its index data records";
+      }
+    }
+  }
+  return "";
+}
+
 std::string CompressionSummary(const std::vector<std::string>& per_chunk) {
   const std::set<std::string> kinds(per_chunk.begin(), per_chunk.end());
   if (kinds.empty()) return "none";

@@ -39,6 +39,13 @@ BagFileHead ReadBagFileHead(const std::string& path);
 // and the chunk headers they point at (without reading chunk data).
 std::vector<std::string> ReadChunkCompressions(const std::string& path, const BagFileHead& head);
 
+// Why the index of a closed bag cannot be handed to rosbag_storage, which
+// trusts its lengths (a damaged connection record header made it allocate
+// 2.3 GB: rosbag_reader_fuzz); "" when every index record, chunk header and
+// chunk index record lies within the file and declares sizes its chunk can
+// hold.
+std::string IndexProblem(const std::string& path, const BagFileHead& head);
+
 // "bz2", "lz4", "none", or "mixed: bz2, none" (sorted), "none" when empty.
 std::string CompressionSummary(const std::vector<std::string>& per_chunk);
 

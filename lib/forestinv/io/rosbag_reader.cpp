@@ -63,11 +63,14 @@ std::unique_ptr<SurveyReader> OpenRosbag(const std::string& path, const config::
                 (head.file_size == 0 ? std::string("empty file") : "starts with \"" + head.magic + "\"") +
                 ", expected \"#ROSBAG V2.0\")");
   }
-  if (head.IndexInFile()) {
+  // The index, when the header points at one that holds together; else the
+  // records themselves, read linearly.
+  std::string index_problem = head.IndexInFile() ? IndexProblem(path, head) : "";
+  if (head.IndexInFile() && index_problem.empty()) {
     try {
       return MakeReader(path, head.file_size, options, OpenIndexedBagBackend(path, head), "");
-    } catch (const rosbag::BagException&) {
-      // The header points at an index that is not (all) there: cut short.
+    } catch (const rosbag::BagException& e) {
+      index_problem = e.what();  // an index that is not (all) there: cut short
     }
   }
   auto backend = std::make_unique<ScannedBagBackend>(path);
@@ -80,6 +83,7 @@ std::unique_ptr<SurveyReader> OpenRosbag(const std::string& path, const config::
                 entries.empty() ? 0.0 : (entries.back().time_ns - entries.front().time_ns) * 1e-9);
   if (!options.allow_truncated) {
     throw Error(path + ": truncated bag: " + buf +
+                (index_problem.empty() ? std::string() : ", its index unusable (" + index_problem + ")") +
                 "; rerun with --allow-truncated to process the readable part");
   }
   return MakeReader(path, head.file_size, options, std::move(backend), std::string("truncated bag: ") + buf);
