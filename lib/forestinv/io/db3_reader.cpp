@@ -39,7 +39,14 @@ Db3Reader::Db3Reader(const std::string& path) : path_(path) {
   }
   sqlite3_finalize(q);
   const char* counts = "SELECT topic_id, COUNT(*), MIN(timestamp), MAX(timestamp) FROM messages GROUP BY topic_id";
-  if (sqlite3_prepare_v2(db_, counts, -1, &q, nullptr) != SQLITE_OK) Fail("no messages table");
+  if (sqlite3_prepare_v2(db_, counts, -1, &q, nullptr) != SQLITE_OK) {
+    // The destructor does not run for a constructor that throws: close here
+    // (db3_fuzz found the database leaked).
+    const std::string why = sqlite3_errmsg(db_);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw Error(path + ": not a rosbag2 sqlite3 file (no messages table: " + why + ")");
+  }
   while (sqlite3_step(q) == SQLITE_ROW) {
     const int64_t id = sqlite3_column_int64(q, 0);
     for (auto& t : topics_) {
