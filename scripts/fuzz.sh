@@ -9,6 +9,7 @@
 # executions each target reached. Exits non-zero when any target found
 # something.
 #   FORESTINV_FUZZ_BUILD=dir  build directory (default: build-fuzz)
+#   FORESTINV_FUZZ_NO_BUILD=1 run the fuzzers as built (no rebuild first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-600}
@@ -24,7 +25,7 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DFORESTINV_SANITIZE=address,undefined -DFORESTINV_FUZZ=ON -DFORESTINV_BUILD_BENCH=OFF
 fi
-cmake --build "$build" -j"$(nproc)" --target fuzzers
+[ -n "${FORESTINV_FUZZ_NO_BUILD:-}" ] || cmake --build "$build" -j"$(nproc)" --target fuzzers
 
 seeds="$build/fuzz-seeds"
 rm -rf "$seeds"
