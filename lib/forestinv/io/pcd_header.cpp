@@ -50,14 +50,16 @@ PcdHeader ReadPcdHeader(const std::string& path) {
     }
     read += line.size() + 1;
     if (line.empty() || line[0] == '#') continue;
-    // PCL splits header lines at spaces, tabs and CRs only: a line of other
-    // control characters (a vertical tab, say) that reads as blank here
-    // crashed pcl::PCDReader (pcd_fuzz). A header is printable text.
+    // PCL's header parser crashes (SEGV, pcd_fuzz) on lines that read as
+    // blank here: a vertical tab, a lone space. A header is printable ASCII
+    // with words in it.
     for (const char ch : line) {
-      if ((static_cast<unsigned char>(ch) < 0x20 && ch != '\t' && ch != '\r') || ch == 0x7f) {
-        throw bad("control character " + std::to_string(int(static_cast<unsigned char>(ch))) + " in a header line");
+      const auto c = static_cast<unsigned char>(ch);
+      if ((c < 0x20 && ch != '\t' && ch != '\r') || c >= 0x7f) {
+        throw bad("byte " + std::to_string(int(c)) + " in a header line (not printable text)");
       }
     }
+    if (line.find_first_not_of(" \t\r") == std::string::npos) throw bad("a header line of only white space");
     const std::vector<std::string> w = Words(line);
     if (w.empty()) continue;
     const std::vector<std::string> rest(w.begin() + 1, w.end());
