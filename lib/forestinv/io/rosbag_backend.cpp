@@ -6,6 +6,8 @@
 #include <map>
 #include <set>
 
+#include "forestinv/core/error.hpp"
+
 namespace forestinv::io {
 namespace {
 
@@ -39,13 +41,19 @@ class IndexedBagBackend : public BagBackend {
   }
   bool Next(RawBagMessage* m) override {
     if (!view_ || it_ == view_->end()) return false;
-    const rosbag::MessageInstance& instance = *it_;
-    buffer_.resize(instance.size());
-    ser::OStream out(buffer_.data(), uint32_t(buffer_.size()));
-    instance.write(out);
-    *m = RawBagMessage{&instance.getTopic(), int64_t(instance.getTime().toNSec()), buffer_.data(),
-                       uint32_t(buffer_.size())};
-    ++it_;
+    // A record the index points at may still be damaged; rosbag says so with
+    // its own exception type, which becomes an Error naming the bag.
+    try {
+      const rosbag::MessageInstance& instance = *it_;
+      buffer_.resize(instance.size());
+      ser::OStream out(buffer_.data(), uint32_t(buffer_.size()));
+      instance.write(out);
+      *m = RawBagMessage{&instance.getTopic(), int64_t(instance.getTime().toNSec()), buffer_.data(),
+                         uint32_t(buffer_.size())};
+      ++it_;
+    } catch (const rosbag::BagException& e) {
+      throw Error(path_ + ": damaged record (" + e.what() + ")");
+    }
     return true;
   }
 
