@@ -41,6 +41,8 @@ struct ChildResult {
 // Runs forestinv with `args`; output to `log`.
 ChildResult Run(const std::vector<std::string>& args, const std::string& log) {
   const auto start = std::chrono::steady_clock::now();
+  std::cout.flush();  // else the child's freopen writes our buffered lines again
+  std::fflush(stdout);
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv;
