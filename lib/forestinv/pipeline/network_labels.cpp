@@ -9,6 +9,7 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/progress.hpp"
+#include "forestinv/core/xyz_qxyzw.hpp"
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/odometry/deskew.hpp"
 #include "forestinv/segment/label_fusion.hpp"
@@ -17,14 +18,6 @@
 namespace forestinv::pipeline {
 namespace fs = std::filesystem;
 namespace {
-
-Eigen::Isometry3d ImuFromLidar(const config::InputOptions& input) {
-  const auto& e = input.imu_from_lidar_xyz_qxyzw;
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
-  t.linear() = Eigen::Quaterniond(e[6], e[3], e[4], e[5]).normalized().toRotationMatrix();
-  return t;
-}
 
 // The body pose at stamp_ns, interpolated (linear position, slerp rotation)
 // between the trajectory's poses around it; held at the ends.
@@ -136,7 +129,7 @@ NetworkLabels LabelMapWithNetwork(const PointCloud& map, const std::string& log_
   fusion_options.range_scale_m = o.fusion_range_scale_m;
   segment::LabelFusion fusion(fusion_options);
   const PoseInterpolator poses(trajectory);
-  const Eigen::Isometry3d imu_from_lidar = ImuFromLidar(config.input);
+  const Eigen::Isometry3d imu_from_lidar = IsometryFromXyzQxyzw(config.input.imu_from_lidar_xyz_qxyzw);
 
   auto reader = io::OpenSurvey(log_path, config.input);
   uint64_t expected = 0;

@@ -10,6 +10,7 @@
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/logging.hpp"
 #include "forestinv/core/progress.hpp"
+#include "forestinv/core/xyz_qxyzw.hpp"
 #include "forestinv/io/cloud_file.hpp"
 #include "forestinv/io/geotiff.hpp"
 #include "forestinv/io/pointcloud2_encode.hpp"
@@ -48,13 +49,6 @@ io::DriverLayout LayoutForSensor(const std::string& model) {
   if (model == "vlp16") return io::DriverLayout::kVelodyne;
   if (model == "os1-64") return io::DriverLayout::kOuster;
   throw Error("sensor.model: unknown model \"" + model + "\"");
-}
-
-Eigen::Isometry3d FromXyzQxyzw(const std::array<double, 7>& e) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
-  t.linear() = Eigen::Quaterniond(e[6], e[3], e[4], e[5]).normalized().toRotationMatrix();
-  return t;
 }
 
 // Adds one frame's points to the truth map, placed in the world with the true
@@ -221,7 +215,7 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
     const double accel_scale = sim::AccelUnitScale(config.imu.accel_unit);
     // The LiDAR clock runs behind the IMU clock by lidar_time_offset_s.
     const int64_t lidar_clock_shift_ns = -static_cast<int64_t>(std::llround(config.sensor.lidar_time_offset_s * 1e9));
-    const Eigen::Isometry3d imu_from_lidar = FromXyzQxyzw(config.sensor.imu_from_lidar_xyz_qxyzw);
+    const Eigen::Isometry3d imu_from_lidar = IsometryFromXyzQxyzw(config.sensor.imu_from_lidar_xyz_qxyzw);
     const double frame_period_s = 1.0 / config.sensor.frame_rate_hz;
 
     SurveyLogWriter bag(tmp, format);

@@ -47,23 +47,29 @@ RangeModelMeta ReadRangeModelMeta(const std::string& path) {
   return ReadMeta(archive, path);
 }
 
-void SaveRangeModel(const std::string& path, RangeNet& net, const RangeModelMeta& meta) {
+void WriteFileViaRename(const std::string& path, const std::function<void(const std::string&)>& write) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   try {
-    torch::serialize::OutputArchive archive;
-    archive.write(kMetaKey, c10::IValue(MetaToJson(meta).dump()));
-    net->save(archive);
-    archive.save_to(tmp);
+    write(tmp);
   } catch (const c10::Error& e) {
     std::filesystem::remove(tmp);
-    throw Error(path + ": cannot write the model: " + e.what_without_backtrace());
+    throw Error(path + ": cannot write: " + e.what_without_backtrace());
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp);
-    throw Error(path + ": cannot write the model: " + ec.message());
+    throw Error(path + ": cannot write: " + ec.message());
   }
+}
+
+void SaveRangeModel(const std::string& path, RangeNet& net, const RangeModelMeta& meta) {
+  WriteFileViaRename(path, [&](const std::string& tmp) {
+    torch::serialize::OutputArchive archive;
+    archive.write(kMetaKey, c10::IValue(MetaToJson(meta).dump()));
+    net->save(archive);
+    archive.save_to(tmp);
+  });
 }
 
 void WriteInitialModel(const std::string& path, const RangeModelMeta& meta, uint64_t seed) {

@@ -3,6 +3,7 @@
 // turning a range image into the network's input tensor. Internal: libtorch.
 #include <torch/torch.h>
 
+#include <functional>
 #include <string>
 
 #include "forestinv/segment/range_model.hpp"
@@ -10,7 +11,12 @@
 
 namespace forestinv::segment {
 
-// Written to a temporary file and renamed: a crash never leaves half a model.
+// Calls write(tmp) for a temporary file beside `path`, then renames it to
+// `path`: a crash never leaves half a file. libtorch and file-system errors
+// become Error naming `path`.
+void WriteFileViaRename(const std::string& path, const std::function<void(const std::string&)>& write);
+
+// Written through WriteFileViaRename.
 void SaveRangeModel(const std::string& path, RangeNet& net, const RangeModelMeta& meta);
 // The network in eval mode. Throws Error naming the path (see ReadRangeModelMeta)
 // or when the weights do not fit the described network.

@@ -2,12 +2,10 @@
 
 #include <torch/torch.h>
 #include <Eigen/Geometry>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -47,22 +45,6 @@ void ScoreConfusion(const std::array<std::array<int64_t, kClasses>, kClasses>& c
   }
   r->val_miou = classes > 0 ? sum / classes : std::numeric_limits<double>::quiet_NaN();
   r->val_accuracy = total > 0 ? double(hits) / double(total) : std::numeric_limits<double>::quiet_NaN();
-}
-
-void WriteFileViaRename(const std::string& path, const std::function<void(const std::string&)>& write) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  try {
-    write(tmp);
-  } catch (const c10::Error& e) {
-    std::filesystem::remove(tmp);
-    throw Error(path + ": cannot write: " + e.what_without_backtrace());
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw Error(path + ": cannot write: " + ec.message());
-  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/core/xyz_qxyzw.hpp"
 
 namespace forestinv::sim {
 
@@ -29,15 +30,6 @@ struct Slot {
   SimPoint point{};
   Eigen::Vector3f xyz_world_m = Eigen::Vector3f::Zero();  // for the visibility bookkeeping
 };
-
-Eigen::Isometry3d ImuFromLidar(const config::SensorOptions& sensor) {
-  const auto& e = sensor.imu_from_lidar_xyz_qxyzw;
-  Eigen::Isometry3d imu_from_lidar = Eigen::Isometry3d::Identity();
-  imu_from_lidar.linear() =
-      Eigen::Quaterniond(e[6], e[3], e[4], e[5]).normalized().toRotationMatrix();
-  imu_from_lidar.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
-  return imu_from_lidar;
-}
 
 BeamPhysics PhysicsOf(const config::SensorOptions& sensor) {
   BeamPhysics physics;
@@ -63,7 +55,7 @@ void TraceFrame(const RayCaster& caster, const SceneGeometry& geometry,
   const double frame_period_s = 1.0 / model.FrameRateHz();
   const double start_s = static_cast<double>(frame_index) * frame_period_s;
   const auto last_offset_ns = static_cast<int64_t>(std::ceil(frame_period_s * 1e9)) - 1;
-  const Eigen::Isometry3d imu_from_lidar = ImuFromLidar(sensor);
+  const Eigen::Isometry3d imu_from_lidar = IsometryFromXyzQxyzw(sensor.imu_from_lidar_xyz_qxyzw);
   const BeamPhysics physics = PhysicsOf(sensor);
   const double duration_s = trajectory.DurationS();
   slots->assign(beams.size(), Slot{});

@@ -7,6 +7,7 @@
 #include "forestinv/config/odometry_options.hpp"
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/progress.hpp"
+#include "forestinv/core/xyz_qxyzw.hpp"
 #include "forestinv/io/cloud_file.hpp"
 #include "forestinv/io/csv_writer.hpp"
 #include "forestinv/io/survey_reader.hpp"
@@ -15,14 +16,6 @@
 
 namespace forestinv::pipeline {
 namespace {
-
-Eigen::Isometry3d ImuFromLidar(const config::InputOptions& input) {
-  const auto& e = input.imu_from_lidar_xyz_qxyzw;
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(e[0], e[1], e[2]);
-  t.linear() = Eigen::Quaterniond(e[6], e[3], e[4], e[5]).normalized().toRotationMatrix();
-  return t;
-}
 
 void WriteDiagnostics(const std::string& path, const std::vector<odometry::ScanDiagnostics>& diagnostics) {
   io::CsvWriter csv(path, {"scan_index", "stamp_s", "raw_points", "registered_points", "inliers",
@@ -100,7 +93,7 @@ class OdometryStage : public Stage {
     }
     Progress progress("odometry", expected_scans, "scans");
     const odometry::OdometryResult r =
-        odometry::RunOdometry(*reader, options, ImuFromLidar(context.config->input),
+        odometry::RunOdometry(*reader, options, IsometryFromXyzQxyzw(context.config->input.imu_from_lidar_xyz_qxyzw),
                               [&](size_t /*done*/) { progress.Advance(); });
     progress.Finish();
 
