@@ -1,13 +1,11 @@
 #include "forestinv/segment/range_segmenter.hpp"
 
 #include <malloc.h>
-#include <torch/torch.h>
 
 #include <mutex>
 
-#include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
-#include "forestinv/segment/range_model_file.hpp"
+#include "forestinv/segment/network_backend.hpp"
 
 namespace forestinv::segment {
 
@@ -21,8 +19,7 @@ void TuneAllocatorForNetworks() {
 }
 
 struct RangeSegmenter::Impl {
-  RangeModelMeta meta;
-  RangeNet net{nullptr};
+  std::unique_ptr<PixelClassifier> model;
   RangeSegmenterOptions options;
 };
 
@@ -30,15 +27,14 @@ RangeSegmenter::RangeSegmenter(const std::string& model_path, const RangeSegment
     : impl_(std::make_unique<Impl>()) {
   TuneAllocatorForNetworks();
   impl_->options = options;
-  impl_->net = LoadRangeModel(model_path, &impl_->meta);
-  torch::set_num_threads(std::max(1, options.threads));
+  impl_->model = TorchBackend().OpenModel(model_path, std::max(1, options.threads));
 }
 
 RangeSegmenter::~RangeSegmenter() = default;
 RangeSegmenter::RangeSegmenter(RangeSegmenter&&) noexcept = default;
 RangeSegmenter& RangeSegmenter::operator=(RangeSegmenter&&) noexcept = default;
 
-const RangeModelMeta& RangeSegmenter::meta() const { return impl_->meta; }
+const RangeModelMeta& RangeSegmenter::meta() const { return impl_->model->meta(); }
 
 ScanLabels RangeSegmenter::Label(const PointCloud& scan) const {
   ScanLabels out;
@@ -49,26 +45,13 @@ ScanLabels RangeSegmenter::Label(const PointCloud& scan) const {
     out.too_few_points = true;
     return out;
   }
-  const RangeImage image = ProjectScan(scan, impl_->meta.spec);
-  const size_t pixels = image.Pixels();
-  std::vector<int8_t> pixel_class(pixels, -1);
-  std::vector<float> pixel_confidence(pixels, 0.0f);
-  {
-    torch::InferenceMode guard;
-    const torch::Tensor input = NormalisedInput(image, impl_->meta).unsqueeze(0);
-    const torch::Tensor logits = impl_->net->forward(input)[0][0];  // (classes, H, W)
-    const auto [probability, cls] = torch::softmax(logits, 0).max(0);
-    const torch::Tensor p = probability.contiguous(), c = cls.to(torch::kInt8).contiguous();
-    const float* pp = p.data_ptr<float>();
-    const int8_t* cp = c.data_ptr<int8_t>();
-    for (size_t px = 0; px < pixels; ++px) {
-      if (image.winner[px] < 0) continue;
-      pixel_class[px] = cp[px];
-      pixel_confidence[px] = pp[px];
-    }
-  }
-  const PointClasses classes = BackProject(image, pixel_class, pixel_confidence, impl_->meta.shape.num_classes,
-                                           impl_->options.back_project);
+  const RangeModelMeta& meta = impl_->model->meta();
+  const RangeImage image = ProjectScan(scan, meta.spec);
+  std::vector<int8_t> pixel_class;
+  std::vector<float> pixel_confidence;
+  impl_->model->Classify(image, &pixel_class, &pixel_confidence);
+  const PointClasses classes =
+      BackProject(image, pixel_class, pixel_confidence, meta.shape.num_classes, impl_->options.back_project);
   out.label.resize(n);
   out.confidence = classes.confidence;
   for (size_t i = 0; i < n; ++i) {

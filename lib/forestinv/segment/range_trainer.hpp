@@ -1,5 +1,5 @@
 #pragma once
-// Training of the range-image network (range_net.hpp) on labelled range
+// Training of the range-image network (segment_torch/range_net.hpp) on labelled range
 // images: AdamW with a linear warm-up and cosine decay, class-weighted cross
 // entropy with the empty and unlabelled pixels ignored, auxiliary losses on
 // the coarser decoder outputs (multi-layer supervision, SqueezeSegV3), random

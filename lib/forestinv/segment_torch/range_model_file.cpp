@@ -1,4 +1,4 @@
-#include "forestinv/segment/range_model_file.hpp"
+#include "forestinv/segment_torch/range_model_file.hpp"
 
 #include <unistd.h>
 
@@ -42,7 +42,7 @@ RangeModelMeta ReadMeta(torch::serialize::InputArchive& archive, const std::stri
 
 }  // namespace
 
-RangeModelMeta ReadRangeModelMeta(const std::string& path) {
+RangeModelMeta ReadRangeModelMetaFile(const std::string& path) {
   torch::serialize::InputArchive archive = OpenArchive(path);
   return ReadMeta(archive, path);
 }
@@ -72,7 +72,7 @@ void SaveRangeModel(const std::string& path, RangeNet& net, const RangeModelMeta
   });
 }
 
-void WriteInitialModel(const std::string& path, const RangeModelMeta& meta, uint64_t seed) {
+void WriteInitialModelFile(const std::string& path, const RangeModelMeta& meta, uint64_t seed) {
   torch::manual_seed(seed);
   RangeNet net(meta.shape);
   SaveRangeModel(path, net, meta);

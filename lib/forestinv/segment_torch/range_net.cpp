@@ -1,4 +1,4 @@
-#include "forestinv/segment/range_net.hpp"
+#include "forestinv/segment_torch/range_net.hpp"
 
 #include <string>
 

@@ -15,8 +15,8 @@
 //   aux     during training, 1×1 heads on the two coarser decoder outputs
 //           (multi-layer supervision, as SqueezeSegV3 trains)
 //
-// Internal to lib/forestinv/segment: it includes libtorch, which only the
-// network's own sources should pay for.
+// Inside the libtorch plugin (lib/forestinv/segment_torch) only: it includes
+// libtorch, which the rest of forestinv must not load (network_backend.hpp).
 #include <torch/torch.h>
 
 #include <vector>
