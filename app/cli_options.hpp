@@ -15,15 +15,16 @@ struct CommonOptions {
   std::vector<std::string> overrides;  // --set section.key=value
   int threads = -1;                    // -1: keep general.threads
   std::string lidar_topic, imu_topic;
+  std::string sensor;  // --sensor: configs/ preset of a sensor + its model
   bool allow_truncated = false;
   bool print_config = false;
 };
 
-// Adds --work, --config, --set, --threads, --lidar-topic, --imu-topic,
+// Adds --work, --config, --set, --sensor, --threads, --lidar-topic, --imu-topic,
 // --allow-truncated and --print-config to `command`.
 void AddCommonOptions(CLI::App* command, CommonOptions* options, bool work_required);
 
-// defaults < --config < --set < dedicated flags (--threads, --lidar-topic, ...).
+// defaults < --sensor < --config < --set < dedicated flags (--threads, --lidar-topic, ...).
 config::Config ResolveCommonConfig(const CommonOptions& options);
 
 // The help text listing every config key (for --help epilogues).

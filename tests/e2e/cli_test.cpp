@@ -149,5 +149,32 @@ TEST(CliSimulateTest, PrintConfigListsEverySection) {
   EXPECT_TRUE(j.contains("run"));
 }
 
+TEST(CliTest, SensorPresetSetsTheDriversKeysAndTheModel) {
+  ScratchDir dir;
+  const auto config_of = [&](const std::string& args) {
+    const auto r = RunForestinv("--quiet run --work " + Quote(dir / "w") + " --print-config " + args);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(r.output);
+  };
+  const nlohmann::json mid360 = config_of("--sensor mid360");
+  // configs/livox_mid360.json: livox_ros_driver2's topic, g units, the MID360 manual's IMU offset.
+  EXPECT_EQ(mid360["input"]["lidar_topic"], "/livox/lidar");
+  EXPECT_EQ(mid360["input"]["imu_accel_unit"], "g");
+  EXPECT_DOUBLE_EQ(mid360["input"]["imu_from_lidar_xyz_qxyzw"][2].get<double>(), 0.04412);
+  EXPECT_EQ(mid360["segment"]["sensor"], "mid360");
+  EXPECT_EQ(config_of("--sensor vlp16")["input"]["lidar_topic"], "/velodyne_points");
+  // --config and --set still win over the preset.
+  WriteFile(dir / "c.json", R"({"input": {"imu_accel_unit": "m/s2"}})");
+  const nlohmann::json both =
+      config_of("--sensor mid360 --config " + Quote(dir / "c.json") + " --set input.lidar_topic=/points");
+  EXPECT_EQ(both["input"]["imu_accel_unit"], "m/s2");
+  EXPECT_EQ(both["input"]["lidar_topic"], "/points");
+  EXPECT_EQ(both["input"]["point_time"], "livox");
+  const auto bad = RunForestinv("run --work " + Quote(dir / "w") + " --sensor hdl64");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("--sensor hdl64: unknown sensor (known: mid360, vlp16, os1-64)"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "w"));
+}
+
 }  // namespace
 }  // namespace forestinv

@@ -12,6 +12,7 @@
 #include "forestinv/core/xyz_qxyzw.hpp"
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/odometry/deskew.hpp"
+#include "forestinv/pipeline/sensor_presets.hpp"
 #include "forestinv/segment/label_fusion.hpp"
 #include "forestinv/segment/range_segmenter.hpp"
 
@@ -62,9 +63,9 @@ double Median(std::vector<double> v) {
 std::vector<std::string> ModelDirs() {
   std::vector<std::string> dirs;
   if (const char* env = std::getenv("FORESTINV_MODELS_DIR"); env && *env) dirs.emplace_back(env);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back((exe.parent_path() / ".." / "models").lexically_normal().string());
+  if (const std::string exe_dir = ExecutableDir(); !exe_dir.empty()) {
+    dirs.push_back((fs::path(exe_dir) / ".." / "models").lexically_normal().string());
+  }
   dirs.emplace_back(FORESTINV_MODELS_DIR);
   return dirs;
 }

@@ -8,6 +8,7 @@
 
 #include "forestinv/config/sectioned_config.hpp"
 #include "forestinv/core/error.hpp"
+#include "forestinv/pipeline/sensor_presets.hpp"
 #include "forestinv/core/logging.hpp"
 #include "forestinv/core/progress.hpp"
 #include "forestinv/core/xyz_qxyzw.hpp"
@@ -131,12 +132,6 @@ class SurveyLogWriter {
   std::unique_ptr<io::Ros2BagWriter> ros2_;
 };
 
-std::string ExeDir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : exe.parent_path().string();
-}
-
 }  // namespace
 
 SurveyFormat ParseSurveyFormat(const std::string& name) {
@@ -158,9 +153,7 @@ SimTopics TopicsForSensor(const std::string& model) {
 std::string FindSimPreset(const std::string& name_or_path) {
   if (fs::is_regular_file(name_or_path)) return name_or_path;
   std::vector<fs::path> dirs;
-  const std::string exe_dir = ExeDir();
-  if (!exe_dir.empty()) dirs.push_back(fs::path(exe_dir) / ".." / "configs" / "sim");
-  dirs.push_back(fs::path(FORESTINV_CONFIGS_DIR) / "sim");
+  for (const auto& d : ConfigDirs()) dirs.push_back(fs::path(d) / "sim");
   std::vector<std::string> known;
   for (const auto& d : dirs) {
     const fs::path p = d / (name_or_path + ".json");
