@@ -20,6 +20,13 @@
 //          cannot remove a scale. ~76 ms CPU per scan on the loaded machine.
 //   56 s on a 14 m plot at 1 m/s (the CTest loop survey): 44 loops closed,
 //          ATE RMSE 1.52 -> 1.42 cm, max 3.1 cm.
+// 2026-12-20, `forestinv odometry` on the 30 s survey, 1 thread, perf: kNN
+// 43 %, the downsampled map insertion's box searches 18 %, the output voxel
+// map's std::unordered_map 8.5 %, 3×3 eigen solver 4 %: 34.2 ms/scan mean.
+// After skipping insertions whose voxel already holds a more central
+// registration neighbour (FAST-LIO2), an open-addressing output map and the
+// closed-form 3×3 solver: 29.2 ms/scan (CPU 10.9 → 8.9 s), same trajectory;
+// kNN is now 57 % of the time (~1.5 searches of ~5.7k points per scan).
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag.
 #include <benchmark/benchmark.h>

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
 #include <tuple>
 
 namespace forestinv::odometry {
@@ -55,4 +56,26 @@ TEST(VoxelMap, KeepsTheFirstPointPerVoxelWithItsFields) {
 }
 
 }  // namespace
+TEST(VoxelMap, MatchesASetOfVoxelKeysWhileItsTableGrows) {
+  // 300k random points over ~100k voxels: the table grows several times; the
+  // map keeps exactly the first point of every voxel, in arrival order.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  VoxelMap map(0.13);
+  std::set<uint64_t> seen;
+  std::vector<Eigen::Vector3d> expected;
+  for (int scan = 0; scan < 30; ++scan) {
+    std::vector<Eigen::Vector3d> points(10000);
+    for (auto& p : points) {
+      p = Eigen::Vector3d(u(rng), u(rng), u(rng));
+      if (seen.insert(VoxelKey(p, 0.13)).second) expected.push_back(p);
+    }
+    map.Add(points, {}, static_cast<uint32_t>(scan));
+  }
+  ASSERT_GT(expected.size(), 60000u);
+  const PointCloud cloud = map.ToCloud();
+  ASSERT_EQ(cloud.size(), expected.size());
+  EXPECT_EQ(cloud.xyz, expected);
+}
+
 }  // namespace forestinv::odometry

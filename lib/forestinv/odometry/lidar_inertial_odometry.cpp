@@ -19,6 +19,25 @@ namespace forestinv::odometry {
 
 namespace {
 
+// Whether one of point i's registration neighbours lies in p's map voxel at
+// least as near its centre as p. Then the ikd-tree's downsampled insertion
+// would drop p anyway (the cube's occupant only ever gets more central), so
+// it is not offered: FAST-LIO2's shortcut, which spares most points of a
+// revisited area their box search. The map is the same as without it.
+bool VoxelHasMoreCentralNeighbour(const Eigen::Vector3f& p, const MapNeighbours& nearest, size_t i, double voxel_m) {
+  if (i >= nearest.count.size() || nearest.count[i] == 0) return false;
+  const float voxel = static_cast<float>(voxel_m);
+  const Eigen::Vector3f lo = (p / voxel).array().floor().matrix() * voxel;
+  const Eigen::Vector3f centre = lo + Eigen::Vector3f::Constant(0.5f * voxel);
+  const float d_new = (p - centre).squaredNorm();
+  for (size_t j = 0; j < nearest.count[i]; ++j) {
+    const Eigen::Vector3f& q = nearest.points[i * nearest.k + j];
+    const bool inside = (q.array() >= lo.array()).all() && (q.array() < (lo.array() + voxel)).all();
+    if (inside && (q - centre).squaredNorm() <= d_new) return true;
+  }
+  return false;
+}
+
 Eigen::Isometry3d Pose(const NavState& x) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = x.world_from_body;
@@ -255,8 +274,9 @@ class Odometry {
     }
     const std::vector<Eigen::Vector3d> sparse = VoxelCentroids(kept, o_.scan_voxel_m);
     d.registered_points = sparse.size();
+    MapNeighbours nearest;
     if (!still && map_.size() > 0) {
-      const RegistrationResult r = RegisterScan(sparse, map_, registration_options_, &x_, &p_);
+      const RegistrationResult r = RegisterScan(sparse, map_, registration_options_, &x_, &p_, &nearest);
       d.inliers = r.num_inliers;
       d.rms_residual_m = r.rms_residual_m;
       d.degeneracy = r.degeneracy;
@@ -264,8 +284,12 @@ class Odometry {
       d.converged = r.converged;
     }
     const Eigen::Isometry3d world_from_body = Pose(x_);
-    std::vector<Eigen::Vector3f> world(sparse.size());
-    for (size_t i = 0; i < sparse.size(); ++i) world[i] = (world_from_body * sparse[i]).cast<float>();
+    std::vector<Eigen::Vector3f> world;
+    world.reserve(sparse.size());
+    for (size_t i = 0; i < sparse.size(); ++i) {
+      const Eigen::Vector3f p = (world_from_body * sparse[i]).cast<float>();
+      if (!VoxelHasMoreCentralNeighbour(p, nearest, i, o_.map_voxel_m)) world.push_back(p);
+    }
     map_.InsertDownsampled(world, std::vector<uint32_t>(world.size(), d.scan_index), o_.map_voxel_m);
     TrimMap();
     for (auto& p : kept) p = world_from_body * p;

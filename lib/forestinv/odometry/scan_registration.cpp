@@ -44,7 +44,8 @@ void Linearise(const Eigen::Vector3d& p, const NavState& x, double max_residual_
 // Finds each point's plane among its nearest map points (search = true), or
 // keeps the planes found before and only re-linearises.
 void MatchPoints(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
-                 const config::OdometryOptions& o, const NavState& x, bool search, std::vector<Match>* matches) {
+                 const config::OdometryOptions& o, const NavState& x, bool search, std::vector<Match>* matches,
+                 MapNeighbours* nearest) {
   const size_t k = static_cast<size_t>(o.plane_neighbours);
   const float reach = static_cast<float>(o.plane_max_neighbour_distance_m);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points_body.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
@@ -57,6 +58,10 @@ void MatchPoints(const std::vector<Eigen::Vector3d>& points_body, const IkdTree&
         map.KNearest(q.cast<float>(), static_cast<int>(k), &neighbours, reach);
         m.found = neighbours.size() == k && FitPlane(neighbours, &m.plane) &&
                   m.plane.thickness_m <= o.plane_max_thickness_m;
+        if (nearest != nullptr) {
+          nearest->count[i] = static_cast<uint8_t>(neighbours.size());
+          for (size_t j = 0; j < neighbours.size(); ++j) nearest->points[i * k + j] = neighbours[j].point;
+        }
       }
       Linearise(p, x, o.max_residual_m, &m);
     }
@@ -80,7 +85,10 @@ bool FitPlane(const std::vector<IkdNeighbour>& points, Plane* plane) {
     const Eigen::Vector3d d = p.point.cast<double>() - centroid;
     scatter += d * d.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  // The closed-form 3×3 solver: several times faster than the iterative one,
+  // and exact enough for a normal whose plane passed the thickness check.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(scatter);
   // Collinear points (second eigenvalue ~ 0) leave the normal's direction free.
   if (!(eig.eigenvalues()(1) > 1e-10 * std::max(1.0, eig.eigenvalues()(2)))) return false;
   plane->normal = eig.eigenvectors().col(0);
@@ -93,8 +101,14 @@ bool FitPlane(const std::vector<IkdNeighbour>& points, Plane* plane) {
 }
 
 RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
-                                const config::OdometryOptions& o, NavState* state, Covariance15* covariance) {
+                                const config::OdometryOptions& o, NavState* state, Covariance15* covariance,
+                                MapNeighbours* nearest) {
   RegistrationResult result;
+  if (nearest != nullptr) {
+    nearest->k = static_cast<size_t>(std::max(0, o.plane_neighbours));
+    nearest->points.resize(points_body.size() * nearest->k);
+    nearest->count.assign(points_body.size(), 0);
+  }
   result.num_points = points_body.size();
   const NavState prior = *state;
   const Covariance15 prior_information = covariance->inverse();
@@ -109,7 +123,7 @@ RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body,
     const bool search = it == 0 || moved.segment<3>(kPos).norm() > kResearchTranslationM ||
                         moved.segment<3>(kRot).norm() > kResearchRotationRad;
     if (search) searched_at = *state;
-    MatchPoints(points_body, map, o, *state, search, &matches);
+    MatchPoints(points_body, map, o, *state, search, &matches, nearest);
     Matrix6 hth = Matrix6::Zero();
     Vector6 htr = Vector6::Zero();
     size_t inliers = 0;

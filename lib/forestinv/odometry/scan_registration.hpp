@@ -43,11 +43,21 @@ struct Plane {
 // for fewer than 3 points or collinear ones.
 bool FitPlane(const std::vector<IkdNeighbour>& points, Plane* plane);
 
+// Each scan point's nearest map points from the registration's last search:
+// point i's are points[i*k .. i*k + count[i]).
+struct MapNeighbours {
+  size_t k = 0;
+  std::vector<Eigen::Vector3f> points;
+  std::vector<uint8_t> count;
+};
+
 // Updates state and covariance with the scan (points in the body frame at the
 // state's time). Parallel over points; the sums are accumulated in point
-// order, so the result does not depend on the thread count.
+// order, so the result does not depend on the thread count. `nearest`, when
+// given, receives the neighbours found (for the map update: a point whose
+// voxel already holds a more central neighbour need not be offered to it).
 RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
                                 const config::OdometryOptions& options, NavState* state,
-                                Covariance15* covariance);
+                                Covariance15* covariance, MapNeighbours* nearest = nullptr);
 
 }  // namespace forestinv::odometry

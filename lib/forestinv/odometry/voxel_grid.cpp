@@ -34,15 +34,38 @@ std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& 
   return out;
 }
 
-VoxelMap::VoxelMap(double voxel_m) : voxel_m_(voxel_m) {
+VoxelMap::VoxelMap(double voxel_m) : voxel_m_(voxel_m), slots_(size_t{1} << bits_, kEmpty) {
   if (!(voxel_m > 0)) throw Error("odometry: output voxel size must be > 0");
+}
+
+bool VoxelMap::InsertKey(uint64_t key) {
+  const size_t mask = slots_.size() - 1;
+  // Fibonacci hashing (the product's top bits) spreads the packed x|y|z keys.
+  for (size_t s = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits_));; s = (s + 1) & mask) {
+    if (slots_[s] == key) return false;
+    if (slots_[s] == kEmpty) {
+      slots_[s] = key;
+      ++used_;
+      return true;
+    }
+  }
+}
+
+void VoxelMap::Grow() {
+  std::vector<uint64_t> old(slots_.size() * 2, kEmpty);
+  old.swap(slots_);
+  ++bits_;
+  used_ = 0;
+  for (uint64_t key : old) {
+    if (key != kEmpty) InsertKey(key);
+  }
 }
 
 void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
                    uint32_t scan_index) {
   for (size_t i = 0; i < points_world.size(); ++i) {
-    const auto [it, inserted] = index_.emplace(VoxelKey(points_world[i], voxel_m_), static_cast<uint32_t>(xyz_.size()));
-    if (!inserted) continue;
+    if (2 * (used_ + 1) > slots_.size()) Grow();  // at most half full: short probe runs
+    if (!InsertKey(VoxelKey(points_world[i], voxel_m_))) continue;
     xyz_.push_back(points_world[i]);
     intensity_.push_back(intensity.empty() ? 0.0f : static_cast<float>(intensity[i]));
     scan_index_.push_back(scan_index);

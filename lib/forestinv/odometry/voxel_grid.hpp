@@ -5,7 +5,6 @@
 // fields, so it stops growing once an area is mapped.
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "forestinv/core/point_cloud.hpp"
@@ -33,8 +32,17 @@ class VoxelMap {
   PointCloud ToCloud() const;
 
  private:
+  // Open addressing over the voxel keys (kEmpty marks a free slot; VoxelKey
+  // uses 63 bits, so it never produces it): the map's millions of voxels
+  // without a heap node each, as std::unordered_map would allocate.
+  static constexpr uint64_t kEmpty = ~uint64_t{0};
+  bool InsertKey(uint64_t key);
+  void Grow();
+
   double voxel_m_;
-  std::unordered_map<uint64_t, uint32_t> index_;
+  int bits_ = 16;  // slots_.size() == 2^bits_
+  std::vector<uint64_t> slots_;
+  size_t used_ = 0;
   std::vector<Eigen::Vector3d> xyz_;
   std::vector<float> intensity_;
   std::vector<uint32_t> scan_index_;
