@@ -269,10 +269,13 @@ float IkdTree::BoxDistance2(int32_t n, const Eigen::Vector3f& q) const {
 }
 
 void IkdTree::KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best,
-                         float* bound2, float box_d2) const {
-  // box_d2: the caller's distance to n's box, computed once per node.
-  if (box_d2 > *bound2) return;
+                         float* bound2, float plane_d2) const {
+  // plane_d2: the squared distance to the parent's splitting plane, a lower
+  // bound for every point of this subtree that costs no look at this node;
+  // the node's own bounding box is the tighter bound, checked next.
+  if (plane_d2 > *bound2) return;
   const Node& nd = nodes_[n];
+  if (AllDeleted(n) || BoxDistance2(n, q) > *bound2) return;
   if (!nd.deleted) {
     const float d2 = (nd.point - q).squaredNorm();
     if (d2 <= *bound2) {
@@ -280,17 +283,12 @@ void IkdTree::KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vec
       if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
     }
   }
-  constexpr float kSkip = std::numeric_limits<float>::infinity();
-  const int32_t l = nd.left, r = nd.right;
-  const float dl = l >= 0 && !AllDeleted(l) ? BoxDistance2(l, q) : kSkip;
-  const float dr = r >= 0 && !AllDeleted(r) ? BoxDistance2(r, q) : kSkip;
-  if (dr < dl) {
-    if (dr != kSkip) KNearestAt(r, q, k, best, bound2, dr);
-    if (dl != kSkip) KNearestAt(l, q, k, best, bound2, dl);
-  } else {
-    if (dl != kSkip) KNearestAt(l, q, k, best, bound2, dl);
-    if (dr != kSkip) KNearestAt(r, q, k, best, bound2, dr);
-  }
+  // Left holds coordinates below the split, right the rest (InsertAt, BuildRange).
+  const float diff = q[nd.axis] - nd.point[nd.axis];
+  const int32_t near = diff < 0 ? nd.left : nd.right;
+  const int32_t far = diff < 0 ? nd.right : nd.left;
+  if (near >= 0) KNearestAt(near, q, k, best, bound2, 0.0f);
+  if (far >= 0) KNearestAt(far, q, k, best, bound2, diff * diff);
 }
 
 void IkdTree::KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeighbour>* out,
@@ -299,8 +297,7 @@ void IkdTree::KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeigh
   if (k <= 0 || root_ < 0) return;
   out->reserve(static_cast<size_t>(k) + 1);
   float bound2 = std::isinf(max_distance_m) ? max_distance_m : max_distance_m * max_distance_m;
-  if (AllDeleted(root_)) return;
-  KNearestAt(root_, query, static_cast<size_t>(k), out, &bound2, BoxDistance2(root_, query));
+  KNearestAt(root_, query, static_cast<size_t>(k), out, &bound2, 0.0f);
 }
 
 void IkdTree::RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const {

@@ -124,7 +124,7 @@ class IkdTree {
   }
   float BoxDistance2(int32_t n, const Eigen::Vector3f& q) const;
   void KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best,
-                  float* bound2, float box_d2) const;
+                  float* bound2, float plane_d2) const;
   void RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const;
   void BoxAt(int32_t n, const IkdBox& box, std::vector<IkdNeighbour>* out) const;
   void PointsAt(int32_t n, std::vector<IkdNeighbour>* out) const;
