@@ -26,7 +26,11 @@
 // After skipping insertions whose voxel already holds a more central
 // registration neighbour (FAST-LIO2), an open-addressing output map and the
 // closed-form 3×3 solver: 29.2 ms/scan (CPU 10.9 → 8.9 s), same trajectory;
-// kNN is now 57 % of the time (~1.5 searches of ~5.7k points per scan).
+// kNN is then 57 % of the time (~1 search of ~5.7k points per scan, ~2.5 µs
+// each: cache misses in a tree whose inserted nodes are scattered). The
+// splitting-plane test before a child's box: 24.8 ms/scan. Compacting the
+// tree (a whole rebuild in depth-first order each time it has grown 25 %):
+// 19.3 ms/scan, CPU 6.0 s for the 30 s survey. Outputs identical throughout.
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag.
 #include <benchmark/benchmark.h>

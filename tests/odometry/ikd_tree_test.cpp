@@ -12,6 +12,8 @@
 #include <set>
 #include <tuple>
 
+#include "forestinv/core/error.hpp"
+
 namespace forestinv::odometry {
 namespace {
 
@@ -190,6 +192,40 @@ TEST(IkdTree, InsertDownsampledKeepsTheMostCentralPointPerVoxel) {
   std::set<uint32_t> kept_tags;
   for (const auto& n : kept) kept_tags.insert(n.tag);
   for (const auto& [key, value] : best) EXPECT_EQ(kept_tags.count(value.second), 1u);
+}
+
+// Compacting (a whole rebuild for memory locality as the tree grows) changes
+// where nodes live, never what the tree holds or answers.
+TEST(IkdTree, CompactionKeepsContentAndAnswers) {
+  IkdTreeOptions compacting;
+  compacting.min_compact_size = 500;
+  IkdTreeOptions never = compacting;
+  never.compact_growth = 0;
+  IkdTree a(compacting), b(never);
+  for (uint32_t batch = 0; batch < 8; ++batch) {
+    const auto points = RandomPoints(2000, 6.0f, 40 + batch);
+    std::vector<uint32_t> tags(points.size());
+    for (size_t i = 0; i < tags.size(); ++i) tags[i] = batch * 10000 + static_cast<uint32_t>(i);
+    a.InsertDownsampled(points, tags, 0.3);
+    b.InsertDownsampled(points, tags, 0.3);
+  }
+  EXPECT_GT(a.stats().compactions, 2u);
+  EXPECT_EQ(b.stats().compactions, 0u);
+  ASSERT_EQ(a.size(), b.size());
+  std::set<uint32_t> ta, tb;
+  for (const auto& n : a.Points()) ta.insert(n.tag);
+  for (const auto& n : b.Points()) tb.insert(n.tag);
+  EXPECT_EQ(ta, tb);
+  std::vector<IkdNeighbour> na, nb;
+  for (const auto& q : RandomPoints(300, 7.0f, 99)) {
+    a.KNearest(q, 5, &na, 1.0f);
+    b.KNearest(q, 5, &nb, 1.0f);
+    ASSERT_EQ(na.size(), nb.size());
+    for (size_t j = 0; j < na.size(); ++j) EXPECT_EQ(na[j].squared_distance_m2, nb[j].squared_distance_m2);
+  }
+  IkdTreeOptions bad;
+  bad.compact_growth = -1;
+  EXPECT_THROW(IkdTree{bad}, forestinv::Error);
 }
 
 // Same calls, same tree: every answer identical.

@@ -43,6 +43,7 @@ IkdTree::IkdTree(IkdTreeOptions options) : options_(options) {
     throw Error("ikd-tree: delete_alpha must be in (0, 1)");
   }
   if (options_.min_rebuild_size < 1) throw Error("ikd-tree: min_rebuild_size must be >= 1");
+  if (!(options_.compact_growth >= 0)) throw Error("ikd-tree: compact_growth must be >= 0");
 }
 
 int32_t IkdTree::NewNode(const Eigen::Vector3f& point, uint32_t tag) {
@@ -164,6 +165,7 @@ void IkdTree::Build(const std::vector<Eigen::Vector3f>& points, const std::vecto
   }
   nodes_.reserve(p.size());
   root_ = BuildFrom(p, t);
+  compacted_size_ = p.size();
 }
 
 int32_t IkdTree::InsertAt(int32_t n, const Eigen::Vector3f& point, uint32_t tag) {
@@ -223,6 +225,19 @@ size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, co
     if (!in_voxel.empty()) DeleteBox(box);
     Insert(p, tags[i]);
     ++inserted;
+  }
+  const size_t n = size();
+  if (options_.compact_growth > 0 && n >= static_cast<size_t>(options_.min_compact_size) &&
+      static_cast<double>(n) > (1.0 + options_.compact_growth) * static_cast<double>(compacted_size_)) {
+    const std::vector<IkdNeighbour> all = Points();
+    std::vector<Eigen::Vector3f> points_now(all.size());
+    std::vector<uint32_t> tags_now(all.size());
+    for (size_t i = 0; i < all.size(); ++i) {
+      points_now[i] = all[i].point;
+      tags_now[i] = all[i].tag;
+    }
+    Build(points_now, tags_now);
+    ++stats_.compactions;
   }
   return inserted;
 }

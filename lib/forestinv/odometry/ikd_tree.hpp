@@ -32,6 +32,14 @@ struct IkdTreeOptions {
   double delete_alpha = 0.5;
   // Subtrees with fewer nodes are not rebuilt (a small subtree is cheap to search).
   int min_rebuild_size = 16;
+  // After a downsampled insertion, rebuild the whole tree into fresh, depth-
+  // first storage once it holds this fraction more points than at the last
+  // full build (0 never). Inserted nodes land wherever the free list or the
+  // end of the node array has room, so a grown tree's searches walk memory at
+  // random; compacting made the odometry's kNN ~1.3× faster for ~1 ms/scan.
+  double compact_growth = 0.25;
+  // ...and only once it has at least this many points.
+  int min_compact_size = 20000;
 };
 
 // An axis-aligned box [min, max): min inclusive, max exclusive, so voxels tile
@@ -52,6 +60,7 @@ struct IkdNeighbour {
 struct IkdTreeStats {
   uint64_t rebuilds = 0;          // subtree rebuilds so far
   uint64_t rebuilt_points = 0;    // points placed by those rebuilds
+  uint64_t compactions = 0;       // whole-tree rebuilds for memory locality (compact_growth)
 };
 
 class IkdTree {
@@ -135,6 +144,7 @@ class IkdTree {
   std::vector<int32_t> free_;  // reusable node slots
   int32_t root_ = -1;
   IkdTreeStats stats_;
+  size_t compacted_size_ = 0;  // points at the last full build
 };
 
 }  // namespace forestinv::odometry
