@@ -38,7 +38,11 @@ file(GLOB _torch_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/forestinv/segm
 add_library(forestinv_torch MODULE ${_torch_srcs})
 target_compile_options(forestinv_torch PRIVATE ${FORESTINV_WARNINGS})
 target_link_libraries(forestinv_torch PRIVATE forestinv_segment ${TORCH_LIBRARIES})
-target_link_options(forestinv_torch PRIVATE LINKER:--exclude-libs,ALL LINKER:--as-needed LINKER:--no-undefined)
+target_link_options(forestinv_torch PRIVATE LINKER:--exclude-libs,ALL LINKER:--as-needed)
+if(NOT FORESTINV_SANITIZE)
+  # Sanitizer runtimes live in the executable that loads the plugin.
+  target_link_options(forestinv_torch PRIVATE LINKER:--no-undefined)
+endif()
 set_target_properties(forestinv_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # Plot statistics, plots and the HTML report; comparisons with ground truth.

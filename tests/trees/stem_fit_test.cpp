@@ -166,6 +166,9 @@ TEST(StemFitTest, FewPoints) {
   EXPECT_EQ(fit.quality, "few_points");
   EXPECT_THAT(fit.reason, HasSubstr("min_points"));
   EXPECT_TRUE(std::isnan(fit.dbh_m));
+  // No DBH, but still a place: near the stem, not NaN.
+  ASSERT_TRUE(fit.breast_height_centre_m.allFinite());
+  EXPECT_LT((fit.breast_height_centre_m - stem.base_m).head<2>().norm(), 0.3);
 }
 
 TEST(StemFitTest, PartialArcIsFlaggedButMeasured) {

@@ -41,8 +41,14 @@ struct OdometryOptions {
   int plane_neighbours = 5;
   // A plane is used only when its farthest neighbour is within this (m)...
   double plane_max_neighbour_distance_m = 1.5;
-  // ...and every neighbour lies within this of the fitted plane (m).
-  double plane_max_thickness_m = 0.1;
+  // ...and every neighbour lies within this of the fitted plane (m). Tight on
+  // purpose: a "plane" through foliage or across a curved stem is where the
+  // surface was seen from earlier viewpoints, and matching to it pulls each
+  // scan back along the path. With 0.1 m the trajectory came out 0.3–0.5 %
+  // short, arcs of a stem seen metres apart along the track closed in on its
+  // centre and DBH read ~2 cm small; 0.03 m (with the 0.1 m map below):
+  // scale error 0.14 %, DBH bias −0.5 cm (2026-12-20, simulated MID360).
+  double plane_max_thickness_m = 0.03;
   // 1-sigma of a point-to-plane residual (m): range noise plus plane roughness.
   double point_noise_m = 0.03;
   // Residuals beyond this (m) are outliers and dropped.
@@ -54,8 +60,9 @@ struct OdometryOptions {
   double converge_rotation_deg = 0.01;
 
   // --- Map ---
-  // On-tree voxel downsampling of the registration map (m).
-  double map_voxel_m = 0.2;
+  // On-tree voxel downsampling of the registration map (m): fine enough that
+  // five neighbours span a patch small enough to be flat (see above).
+  double map_voxel_m = 0.1;
   // Map points farther than this from the platform (along x or y) are deleted
   // from the registration map (m); 0 keeps everything.
   double map_radius_m = 0.0;
@@ -73,8 +80,11 @@ struct OdometryOptions {
   double loop_search_radius_m = 6.0;
   // ...taken at least this long before it (s): nearer in time it is odometry.
   double loop_min_time_gap_s = 20.0;
-  // Keyframe clouds (each keyframe's scans, in its body frame) are voxelised to this (m).
-  double loop_voxel_m = 0.2;
+  // Keyframe clouds (each keyframe's scans, in its body frame) are voxelised to
+  // this (m). Fine for the same reason as map_voxel_m: with 0.2 m and the tight
+  // plane gate, loops closed 35 of 44 candidates and their constraints made the
+  // CTest loop survey worse (ATE 0.67 -> 0.99 cm); with 0.1 m: 44 of 44, 0.66 cm.
+  double loop_voxel_m = 0.1;
   // The source is the keyframe's cloud with this many neighbours on each side;
   // the target the candidate's with this many (keyframes).
   int loop_source_keyframes = 1;

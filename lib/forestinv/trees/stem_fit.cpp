@@ -77,6 +77,13 @@ StemFit FitStemChecked(const PointCloud& map, const std::vector<uint32_t>& point
   top_m += options.slice_thickness_m;
   std::vector<Eigen::Vector3d> points, ground;
   GatherPoints(map, point_indices, tree_id, top_m, &points, &ground);
+  if (!points.empty()) {
+    // Until a fit says better: the points' centroid, so a tree without a DBH
+    // still has a place in the table and on the stem map.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : points) mean += p;
+    fit.breast_height_centre_m = mean / static_cast<double>(points.size());
+  }
   if (static_cast<int>(points.size()) < options.min_points) {
     SetQuality("few_points",
                std::to_string(points.size()) + " trunk points below " + Format("%.2f m", top_m) +
@@ -90,6 +97,7 @@ StemFit FitStemChecked(const PointCloud& map, const std::vector<uint32_t>& point
   fit.base_m = axis.axis.base_m;
   fit.axis_direction = axis.axis.direction;
   fit.lean_deg = axis.axis.LeanDeg();
+  fit.breast_height_centre_m = axis.axis.PointAt(options.breast_height_m);  // the axis until the slices refine it
 
   std::vector<DbhSlice> slices;
   int zone_points = 0, slices_with_points = 0;

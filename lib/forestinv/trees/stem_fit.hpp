@@ -48,7 +48,9 @@ struct StemFit {
   std::string quality;  // see above
   std::string reason;   // the figures behind the quality, for people
   double dbh_m = std::numeric_limits<double>::quiet_NaN();
-  // Stem centre at breast height, on the axis, world frame.
+  // Stem centre at breast height, on the axis, world frame. Also for a stem
+  // without a DBH: the axis at breast height, or the centroid of its points
+  // when no axis could be estimated (NaN only for a tree with no points).
   Eigen::Vector3d breast_height_centre_m =
       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   // Where the stem axis meets the ground.

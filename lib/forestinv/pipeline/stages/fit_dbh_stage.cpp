@@ -47,7 +47,7 @@ class FitDbhStage : public Stage {
     const nlohmann::json all = config.ToJson();
     return {{"fit_dbh", all["fit_dbh"]}, {"seed", all["general"]["seed"]}};
   }
-  int Version() const override { return 1; }
+  int Version() const override { return 2; }  // 2: every tree with points has a position
 
   StageResult Run(const StageContext& context) const override {
     const std::string input = context.InputPath(kInput);
