@@ -34,8 +34,11 @@ void Verify(const std::vector<KeyframeCloud>& keyframes, const config::OdometryO
   const size_t i = loop->later, j = loop->earlier;
   const int64_t gap_ns = static_cast<int64_t>(o.loop_min_time_gap_s * 1e9);
   const size_t ws = static_cast<size_t>(o.loop_source_keyframes), wt = static_cast<size_t>(o.loop_target_keyframes);
+  // The source at twice the voxel: the target's planes need the fine voxels
+  // (loop_voxel_m), the source only enough points to pin six degrees of
+  // freedom, and the ICP's cost is one kNN per source point per iteration.
   const std::vector<Eigen::Vector3f> source = Submap(keyframes, i, i >= ws ? i - ws : 0, std::min(n - 1, i + ws),
-                                                     o.loop_voxel_m);
+                                                     2.0 * o.loop_voxel_m);
   // The target stays clear of the later keyframe's own time, so the match is
   // against what was mapped on the earlier pass only.
   size_t last = std::min(n - 1, j + wt);
