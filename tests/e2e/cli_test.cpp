@@ -149,6 +149,13 @@ TEST(CliSimulateTest, PrintConfigListsEverySection) {
   EXPECT_TRUE(j.contains("run"));
 }
 
+TEST(CliTest, RunOnAMissingLogWritesNoWorkDirectory) {
+  ScratchDir dir;
+  ExpectOneLineError(RunForestinv("--quiet run /nonexistent/survey.bag --work " + Quote(dir / "w")),
+                     "/nonexistent/survey.bag", "no such file or folder");
+  EXPECT_FALSE(std::filesystem::exists(dir / "w"));
+}
+
 TEST(CliTest, SensorPresetSetsTheDriversKeysAndTheModel) {
   ScratchDir dir;
   const auto config_of = [&](const std::string& args) {

@@ -277,6 +277,10 @@ RunReport RunState::Execute() {
   const size_t last = request_.to.empty() ? stages_.size() - 1 : IndexOf(stages_, request_.to, "--to");
   if (first > last) throw Error("--from " + request_.from + " comes after --to " + request_.to);
 
+  // A missing log is refused before the work directory exists: a typo leaves nothing behind.
+  if (!request_.log_path.empty() && !fs::exists(request_.log_path)) {
+    throw Error(request_.log_path + ": no such file or folder");
+  }
   if (!request_.dry_run) {
     work_.Create();
     lock_ = std::make_unique<WorkDirLock>(work_);
@@ -285,7 +289,6 @@ RunReport RunState::Execute() {
   manifest_ = Manifest::Load(work_.ManifestPath());
   std::string log_path = manifest_.log_path;
   if (!request_.log_path.empty()) {
-    if (!fs::exists(request_.log_path)) throw Error(request_.log_path + ": no such file or folder");
     log_path = fs::absolute(request_.log_path).lexically_normal().string();
   }
   if (!request_.dry_run) {

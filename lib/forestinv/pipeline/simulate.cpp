@@ -8,7 +8,6 @@
 
 #include "forestinv/config/sectioned_config.hpp"
 #include "forestinv/core/error.hpp"
-#include "forestinv/pipeline/sensor_presets.hpp"
 #include "forestinv/core/logging.hpp"
 #include "forestinv/core/progress.hpp"
 #include "forestinv/core/xyz_qxyzw.hpp"
@@ -19,6 +18,7 @@
 #include "forestinv/io/rosbag_writer.hpp"
 #include "forestinv/io/tum.hpp"
 #include "forestinv/pipeline/runner.hpp"
+#include "forestinv/pipeline/sensor_presets.hpp"
 #include "forestinv/pipeline/sim_truth_writer.hpp"
 #include "forestinv/pipeline/work_dir.hpp"
 #include "forestinv/sim/forest_scene.hpp"
