@@ -116,8 +116,10 @@ TEST(RegisterScan, OpenGroundIsDegenerate) {
   const RegistrationResult ground = RegisterScan(ScanOf(Yard(2, false, 3000), truth), ground_map, options, &b, &pb);
   // A plane constrains height, roll and pitch only: x, y and yaw get information
   // only from the noise in the fitted normals (5 mm noise over 10 cm spacing tilts
-  // them by a few degrees), far less than walls give.
-  EXPECT_LT(ground.degeneracy, 0.05 * yard.degeneracy);
+  // them by a few degrees), far less than walls give: 6.3 % of the yard's
+  // with the default 4-neighbour planes (fewer points tilt the normals more
+  // than 5 did, under 5 %).
+  EXPECT_LT(ground.degeneracy, 0.1 * yard.degeneracy) << ground.degeneracy << " vs " << yard.degeneracy;
   EXPECT_GT(yard.degeneracy, 1e5);
   // ...and the least constrained direction is a horizontal translation.
   EXPECT_GT(ground.degenerate_direction.head<2>().norm(), 0.95);

@@ -37,8 +37,9 @@ struct OdometryOptions {
   double scan_voxel_m = 0.2;
 
   // --- Scan-to-map registration (iterated error-state Kalman filter) ---
-  // Map neighbours per point for the local plane (FAST-LIO2 uses 5).
-  int plane_neighbours = 5;
+  // Map neighbours per point for the local plane (FAST-LIO2 uses 5; four
+  // span a smaller patch, which matters on stems — see map_voxel_m).
+  int plane_neighbours = 4;
   // A plane is used only when its farthest neighbour is within this (m)...
   double plane_max_neighbour_distance_m = 1.5;
   // ...and every neighbour lies within this of the fitted plane (m). Tight on
@@ -61,8 +62,16 @@ struct OdometryOptions {
 
   // --- Map ---
   // On-tree voxel downsampling of the registration map (m): fine enough that
-  // five neighbours span a patch small enough to be flat (see above).
-  double map_voxel_m = 0.1;
+  // the plane's neighbours span a patch small enough to be flat. A plane
+  // through points d apart on a stem of radius r lies ~d²/(8r) inside it
+  // (1.3 cm for 0.2 m on a 15 cm stem), and those chords are what shorten
+  // the trajectory. Sim(3) scale error on simulated paper-birch-25m, 30 s /
+  // 180 s, with plane_neighbours 5 unless said (2026-12-22): 0.1 m 0.100 % /
+  // 0.147 % (DBH RMSE 1.40 cm, bias −1.26); 0.07 m 0.078 %; 0.05 m 0.064 %
+  // (DBH 0.87 / −0.78); 0.05 m with 4 neighbours 0.055 % / 0.082 % (DBH
+  // 0.77 / −0.67, ATE 0.82 cm); 0.03 m with 4 neighbours 0.045 % / 0.069 %
+  // (DBH 0.67 / −0.56) but the front-end's time 35 → 48 s for the 180 s.
+  double map_voxel_m = 0.05;
   // Map points farther than this from the platform (along x or y) are deleted
   // from the registration map (m); 0 keeps everything.
   double map_radius_m = 0.0;
@@ -84,7 +93,10 @@ struct OdometryOptions {
   // this (m). Fine for the same reason as map_voxel_m: with 0.2 m and the tight
   // plane gate, loops closed 35 of 44 candidates and their constraints made the
   // CTest loop survey worse (ATE 0.67 -> 0.99 cm); with 0.1 m: 44 of 44, 0.66 cm.
-  double loop_voxel_m = 0.1;
+  // With the 0.05 m map and 4-neighbour planes the front-end alone gives 0.67
+  // cm there, and 0.1 m loops made it 0.78 (Sim(3) scale error 0.133 -> 0.158
+  // %: the loops' planes have the stems' chord bias too); 0.05 m: 0.66 cm.
+  double loop_voxel_m = 0.05;
   // The source is the keyframe's cloud with this many neighbours on each side;
   // the target the candidate's with this many (keyframes).
   int loop_source_keyframes = 1;

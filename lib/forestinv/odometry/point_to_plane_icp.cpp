@@ -3,7 +3,9 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "forestinv/odometry/scan_registration.hpp"
@@ -20,11 +22,14 @@ struct Correspondence {
   bool found = false;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // source point in the target frame
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  double offset = 0;
   double residual_m = 0;
 };
 
+// Each source point's plane among its nearest target points (search = true),
+// or the planes found before with the residuals at the new pose.
 void Match(const std::vector<Eigen::Vector3f>& source, const IkdTree& target, const Eigen::Isometry3d& pose,
-           const PointToPlaneOptions& o, std::vector<Correspondence>* out) {
+           const PointToPlaneOptions& o, bool search, std::vector<Correspondence>* out) {
   const float reach = static_cast<float>(o.plane_max_neighbour_distance_m);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, source.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<IkdNeighbour> neighbours;
@@ -32,14 +37,26 @@ void Match(const std::vector<Eigen::Vector3f>& source, const IkdTree& target, co
     for (size_t i = r.begin(); i != r.end(); ++i) {
       Correspondence& c = (*out)[i];
       c.point = pose * source[i].cast<double>();
-      target.KNearest(c.point.cast<float>(), o.plane_neighbours, &neighbours, reach);
-      c.found = neighbours.size() == static_cast<size_t>(o.plane_neighbours) && FitPlane(neighbours, &plane) &&
-                plane.thickness_m <= o.plane_max_thickness_m;
-      if (!c.found) continue;
-      c.normal = plane.normal;
-      c.residual_m = plane.normal.dot(c.point) + plane.offset;
+      if (search) {
+        target.KNearest(c.point.cast<float>(), o.plane_neighbours, &neighbours, reach);
+        c.found = neighbours.size() == static_cast<size_t>(o.plane_neighbours) && FitPlane(neighbours, &plane) &&
+                  plane.thickness_m <= o.plane_max_thickness_m;
+        if (!c.found) continue;
+        c.normal = plane.normal;
+        c.offset = plane.offset;
+      }
+      if (c.found) c.residual_m = c.normal.dot(c.point) + c.offset;
     }
   });
+}
+
+// True when `pose` is within the re-search distances of `searched_at` over
+// the source's extent (a rotation moves the farthest point most).
+bool NearSearch(const Eigen::Isometry3d& pose, const Eigen::Isometry3d& searched_at, double extent_m,
+                const PointToPlaneOptions& o) {
+  const Eigen::Isometry3d d = searched_at.inverse() * pose;
+  const double angle = Eigen::AngleAxisd(d.linear()).angle();
+  return d.translation().norm() + angle * extent_m <= o.research_distance_m;
 }
 
 }  // namespace
@@ -52,8 +69,13 @@ PointToPlaneResult RegisterPointToPlane(const std::vector<Eigen::Vector3f>& sour
   if (source.empty() || target.size() == 0) return result;
   std::vector<Correspondence> matches(source.size());
   const double c2 = o.inlier_distance_m * o.inlier_distance_m;
+  double extent_m = 0;
+  for (const auto& p : source) extent_m = std::max(extent_m, static_cast<double>(p.norm()));
+  Eigen::Isometry3d searched_at = result.target_from_source;
   for (int it = 0; it < o.max_iterations; ++it) {
-    Match(source, target, result.target_from_source, o, &matches);
+    const bool search = it == 0 || !NearSearch(result.target_from_source, searched_at, extent_m, o);
+    if (search) searched_at = result.target_from_source;
+    Match(source, target, result.target_from_source, o, search, &matches);
     // The update is a left perturbation T ← Exp(δ) T, δ = (δt, δθ): a point q
     // moves to q + δt + δθ × q, so ∂r/∂δt = n and ∂r/∂δθ = q × n.
     Matrix6 h = Matrix6::Zero();
@@ -83,7 +105,8 @@ PointToPlaneResult RegisterPointToPlane(const std::vector<Eigen::Vector3f>& sour
     }
   }
   // The quality at the final pose.
-  Match(source, target, result.target_from_source, o, &matches);
+  Match(source, target, result.target_from_source, o,
+        !NearSearch(result.target_from_source, searched_at, extent_m, o), &matches);
   Eigen::Matrix3d normals = Eigen::Matrix3d::Zero();
   double sum_sq = 0;
   for (const Correspondence& c : matches) {

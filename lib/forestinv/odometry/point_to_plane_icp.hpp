@@ -30,6 +30,12 @@ struct PointToPlaneOptions {
   // Stop below these updates (m, rad).
   double converge_translation_m = 1e-4;
   double converge_rotation_rad = 1e-5;
+  // Planes are searched again only once the pose has moved a source point by
+  // more than this since they were found (m; translation + rotation × the
+  // farthest point's distance). Nearer, a point's nearest target points are
+  // the same ones: iterations after the first cost no kNN once converging.
+  // 0 searches every iteration.
+  double research_distance_m = 0.01;
 };
 
 struct PointToPlaneResult {
