@@ -1,6 +1,7 @@
 // `forestinv evaluate inventory|trajectory` (segmentation: evaluate_segmentation_command.cpp): outputs against ground truth.
 // Reading the files and printing are here; the figures come from eval/.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <iostream>
@@ -20,6 +21,9 @@ namespace {
 
 struct InventoryArgs {
   std::string trees_path, truth_path, matches_path;
+  // Trees standing in the plot that the inventory does not count (the
+  // simulator's saplings.csv): an estimate on one is ignored.
+  std::vector<std::string> uncounted_paths;
   // The survey's estimated and true trajectories: the trees are moved into
   // the truth frame with the trajectories' alignment (a SLAM map starts in
   // its own frame).
@@ -124,7 +128,14 @@ int RunInventory(const InventoryArgs& a) {
     throw Error("evaluate inventory: --estimate-trajectory and --truth-trajectory go together");
   }
   if (!a.estimate_trajectory_path.empty()) AlignTrees(a, &est);
-  const auto truth = ReadTruthTrees(a.truth_path);
+  auto truth = ReadTruthTrees(a.truth_path);
+  const size_t num_truth_rows = truth.size();
+  for (const std::string& path : a.uncounted_paths) {
+    for (eval::TruthTree t : ReadTruthTrees(path)) {
+      t.inventory = false;
+      truth.push_back(t);
+    }
+  }
   const eval::InventoryMatchResult r = eval::MatchInventory(est, truth, a.options);
   const eval::InventoryMetrics& m = r.metrics;
   std::vector<int64_t> missed, false_pos;
@@ -135,6 +146,7 @@ int RunInventory(const InventoryArgs& a) {
     nlohmann::json j;
     j["trees"] = a.trees_path;
     j["truth"] = a.truth_path;
+    j["uncounted"] = a.uncounted_paths;
     j["options"] = {{"radius_m", a.options.radius_m},
                     {"min_dbh_cm", a.options.min_dbh_cm},
                     {"min_visible_fraction", a.options.min_visible_fraction},
@@ -143,7 +155,8 @@ int RunInventory(const InventoryArgs& a) {
                                                   : nlohmann::json(nullptr)},
                     {"dbh_from_ok_only", a.options.dbh_from_ok_only}};
     j["estimated_trees"] = est.size();
-    j["truth_trees"] = truth.size();
+    j["truth_trees"] = num_truth_rows;
+    j["uncounted_trees"] = truth.size() - num_truth_rows;
     j["metrics"] = {{"num_truth", m.num_truth},
                     {"num_estimated", m.num_estimated},
                     {"true_positives", m.true_positives},
@@ -178,7 +191,11 @@ int RunInventory(const InventoryArgs& a) {
     return 0;
   }
   std::string out = fmt::format("inventory: {} estimated trees ({}) vs {} truth trees ({})\n", est.size(),
-                                a.trees_path, truth.size(), a.truth_path);
+                                a.trees_path, num_truth_rows, a.truth_path);
+  if (truth.size() > num_truth_rows) {
+    out += fmt::format("  and {} uncounted trees ({})\n", truth.size() - num_truth_rows,
+                       fmt::join(a.uncounted_paths, ", "));
+  }
   out += fmt::format("  matched within {:.2f} m; truth counted from DBH >= {:.1f} cm", a.options.radius_m,
                      a.options.min_dbh_cm);
   if (a.options.min_visible_fraction > 0)
@@ -303,6 +320,9 @@ void AddEvaluateCommand(CLI::App* app, int* exit_code) {
       "precision and F1; DBH RMSE, bias, mean absolute deviation, mean relative accuracy; height");
   i->add_option("--trees", inv->trees_path, "trees.csv from the report stage")->required();
   i->add_option("--truth", inv->truth_path, "Truth trees.csv (e.g. from `simulate`)")->required();
+  i->add_option("--uncounted", inv->uncounted_paths,
+                "Trees in the plot that are not inventory trees, in the truth's columns (e.g. the simulator's "
+                "saplings.csv; repeatable): an estimate on one is ignored, neither a hit nor a false positive");
   i->add_option("--radius-m", inv->options.radius_m, "Largest distance of a matched pair (m)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -29,6 +29,7 @@ build/forestinv run out/demo/survey.bag --work out/demo-run --force \
   --set "input.imu_from_lidar_xyz_qxyzw=[0,0,0.1,0,0,0,1]"
 build/forestinv evaluate trajectory --estimate out/demo-run/odometry/trajectory.tum --truth out/demo/trajectory.tum
 build/forestinv evaluate inventory --trees out/demo-run/report/trees.csv --truth out/demo/trees.csv \
+  --uncounted out/demo/saplings.csv \
   --estimate-trajectory out/demo-run/odometry/trajectory.tum --truth-trajectory out/demo/trajectory.tum
 echo
 echo "== forestinv run out/demo/truth_map.pcd --work out/demo-inventory (map input, geometric segmentation)"
@@ -36,7 +37,8 @@ build/forestinv run out/demo/truth_map.pcd --work out/demo-inventory --force \
   --set segment.method=geometric --set "report.boundary_xy_m=[-$HALF,-$HALF,$HALF,-$HALF,$HALF,$HALF,-$HALF,$HALF]"
 echo
 echo "== forestinv evaluate inventory (against the simulator's trees.csv)"
-build/forestinv evaluate inventory --trees out/demo-inventory/report/trees.csv --truth out/demo/trees.csv
+build/forestinv evaluate inventory --trees out/demo-inventory/report/trees.csv --truth out/demo/trees.csv \
+  --uncounted out/demo/saplings.csv
 SHARED="${FORESTINV_SHARED:-../shared/data}"
 if [ -f "$SHARED/forest/treels_pine_plot.las" ]; then
   echo

@@ -17,6 +17,7 @@ using ::forestinv::testing::RunForestinv;
 using ::forestinv::testing::ScratchDir;
 using ::forestinv::testing::WriteFile;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
@@ -95,6 +96,38 @@ TEST_F(EvaluateInventoryTest, JsonVisibilityRadiusAndMatchList) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 + 2 + 2) << csv;  // header, matched, missed, FP
   EXPECT_THAT(csv, HasSubstr("11,2,matched,0.200,29.00,30.00,-1.00,-1.00\n"));
   EXPECT_THAT(csv, HasSubstr(",4,missed,"));
+}
+
+// Tree 13 stands on a stem the inventory does not count (an uncounted file
+// in the truth's columns, as the simulator writes saplings.csv): it is
+// ignored, not a false positive — even with a DBH above the 7 cm threshold,
+// which alone would have made it count.
+TEST_F(EvaluateInventoryTest, AnEstimateOnAnUncountedTreeIsIgnored) {
+  const std::string uncounted = dir_ / "saplings.csv";
+  WriteFile(uncounted,
+            "tree_id,x_m,y_m,z_base_m,dbh_cm,height_m,lean_deg,forked,visible_fraction,bh_x_m,bh_y_m,bh_z_m\n"
+            "-1,30.1000,0.0000,0.0000,9.000,6.000,0.000,0,,30.1000,0.0000,1.3000\n");
+  auto r = RunForestinv("--quiet evaluate inventory --json " + Args() + " --uncounted " + Quote(uncounted));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["truth_trees"], 4);
+  EXPECT_EQ(j["uncounted_trees"], 1);
+  EXPECT_EQ(j["metrics"]["num_truth"], 4);
+  EXPECT_EQ(j["metrics"]["true_positives"], 3);
+  EXPECT_EQ(j["metrics"]["false_positives"], 0);
+  EXPECT_EQ(j["metrics"]["ignored_estimates"], 1);
+  EXPECT_DOUBLE_EQ(j["metrics"]["precision"].get<double>(), 1.0);
+  EXPECT_TRUE(j["false_positive_ids"].empty());
+  EXPECT_EQ(j["metrics"]["num_dbh_pairs"], 2);  // an ignored pair adds no DBH error
+
+  r = RunForestinv("evaluate inventory " + Args() + " --uncounted " + Quote(uncounted));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("and 1 uncounted trees (" + uncounted + ")"));
+  EXPECT_THAT(r.output, Not(HasSubstr("false positives:")));
+
+  r = RunForestinv("evaluate inventory " + Args() + " --uncounted " + Quote(dir_ / "missing.csv"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("missing.csv"));
 }
 
 // A SLAM map in its own frame: the truth turned by 90° about z and shifted

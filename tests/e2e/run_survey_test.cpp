@@ -7,8 +7,8 @@
 // precision 1.0, F1 0.86; DBH RMSE 2.5 cm, bias −1.9 cm on the odometry map
 // against −0.1 cm on the truth map — the map, not the fit, is what is left.
 // That was the odometry's 0.3–0.5 % short trajectory (planes through foliage;
-// odometry_options.hpp, plane_max_thickness_m); the thresholds below are the
-// measurements of 2026-12-20 with some margin.
+// odometry_options.hpp, plane_max_thickness_m, then map_voxel_m); the
+// thresholds below are the measurements of 2026-12-20/22 with some margin.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -40,24 +40,28 @@ TEST(RunSurveyTest, BagToInventoryThenNothingToDo) {
                    sim + "/trajectory.tum'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto trajectory = nlohmann::json::parse(r.output);
-  // Measured 2026-12-20: RMSE 1.04 cm, max 1.61 cm (2.18 / 3.7 cm before the
-  // tight plane gate of odometry.plane_max_thickness_m).
+  // Measured 2026-12-22: RMSE 0.76 cm, max 1.49 cm (1.04 / 1.61 with the
+  // 0.1 m registration map of 2026-12-20; 2.18 / 3.7 cm before the tight
+  // plane gate of odometry.plane_max_thickness_m).
   EXPECT_LT(trajectory["ate_translation_m"]["rmse"].get<double>(), 0.02);
   EXPECT_LT(trajectory["ate_translation_m"]["max"].get<double>(), 0.04);
 
   r = RunForestinv("--quiet evaluate inventory --json --min-visible 0.3 --trees '" + work +
-                   "/report/trees.csv' --truth '" + sim + "/trees.csv' --estimate-trajectory '" + work +
+                   "/report/trees.csv' --truth '" + sim + "/trees.csv' --uncounted '" + sim +
+                   "/saplings.csv' --estimate-trajectory '" + work +
                    "/odometry/trajectory.tum' --truth-trajectory '" + sim + "/trajectory.tum'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto inventory = nlohmann::json::parse(r.output)["metrics"];
   EXPECT_GE(inventory["num_truth"].get<int>(), 10);
-  // 12 of 12 found; 2 extra rows, both flagged few_points (no DBH), are not
-  // inventory trees (the simulator's trees.csv lists no saplings or shrubs),
-  // so they count as false positives: precision 0.857.
-  EXPECT_GE(inventory["precision"].get<double>(), 0.85);
+  // 12 of 12 found; the 2 extra rows, both flagged few_points (no DBH), stand
+  // on saplings (saplings.csv): ignored, so precision 1.0 (0.857 when they
+  // counted as false positives).
+  EXPECT_GE(inventory["precision"].get<double>(), 0.95);
+  EXPECT_GE(inventory["ignored_estimates"].get<int>(), 1);
   EXPECT_GE(inventory["recall"].get<double>(), 0.9);
   EXPECT_LT(inventory["position_rmse_m"].get<double>(), 0.10);
-  // Measured: DBH RMSE 0.80 cm, bias −0.54 cm (2.13 / −1.98 cm before).
+  // Measured: DBH RMSE 0.80 cm, bias −0.62 cm (2026-12-20: 0.80 / −0.54;
+  // 2.13 / −1.98 cm before the plane gate).
   EXPECT_LT(inventory["dbh_rmse_cm"].get<double>(), 1.2);
   EXPECT_LT(std::abs(inventory["dbh_bias_cm"].get<double>()), 1.0);
 

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "forestinv/config/sectioned_config.hpp"
@@ -48,8 +49,8 @@ ScratchDir* SimulateTest::dir_ = nullptr;
 SimulateResult SimulateTest::result_;
 
 TEST_F(SimulateTest, WritesEveryProductAndNoTemporaryFolder) {
-  for (const char* f : {"survey.bag", "truth_labels.bag", "trees.csv", "trajectory.tum", "dem.tif",
-                        "truth_map.pcd", "sim_config.json"}) {
+  for (const char* f : {"survey.bag", "truth_labels.bag", "trees.csv", "saplings.csv", "trajectory.tum",
+                        "dem.tif", "truth_map.pcd", "sim_config.json"}) {
     EXPECT_TRUE(std::filesystem::exists(Out(f))) << f;
   }
   int entries = 0;
@@ -96,6 +97,34 @@ TEST_F(SimulateTest, BagReadsBackWithLivoxConventionAndGUnitImu) {
   }
   EXPECT_EQ(scans, 30);
   EXPECT_EQ(imu, 601);
+}
+
+// Saplings are listed apart from the inventory trees: ids −1, −2, ..., thin
+// (the scene builds them 1–5 cm), each on its own stem of the truth map.
+TEST_F(SimulateTest, SaplingsAreListedApartFromTheInventory) {
+  const auto saplings = ReadTruthTrees(Out("saplings.csv"));
+  const auto trees = ReadTruthTrees(Out("trees.csv"));
+  ASSERT_FALSE(saplings.empty());
+  const PointCloud map = io::ReadPointCloud(Out("truth_map.pcd"));
+  const auto& label = map.Field("label");
+  for (size_t k = 0; k < saplings.size(); ++k) {
+    const auto& s = saplings[k];
+    EXPECT_EQ(s.tree_id, -static_cast<int32_t>(k + 1));
+    EXPECT_TRUE(s.sapling);
+    EXPECT_GT(s.dbh_cm, 0.5);
+    EXPECT_LT(s.dbh_cm, 7.0);
+    for (const auto& t : trees) {
+      EXPECT_GT(std::hypot(t.x_m - s.x_m, t.y_m - s.y_m), 0.3) << "sapling " << s.tree_id << ", tree " << t.tree_id;
+    }
+    // Trunk returns near its breast-height centre, if the survey saw it.
+    for (size_t i = 0; i < map.size(); ++i) {
+      if (label[i] != static_cast<double>(SemanticClass::kTrunk)) continue;
+      const Eigen::Vector3d d = map.xyz[i] - s.breast_height_centre_m;
+      if (std::abs(d.z()) > 0.05 || d.head<2>().norm() > 0.1) continue;
+      EXPECT_NEAR(d.head<2>().norm(), s.dbh_cm / 200.0, 0.03) << "sapling " << s.tree_id;
+    }
+  }
+  for (const auto& t : trees) EXPECT_FALSE(t.sapling);
 }
 
 TEST_F(SimulateTest, TruthFilesAgreeWithEachOther) {

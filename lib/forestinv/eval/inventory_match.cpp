@@ -10,7 +10,7 @@ namespace forestinv::eval {
 namespace {
 
 bool Counted(const TruthTree& t, const InventoryMatchOptions& o) {
-  if (!(t.dbh_cm >= o.min_dbh_cm)) return false;
+  if (!t.inventory || !(t.dbh_cm >= o.min_dbh_cm)) return false;
   return std::isnan(t.visible_fraction) || t.visible_fraction >= o.min_visible_fraction;
 }
 

@@ -6,6 +6,9 @@
 // Which trees count:
 // - A truth tree is counted when its DBH is at least min_dbh_cm and (when the
 //   truth knows it) its visible_fraction is at least min_visible_fraction.
+// - A truth tree marked uncounted (TruthTree::inventory false: a sapling,
+//   a dead stem — known to stand in the plot, never an inventory tree) is
+//   not counted whatever its DBH.
 // - Matching runs against every truth tree, counted or not, so an estimate
 //   sitting on an uncounted tree (a thin or unseen stem) is neither a hit nor a
 //   false alarm: it is "ignored". So is an unmatched estimate whose DBH is
@@ -42,6 +45,8 @@ struct TruthTree {
   // Share of the stem's breast-height girth the survey saw (0..1); NaN when
   // the truth does not say.
   double visible_fraction = std::numeric_limits<double>::quiet_NaN();
+  // False: stands in the plot but is not an inventory tree (never counted).
+  bool inventory = true;
 };
 
 struct InventoryMatchOptions {

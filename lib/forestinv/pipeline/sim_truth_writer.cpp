@@ -14,13 +14,12 @@ const std::vector<std::string> kTreeColumns = {
     "tree_id", "x_m",     "y_m",      "z_base_m", "dbh_cm", "height_m",
     "lean_deg", "forked", "visible_fraction", "bh_x_m", "bh_y_m", "bh_z_m"};
 
-}  // namespace
-
-void WriteTruthTrees(const std::string& path, const std::vector<sim::TreeTruth>& trees) {
+void WriteRows(const std::string& path, const std::vector<sim::TreeTruth>& trees, bool saplings) {
   io::CsvWriter csv(path, kTreeColumns);
+  int64_t sapling_id = 0;
   for (const auto& t : trees) {
-    if (t.sapling) continue;
-    csv.Add(static_cast<int64_t>(t.tree_id))
+    if (t.sapling != saplings) continue;
+    csv.Add(saplings ? --sapling_id : static_cast<int64_t>(t.tree_id))
         .Add(t.x_m, 4)
         .Add(t.y_m, 4)
         .Add(t.z_base_m, 4)
@@ -35,6 +34,16 @@ void WriteTruthTrees(const std::string& path, const std::vector<sim::TreeTruth>&
     csv.EndRow();
   }
   csv.Close();
+}
+
+}  // namespace
+
+void WriteTruthTrees(const std::string& path, const std::vector<sim::TreeTruth>& trees) {
+  WriteRows(path, trees, false);
+}
+
+void WriteTruthSaplings(const std::string& path, const std::vector<sim::TreeTruth>& trees) {
+  WriteRows(path, trees, true);
 }
 
 std::vector<sim::TreeTruth> ReadTruthTrees(const std::string& path) {
@@ -68,6 +77,7 @@ std::vector<sim::TreeTruth> ReadTruthTrees(const std::string& path) {
     t.lean_deg = v[6];
     t.forked = v[7] != 0;
     t.visible_fraction = v[8];
+    t.sapling = t.tree_id < 0;
     t.breast_height_centre_m = Eigen::Vector3d(v[9], v[10], v[11]);
     trees.push_back(t);
   }

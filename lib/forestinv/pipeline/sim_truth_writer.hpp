@@ -14,7 +14,11 @@ namespace forestinv::pipeline {
 
 // trees.csv: one row per inventory tree (saplings excluded), ordered by tree_id.
 void WriteTruthTrees(const std::string& path, const std::vector<sim::TreeTruth>& trees);
-// Reads a trees.csv written by WriteTruthTrees (for evaluation and tests).
+// saplings.csv: the saplings (thin understory stems, DBH < 7 cm) in trees.csv's
+// columns, tree_id −1, −2, ... in scene order. Not inventory trees, but they
+// stand in the plot: `evaluate inventory --uncounted` ignores an estimate on one.
+void WriteTruthSaplings(const std::string& path, const std::vector<sim::TreeTruth>& trees);
+// Reads a trees.csv or saplings.csv written by the above (for evaluation and tests).
 std::vector<sim::TreeTruth> ReadTruthTrees(const std::string& path);
 
 // The true DEM sampled from the terrain's height field at cell centres.

@@ -252,6 +252,7 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
     }
     io::WriteTum((tmp / "trajectory.tum").string(), poses);
     WriteTruthTrees((tmp / "trees.csv").string(), forest.trees);
+    WriteTruthSaplings((tmp / "saplings.csv").string(), forest.trees);
     io::WriteGeoTiff((tmp / "dem.tif").string(), SampleTruthDem(terrain, 0.5));
     if (config.run.write_truth_map) io::WritePointCloud((tmp / "truth_map.pcd").string(), truth_map);
     WriteFileAtomic((tmp / "sim_config.json").string(), config::SectionsToJson(config).dump(2) + "\n");
