@@ -27,6 +27,7 @@ TEST(OdometryOptions, BadValuesAreNamed) {
   };
   rejects([](OdometryOptions& o) { o.scan_voxel_m = 0; }, "scan_voxel_m");
   rejects([](OdometryOptions& o) { o.plane_neighbours = 2; }, "plane_neighbours");
+  rejects([](OdometryOptions& o) { o.output_keep = "last"; }, "output_keep");
   rejects([](OdometryOptions& o) { o.max_range_m = o.min_range_m; }, "max_range_m");
   rejects([](OdometryOptions& o) { o.point_noise_m = std::nan(""); }, "point_noise_m");
   rejects([](OdometryOptions& o) { o.max_iterations = 0; }, "max_iterations");

@@ -60,10 +60,11 @@ TEST(RunSurveyTest, BagToInventoryThenNothingToDo) {
   EXPECT_GE(inventory["ignored_estimates"].get<int>(), 1);
   EXPECT_GE(inventory["recall"].get<double>(), 0.9);
   EXPECT_LT(inventory["position_rmse_m"].get<double>(), 0.10);
-  // Measured: DBH RMSE 0.80 cm, bias −0.62 cm (2026-12-20: 0.80 / −0.54;
-  // 2.13 / −1.98 cm before the plane gate).
-  EXPECT_LT(inventory["dbh_rmse_cm"].get<double>(), 1.2);
-  EXPECT_LT(std::abs(inventory["dbh_bias_cm"].get<double>()), 1.0);
+  // Measured 2026-12-22: DBH RMSE 0.57 cm, bias −0.13 cm, with the output
+  // map keeping each voxel's nearest observation (0.70 / −0.47 with the first
+  // seen; 2026-12-20: 0.80 / −0.54; 2.13 / −1.98 cm before the plane gate).
+  EXPECT_LT(inventory["dbh_rmse_cm"].get<double>(), 0.9);
+  EXPECT_LT(std::abs(inventory["dbh_bias_cm"].get<double>()), 0.5);
 
   r = RunForestinv(run);  // a second run finds everything up to date
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -78,4 +78,50 @@ TEST(VoxelMap, MatchesASetOfVoxelKeysWhileItsTableGrows) {
   EXPECT_EQ(cloud.xyz, expected);
 }
 
+// With ranges, each voxel keeps the point measured from nearest, with that
+// point's fields; against brute force over random points and ranges while the
+// table grows (a point's slot must survive every rehash).
+TEST(VoxelMap, WithRangesKeepsTheNearestObservationPerVoxel) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::uniform_real_distribution<float> range(0.5f, 40.0f);
+  VoxelMap map(0.1);
+  struct Best {
+    size_t order;  // index of the voxel's first point among all voxels
+    Eigen::Vector3d xyz;
+    float range, intensity;
+    uint32_t scan;
+  };
+  std::map<uint64_t, Best> best;
+  for (uint32_t scan = 0; scan < 20; ++scan) {
+    std::vector<Eigen::Vector3d> points(8000);
+    std::vector<double> intensity(points.size());
+    std::vector<float> ranges(points.size());
+    for (size_t i = 0; i < points.size(); ++i) {
+      points[i] = Eigen::Vector3d(u(rng), u(rng), u(rng));
+      intensity[i] = static_cast<double>(scan * 10000 + i);
+      ranges[i] = range(rng);
+      const uint64_t key = VoxelKey(points[i], 0.1);
+      auto it = best.find(key);
+      const float value = static_cast<float>(intensity[i]);
+      if (it == best.end()) {
+        best.emplace(key, Best{best.size(), points[i], ranges[i], value, scan});
+      } else if (ranges[i] < it->second.range) {
+        it->second = Best{it->second.order, points[i], ranges[i], value, scan};
+      }
+    }
+    map.Add(points, intensity, scan, &ranges);
+  }
+  std::vector<const Best*> expected(best.size());
+  for (const auto& [key, b] : best) expected[b.order] = &b;
+  const PointCloud cloud = map.ToCloud();
+  ASSERT_EQ(cloud.size(), expected.size());
+  ASSERT_GT(cloud.size(), 40000u);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    ASSERT_EQ(cloud.xyz[i], expected[i]->xyz) << i;
+    ASSERT_EQ(cloud.Field("intensity")[i], expected[i]->intensity) << i;
+    ASSERT_EQ(cloud.Field("scan_index")[i], expected[i]->scan) << i;
+  }
+}
+
 }  // namespace forestinv::odometry

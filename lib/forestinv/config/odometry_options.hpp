@@ -75,8 +75,15 @@ struct OdometryOptions {
   // Map points farther than this from the platform (along x or y) are deleted
   // from the registration map (m); 0 keeps everything.
   double map_radius_m = 0.0;
-  // Voxel size of the output map (m): one point per voxel, the first one seen.
+  // Voxel size of the output map (m): one point per voxel (see output_keep).
   double output_voxel_m = 0.05;
+  // Which point a voxel of the output map keeps: "nearest", the one measured
+  // from closest to the sensor (finest footprint, least range noise, and a
+  // stem's points from around its closest approach, so from nearly one pose
+  // rather than from poses metres of drift apart), or "first", the first
+  // seen. DBH on simulated paper-birch-25m (2026-12-22): first RMSE 0.71 cm,
+  // bias −0.61, mean relative accuracy 97.4 %; nearest 0.33 / −0.10 / 98.9 %.
+  std::string output_keep = "nearest";
 
   // --- Keyframes ---
   double keyframe_distance_m = 1.0;
@@ -167,6 +174,7 @@ struct OdometryOptions {
     v("map_voxel_m", map_voxel_m, "on-tree voxel downsampling of the registration map (m)");
     v("map_radius_m", map_radius_m, "delete map points farther than this from the platform (m); 0 keeps all");
     v("output_voxel_m", output_voxel_m, "voxel size of the output map (m)");
+    v("output_keep", output_keep, "point each output-map voxel keeps: nearest (to the sensor) | first (seen)");
     v("keyframe_distance_m", keyframe_distance_m, "new keyframe after this distance (m)");
     v("keyframe_angle_deg", keyframe_angle_deg, "... or this rotation (deg)");
     v("loop_closure", loop_closure, "close loops and optimise the keyframe pose graph");

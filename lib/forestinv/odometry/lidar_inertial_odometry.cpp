@@ -264,12 +264,14 @@ class Odometry {
     d.raw_points = scan.cloud.size();
     std::vector<Eigen::Vector3d> kept;
     std::vector<double> kept_intensity;
+    std::vector<float> kept_range;
     const PointField* intensity = scan.cloud.FindField(fields::kIntensity);
     kept.reserve(body.size());
     for (size_t i = 0; i < body.size(); ++i) {
       const double range = scan.cloud.xyz[i].norm();
       if (!(range >= o_.min_range_m && range <= o_.max_range_m)) continue;
       kept.push_back(body[i]);
+      kept_range.push_back(static_cast<float>(range));
       if (intensity != nullptr) kept_intensity.push_back(intensity->values[i]);
     }
     const std::vector<Eigen::Vector3d> sparse = VoxelCentroids(kept, o_.scan_voxel_m);
@@ -293,7 +295,7 @@ class Odometry {
     map_.InsertDownsampled(world, std::vector<uint32_t>(world.size(), d.scan_index), o_.map_voxel_m);
     TrimMap();
     for (auto& p : kept) p = world_from_body * p;
-    output_map_.Add(kept, kept_intensity, d.scan_index);
+    output_map_.Add(kept, kept_intensity, d.scan_index, o_.output_keep == "nearest" ? &kept_range : nullptr);
 
     if (!result_.trajectory.empty()) {
       result_.distance_m += (world_from_body.translation() - result_.trajectory.back().world_from_body.translation()).norm();

@@ -34,41 +34,62 @@ std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& 
   return out;
 }
 
-VoxelMap::VoxelMap(double voxel_m) : voxel_m_(voxel_m), slots_(size_t{1} << bits_, kEmpty) {
+VoxelMap::VoxelMap(double voxel_m)
+    : voxel_m_(voxel_m), slots_(size_t{1} << bits_, kEmpty), slot_point_(size_t{1} << bits_, 0) {
   if (!(voxel_m > 0)) throw Error("odometry: output voxel size must be > 0");
 }
 
-bool VoxelMap::InsertKey(uint64_t key) {
+size_t VoxelMap::InsertKey(uint64_t key, bool* added) {
   const size_t mask = slots_.size() - 1;
   // Fibonacci hashing (the product's top bits) spreads the packed x|y|z keys.
   for (size_t s = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits_));; s = (s + 1) & mask) {
-    if (slots_[s] == key) return false;
+    if (slots_[s] == key) {
+      *added = false;
+      return s;
+    }
     if (slots_[s] == kEmpty) {
       slots_[s] = key;
       ++used_;
-      return true;
+      *added = true;
+      return s;
     }
   }
 }
 
 void VoxelMap::Grow() {
   std::vector<uint64_t> old(slots_.size() * 2, kEmpty);
+  std::vector<uint32_t> old_point(slots_.size() * 2, 0);
   old.swap(slots_);
+  old_point.swap(slot_point_);
   ++bits_;
   used_ = 0;
-  for (uint64_t key : old) {
-    if (key != kEmpty) InsertKey(key);
+  for (size_t s = 0; s < old.size(); ++s) {
+    if (old[s] == kEmpty) continue;
+    bool added = false;
+    slot_point_[InsertKey(old[s], &added)] = old_point[s];
   }
 }
 
 void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
-                   uint32_t scan_index) {
+                   uint32_t scan_index, const std::vector<float>* ranges) {
   for (size_t i = 0; i < points_world.size(); ++i) {
     if (2 * (used_ + 1) > slots_.size()) Grow();  // at most half full: short probe runs
-    if (!InsertKey(VoxelKey(points_world[i], voxel_m_))) continue;
-    xyz_.push_back(points_world[i]);
-    intensity_.push_back(intensity.empty() ? 0.0f : static_cast<float>(intensity[i]));
-    scan_index_.push_back(scan_index);
+    bool added = false;
+    const size_t slot = InsertKey(VoxelKey(points_world[i], voxel_m_), &added);
+    const float intensity_i = intensity.empty() ? 0.0f : static_cast<float>(intensity[i]);
+    if (added) {
+      slot_point_[slot] = static_cast<uint32_t>(xyz_.size());
+      xyz_.push_back(points_world[i]);
+      intensity_.push_back(intensity_i);
+      scan_index_.push_back(scan_index);
+      if (ranges != nullptr) range_.push_back((*ranges)[i]);
+    } else if (ranges != nullptr && (*ranges)[i] < range_[slot_point_[slot]]) {
+      const uint32_t k = slot_point_[slot];
+      xyz_[k] = points_world[i];
+      intensity_[k] = intensity_i;
+      scan_index_[k] = scan_index;
+      range_[k] = (*ranges)[i];
+    }
   }
 }
 

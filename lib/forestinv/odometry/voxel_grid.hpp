@@ -24,8 +24,11 @@ class VoxelMap {
  public:
   explicit VoxelMap(double voxel_m);
   // Adds points (world frame) from scan `scan_index`; intensity may be empty.
+  // With `ranges` (one per point, its distance from the sensor), a point
+  // replaces its voxel's earlier one when it was measured from nearer: the
+  // map keeps each voxel's closest observation instead of its first.
   void Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
-           uint32_t scan_index);
+           uint32_t scan_index, const std::vector<float>* ranges = nullptr);
   size_t size() const { return xyz_.size(); }
   // Points in the order they entered, with fields "intensity" (float32) and
   // "scan_index" (uint32).
@@ -36,13 +39,17 @@ class VoxelMap {
   // uses 63 bits, so it never produces it): the map's millions of voxels
   // without a heap node each, as std::unordered_map would allocate.
   static constexpr uint64_t kEmpty = ~uint64_t{0};
-  bool InsertKey(uint64_t key);
+  // The key's slot; *added is true when the key was new (its point index is
+  // then to be set).
+  size_t InsertKey(uint64_t key, bool* added);
   void Grow();
 
   double voxel_m_;
   int bits_ = 16;  // slots_.size() == 2^bits_
   std::vector<uint64_t> slots_;
+  std::vector<uint32_t> slot_point_;  // per slot: index into xyz_ of its voxel's point
   size_t used_ = 0;
+  std::vector<float> range_;  // per point: distance from the sensor when measured (with ranges only)
   std::vector<Eigen::Vector3d> xyz_;
   std::vector<float> intensity_;
   std::vector<uint32_t> scan_index_;
