@@ -1,8 +1,8 @@
 #pragma once
 // Voxel grids for the odometry: the centroid downsampling of a scan before
 // registration (averaging a voxel's points also averages their range noise),
-// and the output map, which keeps the first point seen in each voxel with its
-// fields, so it stops growing once an area is mapped.
+// and the output map, which keeps one point per voxel with its fields (the
+// nearest observation, or the first), so it stops growing once an area is mapped.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -18,7 +18,8 @@ uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel_m);
 // not depend on hashing, only on the points.
 std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& points, double voxel_m);
 
-// The output map: one point per voxel of voxel_m, the first added, with its
+// The output map: one point per voxel of voxel_m, the first added (or, with
+// ranges, the one measured from nearest), with its
 // intensity and scan index.
 class VoxelMap {
  public:
