@@ -99,6 +99,12 @@ TEST_P(BagScannerCompression, CompleteBagMatchesRosbag) {
   EXPECT_EQ(head.conn_count, 3u);
   EXPECT_EQ(head.chunk_count, scanner.chunk_compressions().size());
   EXPECT_EQ(ReadChunkCompressions(path, head), scanner.chunk_compressions());
+  // rosbag's own index is sound, down to the message records it points at.
+  EXPECT_EQ(IndexProblem(path, head), "");
+  EXPECT_EQ(IndexedRecordProblem(path, head), "");
+  const std::vector<BagChunkHead> chunks = ReadChunkHeads(path, head);
+  ASSERT_EQ(chunks.size(), head.chunk_count);
+  for (const BagChunkHead& c : chunks) EXPECT_GT(c.uncompressed_size, 0u);
 }
 
 TEST_P(BagScannerCompression, TruncatedBagYieldsWholeChunksBeforeTheCut) {

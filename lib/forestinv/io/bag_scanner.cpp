@@ -176,6 +176,47 @@ std::string Decompress(const std::string& compression, std::vector<uint8_t>& in,
   return "";
 }
 
+// A chunk info record of the index: where its chunk is, and how many
+// connections (index data records after the chunk) it has.
+struct ChunkInfo {
+  uint64_t chunk_pos = 0;
+  uint32_t connections = 0;
+};
+
+// The chunk info records of an indexed bag, up to the first unreadable record.
+std::vector<ChunkInfo> ReadChunkInfos(std::ifstream& in, const BagFileHead& head) {
+  std::vector<ChunkInfo> infos;
+  if (!head.IndexInFile()) return infos;
+  FileRecord r;
+  for (uint64_t pos = head.index_pos; pos < head.file_size; pos = r.end) {
+    if (!ReadRecord(in, pos, head.file_size, &r).empty()) break;
+    ChunkInfo info;
+    if (Op(r.fields) == kOpChunkInfo && Get(r.fields, "chunk_pos", &info.chunk_pos)) {
+      Get(r.fields, "count", &info.connections);
+      infos.push_back(info);
+    }
+  }
+  return infos;
+}
+
+// An index data record (version 1) entry: uint32 sec, nsec, and the offset of
+// the message record in its chunk.
+constexpr uint64_t kIndexEntryBytes = 12;
+
+// Why the record at `offset` of an uncompressed chunk of `chunk_bytes` bytes
+// (from file byte `chunk_data`) runs past the chunk's end; "" when it does not.
+std::string StoredRecordProblem(std::ifstream& in, uint64_t chunk_data, uint32_t chunk_bytes, uint32_t offset) {
+  uint32_t header_len = 0, data_len = 0;
+  if (!ReadAt(in, chunk_data + offset, 4, &header_len) || header_len > chunk_bytes - offset - 8 ||
+      !ReadAt(in, chunk_data + offset + 4 + header_len, 4, &data_len)) {
+    return "has a header running past its end";
+  }
+  if (data_len > chunk_bytes - offset - 8 - header_len) {
+    return "declares " + std::to_string(data_len) + " bytes of data, past its end";
+  }
+  return "";
+}
+
 }  // namespace
 
 BagFileHead ReadBagFileHead(const std::string& path) {
@@ -202,24 +243,24 @@ BagFileHead ReadBagFileHead(const std::string& path) {
   return head;
 }
 
+std::vector<BagChunkHead> ReadChunkHeads(const std::string& path, const BagFileHead& head) {
+  std::vector<BagChunkHead> result;
+  std::ifstream in(path, std::ios::binary);
+  FileRecord r;
+  for (const ChunkInfo& info : ReadChunkInfos(in, head)) {
+    if (ReadRecord(in, info.chunk_pos, head.file_size, &r).empty() && Op(r.fields) == kOpChunk) {
+      BagChunkHead c;
+      c.compression = GetString(r.fields, "compression");
+      Get(r.fields, "size", &c.uncompressed_size);
+      result.push_back(c);
+    }
+  }
+  return result;
+}
+
 std::vector<std::string> ReadChunkCompressions(const std::string& path, const BagFileHead& head) {
   std::vector<std::string> result;
-  if (!head.IndexInFile()) return result;
-  std::ifstream in(path, std::ios::binary);
-  std::vector<uint64_t> chunk_positions;
-  FileRecord r;
-  for (uint64_t pos = head.index_pos; pos < head.file_size; pos = r.end) {
-    if (!ReadRecord(in, pos, head.file_size, &r).empty()) break;
-    uint64_t chunk_pos = 0;
-    if (Op(r.fields) == kOpChunkInfo && Get(r.fields, "chunk_pos", &chunk_pos)) {
-      chunk_positions.push_back(chunk_pos);
-    }
-  }
-  for (const uint64_t pos : chunk_positions) {
-    if (ReadRecord(in, pos, head.file_size, &r).empty() && Op(r.fields) == kOpChunk) {
-      result.push_back(GetString(r.fields, "compression"));
-    }
-  }
+  for (const BagChunkHead& c : ReadChunkHeads(path, head)) result.push_back(c.compression);
   return result;
 }
 
@@ -268,6 +309,52 @@ std::string IndexProblem(const std::string& path, const BagFileHead& head) {
     for (uint32_t k = 0; k < info.connections; ++k, pos = r.end) {
       if (!ReadRecord(in, pos, head.file_size, &r).empty() || Op(r.fields) != kOpIndexData) {
         return "chunk" + at + " lacks its index data records";
+      }
+    }
+  }
+  return "";
+}
+
+std::string IndexedRecordProblem(const std::string& path, const BagFileHead& head) {
+  std::ifstream in(path, std::ios::binary);
+  FileRecord r;
+  for (const ChunkInfo& info : ReadChunkInfos(in, head)) {
+    const std::string at = " at byte " + std::to_string(info.chunk_pos);
+    if (!ReadRecord(in, info.chunk_pos, head.file_size, &r).empty() || Op(r.fields) != kOpChunk) {
+      return "chunk info points at no chunk" + at;
+    }
+    uint32_t declared = 0;
+    Get(r.fields, "size", &declared);
+    const bool stored = GetString(r.fields, "compression") == "none";
+    const uint64_t chunk_data = r.data_pos;
+    const uint32_t chunk_bytes = stored ? r.data_len : declared;
+    // The index data records after the chunk, one per connection.
+    uint64_t pos = r.end;
+    for (uint32_t k = 0; k < info.connections; ++k, pos = r.end) {
+      if (!ReadRecord(in, pos, head.file_size, &r).empty() || Op(r.fields) != kOpIndexData) {
+        return "chunk" + at + " lacks its index data records";
+      }
+      uint32_t ver = 0, count = 0;
+      Get(r.fields, "ver", &ver);
+      Get(r.fields, "count", &count);
+      std::vector<uint8_t> entries(r.data_len);
+      if (ver != 1 || uint64_t(count) * kIndexEntryBytes != r.data_len ||
+          !ReadAt(in, r.data_pos, r.data_len, entries.data())) {
+        return "malformed index data record at byte " + std::to_string(pos);
+      }
+      for (uint32_t e = 0; e < count; ++e) {
+        uint32_t offset = 0;
+        std::memcpy(&offset, entries.data() + e * kIndexEntryBytes + 8, 4);
+        std::string problem;
+        if (chunk_bytes < 8 || offset > chunk_bytes - 8) {
+          problem = "lies past its end";
+        } else if (stored) {
+          problem = StoredRecordProblem(in, chunk_data, chunk_bytes, offset);
+        }
+        if (!problem.empty()) {
+          return "chunk" + at + ": the message record its index puts at offset " + std::to_string(offset) + " " +
+                 problem;
+        }
       }
     }
   }

@@ -35,8 +35,14 @@ struct BagFileHead {
 // is not a v2.0 bag returns is_bag = false.
 BagFileHead ReadBagFileHead(const std::string& path);
 
-// The compression of every chunk of an indexed bag, from its chunk info records
+// The header of every chunk of an indexed bag, from its chunk info records
 // and the chunk headers they point at (without reading chunk data).
+struct BagChunkHead {
+  std::string compression;
+  uint32_t uncompressed_size = 0;  // as declared
+};
+std::vector<BagChunkHead> ReadChunkHeads(const std::string& path, const BagFileHead& head);
+// Their compressions.
 std::vector<std::string> ReadChunkCompressions(const std::string& path, const BagFileHead& head);
 
 // Why the index of a closed bag cannot be handed to rosbag_storage, which
@@ -45,6 +51,14 @@ std::vector<std::string> ReadChunkCompressions(const std::string& path, const Ba
 // chunk index record lies within the file and declares sizes its chunk can
 // hold.
 std::string IndexProblem(const std::string& path, const BagFileHead& head);
+
+// Why a message record the index of a bag (one IndexProblem finds sound)
+// points at does not lie within its chunk, which rosbag_storage trusts too (it
+// allocated the 4 GB a damaged record declared: rosbag_reader_fuzz); "" when
+// every one fits. The lengths of a record in an uncompressed chunk are read
+// from the file; in a compressed chunk only its offset is checked, against the
+// size the chunk header declares.
+std::string IndexedRecordProblem(const std::string& path, const BagFileHead& head);
 
 // "bz2", "lz4", "none", or "mixed: bz2, none" (sorted), "none" when empty.
 std::string CompressionSummary(const std::vector<std::string>& per_chunk);

@@ -3,6 +3,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -17,6 +18,11 @@ class IndexedBagBackend : public BagBackend {
  public:
   IndexedBagBackend(const std::string& path, const BagFileHead& head) : path_(path), head_(head) {
     bag_.open(path, rosbag::bagmode::Read);
+    const std::string problem = IndexedRecordProblem(path, head);
+    if (!problem.empty()) throw Error(path + ": damaged record (" + problem + ")");
+    for (const BagChunkHead& c : ReadChunkHeads(path, head)) {
+      largest_chunk_ = std::max(largest_chunk_, c.uncompressed_size);
+    }
   }
   std::vector<TopicSummary> Topics() override {
     std::vector<TopicSummary> topics;
@@ -45,7 +51,14 @@ class IndexedBagBackend : public BagBackend {
     // its own exception type, which becomes an Error naming the bag.
     try {
       const rosbag::MessageInstance& instance = *it_;
-      buffer_.resize(instance.size());
+      // rosbag allocates what the message record declares, which no message
+      // larger than its chunk can honestly declare.
+      const uint32_t size = instance.size();
+      if (size > largest_chunk_) {
+        throw Error(path_ + ": damaged record (declares a message of " + std::to_string(size) +
+                    " bytes, larger than any chunk)");
+      }
+      buffer_.resize(size);
       ser::OStream out(buffer_.data(), uint32_t(buffer_.size()));
       instance.write(out);
       *m = RawBagMessage{&instance.getTopic(), int64_t(instance.getTime().toNSec()), buffer_.data(),
@@ -61,6 +74,7 @@ class IndexedBagBackend : public BagBackend {
   std::string path_;
   BagFileHead head_;
   rosbag::Bag bag_;
+  uint32_t largest_chunk_ = 0;  // declared uncompressed bytes
   std::unique_ptr<rosbag::View> view_;
   rosbag::View::iterator it_;
   std::vector<uint8_t> buffer_;

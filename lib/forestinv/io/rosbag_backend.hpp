@@ -34,7 +34,8 @@ class BagBackend {
 };
 
 // Through rosbag_storage and the bag's index. Throws rosbag::BagException when
-// the index the header points at is not (all) there.
+// the index the header points at is not (all) there, Error when a message
+// record it points at lies outside its chunk (IndexedRecordProblem).
 std::unique_ptr<BagBackend> OpenIndexedBagBackend(const std::string& path, const BagFileHead& head);
 
 // Through the linear scanner: every complete record up to the first cut-off one.
