@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 
@@ -93,9 +94,14 @@ PointCloud ReadPcd(const std::string& path) {
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   // The VIEWPOINT (origin, orientation) is not applied, as in PCL itself: the
   // points are taken as stored.
-  if (reader.read(path, blob, origin, orientation, version) < 0) {
-    throw Error(path + ": not a readable PCD file (PCL's reader failed on its data)");
+  int rc = -1;
+  try {
+    rc = reader.read(path, blob, origin, orientation, version);
+  } catch (const std::exception& e) {
+    // Its header parser throws on some damage (std::out_of_range from at()).
+    throw Error(path + ": not a readable PCD file (PCL's reader failed: " + e.what() + ")");
   }
+  if (rc < 0) throw Error(path + ": not a readable PCD file (PCL's reader failed on its data)");
   if (blob.data.size() < size_t(blob.row_step) * blob.height ||
       size_t(blob.point_step) * blob.width > blob.row_step) {
     throw Error(path + ": PCD data shorter than its header says (" + std::to_string(blob.data.size()) + " bytes)");

@@ -14,6 +14,10 @@ namespace {
 // The header is a few hundred bytes; a file without a DATA line this far in is not a PCD.
 constexpr size_t kMaxHeaderBytes = 1 << 20;
 
+// The words PCL's reader takes a header line for, by how it starts.
+constexpr const char* kHeaderKeywords[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE",   "TYPE", "COUNT",
+                                           "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+
 std::vector<std::string> Words(const std::string& line) {
   std::istringstream in(line);
   std::vector<std::string> words;
@@ -87,6 +91,21 @@ PcdHeader ReadPcdHeader(const std::string& path) {
     }
   }
   h.data_start = read;
+  if (h.data == "ascii") {
+    // PCL goes on reading header lines past DATA (blank lines and comments
+    // skipped) while they start with a keyword, and crashes on some: a lone
+    // FIELDS (SEGV), DATA without its word (std::out_of_range, pcd_fuzz).
+    // ASCII data starts with a number.
+    std::string first;
+    while (std::getline(in, first) && (first.empty() || first[0] == '#')) {
+    }
+    const std::vector<std::string> w = Words(first);
+    for (const char* keyword : kHeaderKeywords) {
+      if (!w.empty() && w[0].rfind(keyword, 0) == 0) {
+        throw bad("the first data line after DATA starts with '" + w[0] + "', a header keyword");
+      }
+    }
+  }
   if (h.fields.empty()) throw bad("no FIELDS");
   if (sizes.size() != h.fields.size() || types.size() != h.fields.size() ||
       (!counts.empty() && counts.size() != h.fields.size())) {
