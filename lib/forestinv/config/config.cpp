@@ -54,6 +54,9 @@ nlohmann::json ReadConfigFile(const std::string& path) {
     return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(path + ": not valid JSON (" + e.what() + ")");
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number too large for a double (config_fuzz: "3000.0…e0000210000").
+    throw Error(path + ": not usable JSON: a number out of range (" + e.what() + ")");
   }
 }
 
