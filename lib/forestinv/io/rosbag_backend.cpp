@@ -17,9 +17,12 @@ namespace ser = ros::serialization;
 class IndexedBagBackend : public BagBackend {
  public:
   IndexedBagBackend(const std::string& path, const BagFileHead& head) : path_(path), head_(head) {
-    bag_.open(path, rosbag::bagmode::Read);
+    // Before rosbag reads the index: it reads as many index entries as a
+    // record's count says, past the record (2.3 GB allocated for the garbage
+    // header after it: rosbag_reader_fuzz).
     const std::string problem = IndexedRecordProblem(path, head);
     if (!problem.empty()) throw Error(path + ": damaged record (" + problem + ")");
+    bag_.open(path, rosbag::bagmode::Read);
     for (const BagChunkHead& c : ReadChunkHeads(path, head)) {
       largest_chunk_ = std::max(largest_chunk_, c.uncompressed_size);
     }
