@@ -13,6 +13,7 @@ namespace {
 
 // The header is a few hundred bytes; a file without a DATA line this far in is not a PCD.
 constexpr size_t kMaxHeaderBytes = 1 << 20;
+constexpr uint64_t kMaxValuesPerPoint = 4096;
 
 // The words PCL's reader takes a header line for, by how it starts.
 constexpr const char* kHeaderKeywords[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE",   "TYPE", "COUNT",
@@ -118,6 +119,7 @@ PcdHeader ReadPcdHeader(const std::string& path) {
     throw bad("POINTS " + std::to_string(h.points) + " is not WIDTH " + std::to_string(h.width) + " x HEIGHT " +
               std::to_string(h.height));
   }
+  uint64_t values = 0;
   for (size_t k = 0; k < h.fields.size(); ++k) {
     PcdHeaderField& f = h.fields[k];
     const uint64_t size = Number(path, "SIZE", sizes[k]);
@@ -131,6 +133,13 @@ PcdHeader ReadPcdHeader(const std::string& path) {
     f.count = int(count);
     f.offset = h.stride;
     h.stride += size * count;
+    values += count;
+  }
+  // Each value becomes a field of the cloud (PCL's largest descriptors have
+  // about 1300); a COUNT of a million made that a hang (pcd_fuzz).
+  if (values > kMaxValuesPerPoint) {
+    throw bad(std::to_string(values) + " values per point (FIELDS x COUNT), more than " +
+              std::to_string(kMaxValuesPerPoint));
   }
   // Divided, not multiplied: a damaged POINTS must not wrap around to a size that fits.
   const uint64_t data_bytes = h.file_size > h.data_start ? h.file_size - h.data_start : 0;
