@@ -21,6 +21,8 @@ namespace ser = ros::serialization;
 template <class Parse>
 auto CutShortIsBad(Parse parse) {
   return [parse](const RawBagMessage& m) {
+    // No message of these types is empty; the codec would advance from a null pointer.
+    if (m.size == 0) throw BadMessage("message cut short (0 bytes)");
     try {
       return parse(m);
     } catch (const ser::StreamOverrunException& e) {
