@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "forestinv/core/error.hpp"
@@ -46,6 +47,7 @@ PcdHeader ReadPcdHeader(const std::string& path) {
   auto bad = [&](const std::string& why) { return Error(path + ": bad PCD header: " + why); };
   std::vector<std::string> sizes, types, counts;
   bool have_points = false, have_width = false;
+  std::set<std::string> keywords;
   std::string line;
   uint64_t read = 0;
   while (h.data.empty()) {
@@ -68,6 +70,10 @@ PcdHeader ReadPcdHeader(const std::string& path) {
     const std::vector<std::string> w = Words(line);
     if (w.empty()) continue;
     const std::vector<std::string> rest(w.begin() + 1, w.end());
+    // PCL's reader replaces what a repeated line gave, and an empty FIELDS
+    // line sent it astray (allocation-size-too-big, pcd_fuzz).
+    if (!keywords.insert(w[0]).second) throw bad(w[0] + " line given twice");
+    if (rest.empty()) throw bad(w[0] + " line without entries");
     if (w[0] == "FIELDS") {
       for (const auto& name : rest) h.fields.push_back({name});
     } else if (w[0] == "SIZE") {
