@@ -31,6 +31,10 @@
 // splitting-plane test before a child's box: 24.8 ms/scan. Compacting the
 // tree (a whole rebuild in depth-first order each time it has grown 25 %):
 // 19.3 ms/scan, CPU 6.0 s for the 30 s survey. Outputs identical throughout.
+// 2026-12-22, this bench, with the 0.05 m map and 4-neighbour planes (a niced
+// fuzzer on one core): 30 s: ATE RMSE 0.39 cm, max 0.80 cm (0.1 m map: ~0.6 /
+// 1.3); 17.6 ms/scan median on 1 thread, 13.5 ms on 2 (p95 37 / 35 ms), 4.5× /
+// 5.6× real time.
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag.
 #include <benchmark/benchmark.h>
