@@ -194,8 +194,91 @@ TEST(IkdTree, InsertDownsampledKeepsTheMostCentralPointPerVoxel) {
   for (const auto& [key, value] : best) EXPECT_EQ(kept_tags.count(value.second), 1u);
 }
 
-// Compacting (a whole rebuild for memory locality as the tree grows) changes
-// where nodes live, never what the tree holds or answers.
+// The downsampled insertion's cube index against a brute-force model through
+// every kind of change: a Build and Inserts that put several points in a cube
+// (the index's crowded path), downsampled batches, and box deletes (which
+// drop the index while a cube is crowded and filter it otherwise).
+TEST(IkdTree, DownsampledInsertionAgreesWithBruteForceThroughMixedChanges) {
+  const float voxel = 0.25f;
+  struct Entry {
+    Eigen::Vector3f point;
+    uint32_t tag;
+  };
+  std::vector<Entry> model;
+  const auto cube_of = [&](const Eigen::Vector3f& p) { return Eigen::Vector3f((p / voxel).array().floor()); };
+  const auto model_downsampled = [&](const std::vector<Eigen::Vector3f>& points, uint32_t first_tag) {
+    for (size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3f cube = cube_of(points[i]);
+      const Eigen::Vector3f centre = cube * voxel + Eigen::Vector3f::Constant(0.5f * voxel);
+      const float d_new = (points[i] - centre).squaredNorm();
+      bool keep = true;
+      for (const Entry& e : model) {
+        if (cube_of(e.point) == cube && (e.point - centre).squaredNorm() <= d_new) keep = false;
+      }
+      if (!keep) continue;
+      model.erase(std::remove_if(model.begin(), model.end(), [&](const Entry& e) { return cube_of(e.point) == cube; }),
+                  model.end());
+      model.push_back({points[i], first_tag + static_cast<uint32_t>(i)});
+    }
+  };
+  const auto tags_from = [](size_t n, uint32_t first) {
+    std::vector<uint32_t> t(n);
+    for (size_t i = 0; i < n; ++i) t[i] = first + static_cast<uint32_t>(i);
+    return t;
+  };
+  const auto expect_same = [&](const IkdTree& tree, const char* after) {
+    std::multiset<uint32_t> got, want;
+    for (const auto& n : tree.Points()) got.insert(n.tag);
+    for (const Entry& e : model) want.insert(e.tag);
+    EXPECT_EQ(got, want) << "after " << after;
+  };
+
+  IkdTree tree;
+  const auto built = RandomPoints(1500, 2.0f, 71);  // ~6 points per cube: crowded
+  tree.Build(built, tags_from(built.size(), 0));
+  for (size_t i = 0; i < built.size(); ++i) model.push_back({built[i], static_cast<uint32_t>(i)});
+  const auto first = RandomPoints(1500, 3.0f, 72);
+  tree.InsertDownsampled(first, tags_from(first.size(), 10000), voxel);
+  model_downsampled(first, 10000);
+  expect_same(tree, "a downsampled batch over a built tree");
+
+  const IkdBox box{Eigen::Vector3f(-1, -3, -3), Eigen::Vector3f(0.5f, 3, 3)};
+  tree.DeleteBox(box);
+  model.erase(std::remove_if(model.begin(), model.end(), [&](const Entry& e) { return box.Contains(e.point); }),
+              model.end());
+  const auto second = RandomPoints(1500, 3.0f, 73);
+  tree.InsertDownsampled(second, tags_from(second.size(), 20000), voxel);
+  model_downsampled(second, 20000);
+  expect_same(tree, "a box delete and a second batch");
+
+  const auto extra = RandomPoints(300, 3.0f, 74);
+  for (size_t i = 0; i < extra.size(); ++i) {
+    tree.Insert(extra[i], 30000 + static_cast<uint32_t>(i));
+    model.push_back({extra[i], 30000 + static_cast<uint32_t>(i)});
+  }
+  const auto third = RandomPoints(1500, 3.0f, 75);
+  tree.InsertDownsampled(third, tags_from(third.size(), 40000), voxel);
+  model_downsampled(third, 40000);
+  expect_same(tree, "plain inserts and a third batch");
+
+  // A tree filled by downsampled batches only has no crowded cube: a box
+  // delete filters the index instead of dropping it.
+  tree = IkdTree();
+  model.clear();
+  tree.InsertDownsampled(third, tags_from(third.size(), 40000), voxel);
+  model_downsampled(third, 40000);
+  const IkdBox corner{Eigen::Vector3f(1, 1, -3), Eigen::Vector3f(3, 3, 3)};
+  tree.DeleteBox(corner);
+  model.erase(std::remove_if(model.begin(), model.end(), [&](const Entry& e) { return corner.Contains(e.point); }),
+              model.end());
+  const auto fourth = RandomPoints(1500, 3.0f, 76);
+  tree.InsertDownsampled(fourth, tags_from(fourth.size(), 50000), voxel);
+  model_downsampled(fourth, 50000);
+  expect_same(tree, "a second box delete and a fourth batch");
+}
+
+// Compacting (renumbering the nodes depth-first as the tree grows, for
+// memory locality) changes where nodes live, never what the tree holds or answers.
 TEST(IkdTree, CompactionKeepsContentAndAnswers) {
   IkdTreeOptions compacting;
   compacting.min_compact_size = 500;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "forestinv/core/error.hpp"
@@ -97,27 +98,28 @@ void IkdTree::Collect(int32_t n, std::vector<Eigen::Vector3f>* points, std::vect
   free_.push_back(n);
 }
 
-int32_t IkdTree::BuildRange(std::vector<Eigen::Vector3f>& points, std::vector<uint32_t>& tags,
-                            std::vector<uint32_t>& order, size_t begin, size_t end) {
+int32_t IkdTree::BuildRange(std::vector<BuildItem>& items, size_t begin, size_t end) {
   if (begin >= end) return -1;
-  Eigen::Vector3f lo = points[order[begin]], hi = lo;
+  Eigen::Vector3f lo = items[begin].point, hi = lo;
   for (size_t i = begin + 1; i < end; ++i) {
-    lo = lo.cwiseMin(points[order[i]]);
-    hi = hi.cwiseMax(points[order[i]]);
+    lo = lo.cwiseMin(items[i].point);
+    hi = hi.cwiseMax(items[i].point);
   }
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   const size_t mid = begin + (end - begin) / 2;
-  // Ties broken by input position, so the build is a function of the input alone.
-  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                   [&](uint32_t a, uint32_t b) {
-                     const float pa = points[a][axis], pb = points[b][axis];
-                     return pa < pb || (pa == pb && a < b);
+  // Ties broken by input position, so the build is a function of the input
+  // alone. The items are moved themselves, not indices to them: the median
+  // search then reads memory in order.
+  std::nth_element(items.begin() + begin, items.begin() + mid, items.begin() + end,
+                   [axis](const BuildItem& a, const BuildItem& b) {
+                     const float pa = a.point[axis], pb = b.point[axis];
+                     return pa < pb || (pa == pb && a.index < b.index);
                    });
-  const int32_t n = NewNode(points[order[mid]], tags[order[mid]]);
+  const int32_t n = NewNode(items[mid].point, items[mid].tag);
   nodes_[n].axis = static_cast<uint8_t>(axis);
-  const int32_t left = BuildRange(points, tags, order, begin, mid);
-  const int32_t right = BuildRange(points, tags, order, mid + 1, end);
+  const int32_t left = BuildRange(items, begin, mid);
+  const int32_t right = BuildRange(items, mid + 1, end);
   nodes_[n].left = left;
   nodes_[n].right = right;
   Update(n);
@@ -125,9 +127,9 @@ int32_t IkdTree::BuildRange(std::vector<Eigen::Vector3f>& points, std::vector<ui
 }
 
 int32_t IkdTree::BuildFrom(std::vector<Eigen::Vector3f>& points, std::vector<uint32_t>& tags) {
-  std::vector<uint32_t> order(points.size());
-  std::iota(order.begin(), order.end(), 0u);
-  return BuildRange(points, tags, order, 0, points.size());
+  std::vector<BuildItem> items(points.size());
+  for (size_t i = 0; i < points.size(); ++i) items[i] = {points[i], tags[i], static_cast<uint32_t>(i)};
+  return BuildRange(items, 0, items.size());
 }
 
 int32_t IkdTree::Rebuild(int32_t n, const Eigen::Vector3f* extra_point, uint32_t extra_tag) {
@@ -157,6 +159,8 @@ void IkdTree::Build(const std::vector<Eigen::Vector3f>& points, const std::vecto
   }
   nodes_.clear();
   free_.clear();
+  ForgetCubes();
+  cubes_failed_ = false;
   std::vector<Eigen::Vector3f> p = points;
   std::vector<uint32_t> t = tags;
   if (t.empty()) {
@@ -195,6 +199,80 @@ int32_t IkdTree::InsertAt(int32_t n, const Eigen::Vector3f& point, uint32_t tag)
 void IkdTree::Insert(const Eigen::Vector3f& point, uint32_t tag) {
   if (!point.allFinite()) throw Error("ikd-tree: cannot insert a point that is not finite");
   root_ = InsertAt(root_, point, tag);
+  if (cubes_valid_) AddToCubes(point);
+}
+
+bool IkdTree::CubeKey(const Eigen::Vector3f& p, float cube_m, uint64_t* key) {
+  constexpr int64_t kOffset = int64_t{1} << 20;
+  constexpr int64_t kMask = (int64_t{1} << 21) - 1;
+  const Eigen::Vector3f c = (p / cube_m).array().floor().matrix();
+  uint64_t k = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (!(std::abs(c[a]) < static_cast<float>(kOffset))) return false;
+    const int64_t v = static_cast<int64_t>(c[a]) + kOffset;
+    if (v < 0 || v > kMask) return false;
+    k = (k << 21) | static_cast<uint64_t>(v);
+  }
+  *key = k;  // 63 bits: never kNoCube
+  return true;
+}
+
+IkdTree::CubeSlot& IkdTree::CubeAt(uint64_t key) {
+  // At most 70 % full (linear probing stays short), growing by doubling.
+  if (cubes_.empty() || 10 * (cubes_used_ + 1) > 7 * cubes_.size()) {
+    std::vector<CubeSlot> old;
+    old.swap(cubes_);
+    cube_bits_ = old.empty() ? 16 : cube_bits_ + 1;
+    cubes_.assign(size_t{1} << cube_bits_, CubeSlot{});
+    cubes_used_ = 0;
+    for (const CubeSlot& c : old) {
+      if (c.key != kNoCube) CubeAt(c.key) = c;
+    }
+  }
+  const size_t mask = cubes_.size() - 1;
+  for (size_t s = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - cube_bits_));; s = (s + 1) & mask) {
+    if (cubes_[s].key == key) return cubes_[s];
+    if (cubes_[s].key == kNoCube) {
+      cubes_[s].key = key;
+      cubes_[s].count = 0;
+      ++cubes_used_;
+      return cubes_[s];
+    }
+  }
+}
+
+void IkdTree::AddToCubes(const Eigen::Vector3f& p) {
+  uint64_t key = 0;
+  if (!CubeKey(p, cube_m_, &key)) {
+    ForgetCubes();
+    cubes_failed_ = true;
+    return;
+  }
+  CubeSlot& c = CubeAt(key);
+  if (++c.count == 1) {
+    c.point = p;
+  } else if (c.count == 2) {
+    ++crowded_cubes_;
+  }
+}
+
+void IkdTree::ForgetCubes() {
+  cubes_valid_ = false;
+  std::vector<CubeSlot>().swap(cubes_);
+  cube_bits_ = 0;
+  cubes_used_ = 0;
+  crowded_cubes_ = 0;
+}
+
+void IkdTree::IndexCubes(float cube_m) {
+  ForgetCubes();
+  cubes_failed_ = false;
+  cube_m_ = cube_m;
+  cubes_valid_ = true;
+  for (const IkdNeighbour& q : Points()) {
+    AddToCubes(q.point);
+    if (!cubes_valid_) return;
+  }
 }
 
 size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& tags,
@@ -202,44 +280,86 @@ size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, co
   if (tags.size() != points.size()) throw Error("ikd-tree: InsertDownsampled needs one tag per point");
   if (!(voxel_m > 0)) throw Error("ikd-tree: voxel size must be > 0");
   const float voxel = static_cast<float>(voxel_m);
+  if ((!cubes_valid_ || cube_m_ != voxel) && !(cubes_failed_ && cube_m_ == voxel)) IndexCubes(voxel);
   size_t inserted = 0;
   std::vector<IkdNeighbour> in_voxel;
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3f& p = points[i];
     if (!p.allFinite()) throw Error("ikd-tree: cannot insert a point that is not finite");
-    IkdBox box;
-    box.min = (p / voxel).array().floor().matrix() * voxel;
-    box.max = box.min + Eigen::Vector3f::Constant(voxel);
-    const Eigen::Vector3f centre = box.min + Eigen::Vector3f::Constant(0.5f * voxel);
-    in_voxel.clear();
-    BoxSearch(box, &in_voxel);
+    const Eigen::Vector3f lo = (p / voxel).array().floor().matrix() * voxel;
+    const Eigen::Vector3f centre = lo + Eigen::Vector3f::Constant(0.5f * voxel);
     const float d_new = (p - centre).squaredNorm();
-    bool keep = true;
-    for (const auto& q : in_voxel) {
-      if ((q.point - centre).squaredNorm() <= d_new) {
-        keep = false;
-        break;
-      }
+    uint64_t key = 0;
+    if (cubes_valid_ && !CubeKey(p, voxel, &key)) {
+      ForgetCubes();
+      cubes_failed_ = true;
     }
-    if (!keep) continue;
-    if (!in_voxel.empty()) DeleteBox(box);
-    Insert(p, tags[i]);
+    if (!cubes_valid_) {
+      // Without the index (a point beyond its range): the cube's points by a box search.
+      in_voxel.clear();
+      BoxSearch({lo, lo + Eigen::Vector3f::Constant(voxel)}, &in_voxel);
+      bool keep = true;
+      for (const auto& q : in_voxel) keep = keep && (q.point - centre).squaredNorm() > d_new;
+      if (!keep) continue;
+      for (const auto& q : in_voxel) DeletePoint(q.point);
+      root_ = InsertAt(root_, p, tags[i]);
+      ++inserted;
+      continue;
+    }
+    CubeSlot& cube = CubeAt(key);
+    if (cube.count == 1 && (cube.point - centre).squaredNorm() <= d_new) continue;
+    if (cube.count > 1) {
+      // Several points (put in by Insert or Build): found by a box search a
+      // little larger than the cube, kept to those whose key is the cube's.
+      in_voxel.clear();
+      const Eigen::Vector3f margin = Eigen::Vector3f::Constant(1e-3f * voxel);
+      BoxSearch({lo - margin, lo + Eigen::Vector3f::Constant(voxel) + margin}, &in_voxel);
+      bool keep = true;
+      for (const auto& q : in_voxel) {
+        uint64_t qk = 0;
+        if (CubeKey(q.point, voxel, &qk) && qk == key) keep = keep && (q.point - centre).squaredNorm() > d_new;
+      }
+      if (!keep) continue;
+      for (const auto& q : in_voxel) {
+        uint64_t qk = 0;
+        if (CubeKey(q.point, voxel, &qk) && qk == key) DeletePoint(q.point);
+      }
+      --crowded_cubes_;
+    } else if (cube.count == 1) {
+      DeletePoint(cube.point);
+    }
+    cube.count = 1;
+    cube.point = p;
+    root_ = InsertAt(root_, p, tags[i]);
     ++inserted;
   }
   const size_t n = size();
   if (options_.compact_growth > 0 && n >= static_cast<size_t>(options_.min_compact_size) &&
       static_cast<double>(n) > (1.0 + options_.compact_growth) * static_cast<double>(compacted_size_)) {
-    const std::vector<IkdNeighbour> all = Points();
-    std::vector<Eigen::Vector3f> points_now(all.size());
-    std::vector<uint32_t> tags_now(all.size());
-    for (size_t i = 0; i < all.size(); ++i) {
-      points_now[i] = all[i].point;
-      tags_now[i] = all[i].tag;
-    }
-    Build(points_now, tags_now);
-    ++stats_.compactions;
+    Compact();
+    compacted_size_ = n;
   }
   return inserted;
+}
+
+int32_t IkdTree::CopyTo(int32_t n, std::vector<Node>* out) const {
+  if (n < 0) return -1;
+  const int32_t at = static_cast<int32_t>(out->size());
+  out->push_back(nodes_[n]);
+  const int32_t left = CopyTo(nodes_[n].left, out);
+  const int32_t right = CopyTo(nodes_[n].right, out);
+  (*out)[at].left = left;
+  (*out)[at].right = right;
+  return at;
+}
+
+void IkdTree::Compact() {
+  std::vector<Node> out;
+  out.reserve(SizeOf(root_));
+  root_ = CopyTo(root_, &out);
+  nodes_.swap(out);
+  free_.clear();
+  ++stats_.compactions;
 }
 
 int32_t IkdTree::DeleteAt(int32_t n, const IkdBox& box, size_t* count) {
@@ -269,11 +389,37 @@ int32_t IkdTree::DeleteAt(int32_t n, const IkdBox& box, size_t* count) {
   return n;
 }
 
-size_t IkdTree::DeleteBox(const IkdBox& box) {
+size_t IkdTree::DeleteInTree(const IkdBox& box) {
   size_t count = 0;
   root_ = DeleteAt(root_, box, &count);
   // A root that is entirely deleted (possible below min_rebuild_size) is dropped.
   if (root_ >= 0 && AllDeleted(root_)) root_ = Rebuild(root_, nullptr, 0);
+  return count;
+}
+
+void IkdTree::DeletePoint(const Eigen::Vector3f& p) {
+  IkdBox box{p, p};
+  for (int a = 0; a < 3; ++a) box.max[a] = std::nextafter(p[a], std::numeric_limits<float>::infinity());
+  DeleteInTree(box);
+}
+
+size_t IkdTree::DeleteBox(const IkdBox& box) {
+  const size_t count = DeleteInTree(box);
+  if (!cubes_valid_ || count == 0) return count;
+  if (crowded_cubes_ > 0) {
+    ForgetCubes();  // a crowded cube's points are not in the index
+    return count;
+  }
+  // The deleted points are exactly those the box contains: drop their cubes.
+  std::vector<CubeSlot> kept;
+  for (const CubeSlot& c : cubes_) {
+    if (c.key != kNoCube && !box.Contains(c.point)) kept.push_back(c);
+  }
+  const float cube_m = cube_m_;
+  ForgetCubes();
+  cube_m_ = cube_m;
+  cubes_valid_ = true;
+  for (const CubeSlot& c : kept) CubeAt(c.key) = c;
   return count;
 }
 

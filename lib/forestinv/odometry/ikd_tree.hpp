@@ -32,11 +32,13 @@ struct IkdTreeOptions {
   double delete_alpha = 0.5;
   // Subtrees with fewer nodes are not rebuilt (a small subtree is cheap to search).
   int min_rebuild_size = 16;
-  // After a downsampled insertion, rebuild the whole tree into fresh, depth-
-  // first storage once it holds this fraction more points than at the last
-  // full build (0 never). Inserted nodes land wherever the free list or the
-  // end of the node array has room, so a grown tree's searches walk memory at
-  // random; compacting made the odometry's kNN ~1.3× faster for ~1 ms/scan.
+  // After a downsampled insertion, renumber the nodes in depth-first order
+  // once the tree holds this fraction more points than at the last compaction
+  // (0 never). Inserted nodes land wherever the free list or the end of the
+  // node array has room, so a grown tree's searches walk memory at random;
+  // compacting made the odometry's kNN ~1.3× faster. The tree's shape stays
+  // as it is: one copy. (Until 2026-12-22 it rebuilt the whole tree, and those
+  // median splits of millions of points took ~10 % of the odometry's CPU.)
   double compact_growth = 0.25;
   // ...and only once it has at least this many points.
   int min_compact_size = 20000;
@@ -75,7 +77,10 @@ class IkdTree {
   // downsampling"): space is cut into cubes of voxel_m; a point goes in when
   // its cube holds no point, or when it is nearer the cube's centre than every
   // point the cube holds, which are then deleted. So each cube keeps one point,
-  // the most central one seen. Returns the number of points inserted.
+  // the most central one seen. Returns the number of points inserted. (A
+  // point's cube is floor(p / voxel_m) per axis; an index of the occupied
+  // cubes, kept while the cube size stays the same, answers "what does this
+  // cube hold" without a box search.)
   size_t InsertDownsampled(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& tags,
                            double voxel_m);
   // Deletes every point inside `box`; returns how many were deleted.
@@ -118,13 +123,23 @@ class IkdTree {
   void Update(int32_t n);  // size, invalid and box from the children
   // Gathers the valid points of subtree n into points/tags and frees its nodes.
   void Collect(int32_t n, std::vector<Eigen::Vector3f>* points, std::vector<uint32_t>* tags);
-  int32_t BuildRange(std::vector<Eigen::Vector3f>& points, std::vector<uint32_t>& tags,
-                     std::vector<uint32_t>& order, size_t begin, size_t end);
+  struct BuildItem {
+    Eigen::Vector3f point;
+    uint32_t tag;
+    uint32_t index;  // position in the build's input, the tie-break
+  };
+  int32_t BuildRange(std::vector<BuildItem>& items, size_t begin, size_t end);
   int32_t BuildFrom(std::vector<Eigen::Vector3f>& points, std::vector<uint32_t>& tags);
   int32_t Rebuild(int32_t n, const Eigen::Vector3f* extra_point, uint32_t extra_tag);
   bool NeedsRebuild(uint32_t size, uint32_t largest_child, uint32_t invalid) const;
   int32_t InsertAt(int32_t n, const Eigen::Vector3f& point, uint32_t tag);
   int32_t DeleteAt(int32_t n, const IkdBox& box, size_t* count);
+  size_t DeleteInTree(const IkdBox& box);  // DeleteBox without the cube index
+  void DeletePoint(const Eigen::Vector3f& p);  // every point at exactly p
+  // Copies subtree n to the end of *out in depth-first order; returns its new index.
+  int32_t CopyTo(int32_t n, std::vector<Node>* out) const;
+  // Renumbers the nodes in depth-first order (the tree's shape unchanged).
+  void Compact();
 
   uint32_t SizeOf(int32_t n) const { return n < 0 ? 0 : nodes_[n].size; }
   uint32_t InvalidOf(int32_t n) const { return n < 0 ? 0 : nodes_[n].invalid; }
@@ -139,7 +154,32 @@ class IkdTree {
   void PointsAt(int32_t n, std::vector<IkdNeighbour>* out) const;
   int HeightAt(int32_t n) const;
 
+  // The cube index of InsertDownsampled: per occupied cube its key, how many
+  // points it holds and, when one, that point. While valid, every change keeps
+  // it up to date; Build, a point beyond the key's range or a box delete
+  // through a cube holding several points drop it, and the next
+  // InsertDownsampled rebuilds it from the points.
+  struct CubeSlot {
+    uint64_t key = kNoCube;
+    Eigen::Vector3f point = Eigen::Vector3f::Zero();
+    uint32_t count = 0;
+  };
+  static constexpr uint64_t kNoCube = ~uint64_t{0};
+  static bool CubeKey(const Eigen::Vector3f& p, float cube_m, uint64_t* key);
+  // The cube's slot, added (count 0) when absent; may grow the table.
+  CubeSlot& CubeAt(uint64_t key);
+  void IndexCubes(float cube_m);
+  void ForgetCubes();
+  void AddToCubes(const Eigen::Vector3f& p);
+
   IkdTreeOptions options_;
+  std::vector<CubeSlot> cubes_;
+  int cube_bits_ = 0;
+  size_t cubes_used_ = 0;
+  size_t crowded_cubes_ = 0;  // cubes holding more than one point
+  float cube_m_ = 0;
+  bool cubes_valid_ = false;
+  bool cubes_failed_ = false;  // a point lay beyond the key's range: not retried until Build
   std::vector<Node> nodes_;
   std::vector<int32_t> free_;  // reusable node slots
   int32_t root_ = -1;

@@ -5,6 +5,7 @@
 #include <deque>
 
 #include <fmt/format.h>
+#include <tbb/parallel_invoke.h>
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/odometry/back_end.hpp"
@@ -27,12 +28,12 @@ namespace {
 bool VoxelHasMoreCentralNeighbour(const Eigen::Vector3f& p, const MapNeighbours& nearest, size_t i, double voxel_m) {
   if (i >= nearest.count.size() || nearest.count[i] == 0) return false;
   const float voxel = static_cast<float>(voxel_m);
-  const Eigen::Vector3f lo = (p / voxel).array().floor().matrix() * voxel;
-  const Eigen::Vector3f centre = lo + Eigen::Vector3f::Constant(0.5f * voxel);
+  const Eigen::Vector3f cube = (p / voxel).array().floor().matrix();  // the tree's cube of p
+  const Eigen::Vector3f centre = cube * voxel + Eigen::Vector3f::Constant(0.5f * voxel);
   const float d_new = (p - centre).squaredNorm();
   for (size_t j = 0; j < nearest.count[i]; ++j) {
     const Eigen::Vector3f& q = nearest.points[i * nearest.k + j];
-    const bool inside = (q.array() >= lo.array()).all() && (q.array() < (lo.array() + voxel)).all();
+    const bool inside = (q / voxel).array().floor().matrix() == cube;
     if (inside && (q - centre).squaredNorm() <= d_new) return true;
   }
   return false;
@@ -105,14 +106,21 @@ class Odometry {
     }
   }
 
-  OdometryResult Finish() {
+  // started: when the first message came (for the front-end's wall time).
+  OdometryResult Finish(std::chrono::steady_clock::time_point started) {
     while (!scans_.empty()) ProcessFront();
     CloseKeyframeCloud();
     result_.init = init_.Result();
     result_.map = output_map_.ToCloud();
     result_.front_end_trajectory = result_.trajectory;
+    const auto t1 = std::chrono::steady_clock::now();
     if (!lidar_only_) CheckTimeOffset();
+    const auto t2 = std::chrono::steady_clock::now();
     RunBackEnd();
+    const auto t3 = std::chrono::steady_clock::now();
+    result_.front_end_s = std::chrono::duration<double>(t1 - started).count();
+    result_.time_offset_check_s = std::chrono::duration<double>(t2 - t1).count();
+    result_.back_end_s = std::chrono::duration<double>(t3 - t2).count();
     return std::move(result_);
   }
 
@@ -292,10 +300,17 @@ class Odometry {
       const Eigen::Vector3f p = (world_from_body * sparse[i]).cast<float>();
       if (!VoxelHasMoreCentralNeighbour(p, nearest, i, o_.map_voxel_m)) world.push_back(p);
     }
-    map_.InsertDownsampled(world, std::vector<uint32_t>(world.size(), d.scan_index), o_.map_voxel_m);
-    TrimMap();
-    for (auto& p : kept) p = world_from_body * p;
-    output_map_.Add(kept, kept_intensity, d.scan_index, o_.output_keep == "nearest" ? &kept_range : nullptr);
+    // The registration map and the output map are independent: each is filled
+    // on its own thread (the same maps as one after the other).
+    tbb::parallel_invoke(
+        [&] {
+          map_.InsertDownsampled(world, std::vector<uint32_t>(world.size(), d.scan_index), o_.map_voxel_m);
+          TrimMap();
+        },
+        [&] {
+          for (auto& p : kept) p = world_from_body * p;
+          output_map_.Add(kept, kept_intensity, d.scan_index, o_.output_keep == "nearest" ? &kept_range : nullptr);
+        });
 
     if (!result_.trajectory.empty()) {
       result_.distance_m += (world_from_body.translation() - result_.trajectory.back().world_from_body.translation()).norm();
@@ -432,6 +447,7 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
   odometry.progress = progress;
   io::LogMessage message;
   bool any_imu = false;
+  const auto started = std::chrono::steady_clock::now();
   while (reader.Next(&message)) {
     any_imu = any_imu || message.kind == io::LogMessage::Kind::kImu;
     odometry.Add(message);
@@ -440,7 +456,7 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
     throw Error("odometry: " + reader.Summary().path + " names IMU topic " + reader.Summary().imu_topic +
                 " but holds no IMU samples");
   }
-  OdometryResult result = odometry.Finish();
+  OdometryResult result = odometry.Finish(started);
   if (lidar_only) {
     result.warnings.insert(result.warnings.begin(),
                            "the log has no IMU: LiDAR-only odometry with a constant-velocity prediction; the map "

@@ -74,6 +74,10 @@ struct OdometryResult {
   double longest_imu_gap_s = 0;
   // What a user should know: a time offset, an IMU gap, LiDAR-only mode.
   std::vector<std::string> warnings;
+
+  // Wall time (s): reading the log and the front-end (every scan), the time
+  // offset check, and the back-end (loop closure, pose graph, map correction).
+  double front_end_s = 0, time_offset_check_s = 0, back_end_s = 0;
 };
 
 // Called after each scan with the scans processed so far.

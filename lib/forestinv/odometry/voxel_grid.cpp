@@ -19,10 +19,38 @@ uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel_m) {
   return key;
 }
 
+namespace {
+
+// Sorts (key, index) pairs by key, ties in input order (a stable LSD radix
+// sort, 8 bits per pass; passes over a byte all keys share are skipped): for
+// pairs that start in index order, the same order as std::sort on the pairs,
+// several times faster on a scan's or a submap's keys.
+void RadixSortByKey(std::vector<std::pair<uint64_t, uint32_t>>* keyed) {
+  const size_t n = keyed->size();
+  if (n < 2) return;
+  uint64_t differ = 0;
+  const uint64_t first = (*keyed)[0].first;
+  for (const auto& k : *keyed) differ |= k.first ^ first;
+  std::vector<std::pair<uint64_t, uint32_t>> buffer(n);
+  std::vector<std::pair<uint64_t, uint32_t>>* from = keyed;
+  std::vector<std::pair<uint64_t, uint32_t>>* to = &buffer;
+  for (int shift = 0; shift < 64; shift += 8) {
+    if (((differ >> shift) & 0xFF) == 0) continue;
+    size_t count[257] = {};
+    for (const auto& k : *from) ++count[((k.first >> shift) & 0xFF) + 1];
+    for (int b = 0; b < 256; ++b) count[b + 1] += count[b];
+    for (const auto& k : *from) (*to)[count[(k.first >> shift) & 0xFF]++] = k;
+    std::swap(from, to);
+  }
+  if (from != keyed) keyed->swap(buffer);
+}
+
+}  // namespace
+
 std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& points, double voxel_m) {
   std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
   for (size_t i = 0; i < points.size(); ++i) keyed[i] = {VoxelKey(points[i], voxel_m), static_cast<uint32_t>(i)};
-  std::sort(keyed.begin(), keyed.end());
+  RadixSortByKey(&keyed);
   std::vector<Eigen::Vector3d> out;
   for (size_t i = 0; i < keyed.size();) {
     size_t j = i;

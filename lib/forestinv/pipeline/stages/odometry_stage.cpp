@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "forestinv/config/odometry_options.hpp"
 #include "forestinv/core/error.hpp"
@@ -96,6 +97,7 @@ class OdometryStage : public Stage {
         odometry::RunOdometry(*reader, options, IsometryFromXyzQxyzw(context.config->input.imu_from_lidar_xyz_qxyzw),
                               [&](size_t /*done*/) { progress.Advance(); });
     progress.Finish();
+    const auto write_start = std::chrono::steady_clock::now();
 
     io::WriteTum(context.OutputPath("trajectory.tum"), r.trajectory);
     std::vector<io::StampedPose> keyframes;
@@ -104,6 +106,7 @@ class OdometryStage : public Stage {
     io::WritePointCloud(context.OutputPath("map.pcd"), r.map);
     WriteDiagnostics(context.OutputPath("diagnostics.csv"), r.diagnostics);
     WriteLoops(context.OutputPath("loops.csv"), r);
+    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
 
     std::vector<double> ms;
     double min_degeneracy = 0, inliers = 0;
@@ -132,7 +135,11 @@ class OdometryStage : public Stage {
                       {"loop_candidates", r.loops.size()},
                       {"loops_closed", r.loops_closed},
                       {"max_loop_correction_m", r.max_loop_correction_m},
-                      {"longest_imu_gap_s", r.longest_imu_gap_s}};
+                      {"longest_imu_gap_s", r.longest_imu_gap_s},
+                      {"front_end_s", r.front_end_s},
+                      {"time_offset_check_s", r.time_offset_check_s},
+                      {"back_end_s", r.back_end_s},
+                      {"write_s", write_s}};
     if (r.time_offset.valid) result.metrics["time_offset_estimate_s"] = r.time_offset.offset_s;
     for (const auto& w : r.warnings) result.warnings.push_back(w);
     if (r.scans_before_init > 0) {
