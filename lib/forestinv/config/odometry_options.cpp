@@ -54,6 +54,7 @@ bool OdometryOptions::Check(std::string* why) const {
     return Reject(why, "loop_min_time_gap_s", ">= 0");
   }
   if (!Positive(loop_voxel_m)) return Reject(why, "loop_voxel_m", "> 0");
+  if (!(loop_source_voxel_m >= 0) || !std::isfinite(loop_source_voxel_m)) return Reject(why, "loop_source_voxel_m", ">= 0");
   if (loop_source_keyframes < 0 || loop_source_keyframes > 50) return Reject(why, "loop_source_keyframes", "in [0, 50]");
   if (loop_target_keyframes < 0 || loop_target_keyframes > 50) return Reject(why, "loop_target_keyframes", "in [0, 50]");
   if (loop_max_iterations < 1 || loop_max_iterations > 200) return Reject(why, "loop_max_iterations", "in [1, 200]");

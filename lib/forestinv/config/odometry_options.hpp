@@ -104,6 +104,13 @@ struct OdometryOptions {
   // cm there, and 0.1 m loops made it 0.78 (Sim(3) scale error 0.133 -> 0.158
   // %: the loops' planes have the stems' chord bias too); 0.05 m: 0.66 cm.
   double loop_voxel_m = 0.05;
+  // The source (the later keyframe's cloud) is voxelised coarser, to this (m):
+  // the target's planes need the fine voxels, the source only enough points to
+  // pin six degrees of freedom, and the ICP's cost is one kNN per source point
+  // per iteration. 0 takes twice loop_voxel_m. On paper-birch-25m (24 loops)
+  // 0.1 m -> 0.2 m cut the back-end from 9.8 to 5.8 s on one thread with the
+  // same ATE (0.78 / 0.77 cm; 0.3 m: 0.79 cm).
+  double loop_source_voxel_m = 0.2;
   // The source is the keyframe's cloud with this many neighbours on each side;
   // the target the candidate's with this many (keyframes).
   int loop_source_keyframes = 1;
@@ -181,6 +188,7 @@ struct OdometryOptions {
     v("loop_search_radius_m", loop_search_radius_m, "loop candidates within this distance in the odometry frame (m)");
     v("loop_min_time_gap_s", loop_min_time_gap_s, "... and at least this long before (s)");
     v("loop_voxel_m", loop_voxel_m, "voxel size of the keyframe clouds registered for loops (m)");
+    v("loop_source_voxel_m", loop_source_voxel_m, "voxel size of the loop registration's source cloud (m); 0: twice loop_voxel_m");
     v("loop_source_keyframes", loop_source_keyframes, "source: the keyframe and this many on each side");
     v("loop_target_keyframes", loop_target_keyframes, "target: the candidate and this many on each side");
     v("loop_max_iterations", loop_max_iterations, "loop registration iterations, at most");

@@ -29,23 +29,33 @@ std::vector<Eigen::Vector3f> Submap(const std::vector<KeyframeCloud>& keyframes,
   return out;
 }
 
-void Verify(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o, LoopClosure* loop) {
+// The keyframes that make candidate `loop`'s target: the earlier keyframe and
+// loop_target_keyframes each side, but none within half the time gap of the
+// later keyframe, so the match is against what the earlier pass mapped only.
+struct TargetRange {
+  size_t frame = 0, first = 0, last = 0;
+  bool operator==(const TargetRange& o) const { return frame == o.frame && first == o.first && last == o.last; }
+};
+
+TargetRange TargetOf(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o,
+                     const LoopClosure& loop) {
   const size_t n = keyframes.size();
-  const size_t i = loop->later, j = loop->earlier;
+  const size_t i = loop.later, j = loop.earlier;
   const int64_t gap_ns = static_cast<int64_t>(o.loop_min_time_gap_s * 1e9);
-  const size_t ws = static_cast<size_t>(o.loop_source_keyframes), wt = static_cast<size_t>(o.loop_target_keyframes);
-  // The source at twice the voxel: the target's planes need the fine voxels
-  // (loop_voxel_m), the source only enough points to pin six degrees of
-  // freedom, and the ICP's cost is one kNN per source point per iteration.
-  const std::vector<Eigen::Vector3f> source = Submap(keyframes, i, i >= ws ? i - ws : 0, std::min(n - 1, i + ws),
-                                                     2.0 * o.loop_voxel_m);
-  // The target stays clear of the later keyframe's own time, so the match is
-  // against what was mapped on the earlier pass only.
+  const size_t wt = static_cast<size_t>(o.loop_target_keyframes);
   size_t last = std::min(n - 1, j + wt);
   while (last > j && keyframes[i].stamp_ns - keyframes[last].stamp_ns < gap_ns / 2) --last;
-  const std::vector<Eigen::Vector3f> target_points = Submap(keyframes, j, j >= wt ? j - wt : 0, last, o.loop_voxel_m);
-  IkdTree target;
-  target.Build(target_points);
+  return {j, j >= wt ? j - wt : 0, last};
+}
+
+void Verify(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o, const IkdTree& target,
+            LoopClosure* loop) {
+  const size_t n = keyframes.size();
+  const size_t i = loop->later, j = loop->earlier;
+  const size_t ws = static_cast<size_t>(o.loop_source_keyframes);
+  const double source_voxel_m = o.loop_source_voxel_m > 0 ? o.loop_source_voxel_m : 2.0 * o.loop_voxel_m;
+  const std::vector<Eigen::Vector3f> source =
+      Submap(keyframes, i, i >= ws ? i - ws : 0, std::min(n - 1, i + ws), source_voxel_m);
 
   PointToPlaneOptions icp;
   icp.max_iterations = o.loop_max_iterations;
@@ -98,7 +108,22 @@ std::vector<LoopClosure> FindLoopClosures(const std::vector<KeyframeCloud>& keyf
     loop.guess_distance_m = best;
     loops.push_back(loop);
   }
-  tbb::parallel_for(size_t{0}, loops.size(), [&](size_t k) { Verify(keyframes, o, &loops[k]); });
+  // Consecutive keyframes of a pass often find the same earlier keyframe:
+  // candidates with the same target submap share one tree (built once, ~half
+  // the verification's time), and groups are verified in parallel, members too.
+  std::vector<std::pair<TargetRange, std::vector<size_t>>> groups;
+  for (size_t k = 0; k < loops.size(); ++k) {
+    const TargetRange t = TargetOf(keyframes, o, loops[k]);
+    if (groups.empty() || !(groups.back().first == t)) groups.push_back({t, {}});
+    groups.back().second.push_back(k);
+  }
+  tbb::parallel_for(size_t{0}, groups.size(), [&](size_t g) {
+    const TargetRange& t = groups[g].first;
+    IkdTree target;
+    target.Build(Submap(keyframes, t.frame, t.first, t.last, o.loop_voxel_m));
+    const std::vector<size_t>& members = groups[g].second;
+    tbb::parallel_for(size_t{0}, members.size(), [&](size_t m) { Verify(keyframes, o, target, &loops[members[m]]); });
+  });
   return loops;
 }
 
