@@ -111,6 +111,17 @@ TEST_F(LoopSurveyTest, ClosesLoopsAndMeetsTheBar) {
       EXPECT_LT(loop.correction_m, 0.2) << loop.earlier << "-" << loop.later;
     }
   }
+  // At most one candidate per loop_candidate_spacing_m of path (measured here
+  // on the corrected keyframes, the back-end on the odometry's: 5 % margin).
+  const double spacing = config::OdometryOptions().loop_candidate_spacing_m;
+  ASSERT_GT(spacing, 0.0);
+  for (size_t c = 1; c < r.loops.size(); ++c) {
+    double path = 0;
+    for (size_t k = r.loops[c - 1].later + 1; k <= r.loops[c].later; ++k) {
+      path += (r.keyframes[k].world_from_body.translation() - r.keyframes[k - 1].world_from_body.translation()).norm();
+    }
+    EXPECT_GE(path, 0.95 * spacing) << "candidates at keyframes " << r.loops[c - 1].later << " and " << r.loops[c].later;
+  }
   EXPECT_LE(ate.rmse_m, 0.02);
   EXPECT_LE(ate.max_m, 0.10);
   EXPECT_LE(ate.rmse_m, front.rmse_m + 1e-3);  // loop closure does not make it worse

@@ -53,6 +53,9 @@ bool OdometryOptions::Check(std::string* why) const {
   if (!(loop_min_time_gap_s >= 0) || !std::isfinite(loop_min_time_gap_s)) {
     return Reject(why, "loop_min_time_gap_s", ">= 0");
   }
+  if (!(loop_candidate_spacing_m >= 0) || !std::isfinite(loop_candidate_spacing_m)) {
+    return Reject(why, "loop_candidate_spacing_m", ">= 0");
+  }
   if (!Positive(loop_voxel_m)) return Reject(why, "loop_voxel_m", "> 0");
   if (!(loop_source_voxel_m >= 0) || !std::isfinite(loop_source_voxel_m)) return Reject(why, "loop_source_voxel_m", ">= 0");
   if (loop_source_keyframes < 0 || loop_source_keyframes > 50) return Reject(why, "loop_source_keyframes", "in [0, 50]");

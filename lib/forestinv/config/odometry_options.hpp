@@ -111,6 +111,13 @@ struct OdometryOptions {
   // 0.1 m -> 0.2 m cut the back-end from 9.8 to 5.8 s on one thread with the
   // same ATE (0.78 / 0.77 cm; 0.3 m: 0.79 cm).
   double loop_source_voxel_m = 0.2;
+  // At most one candidate per this much path (m): on a second pass every
+  // keyframe finds an earlier one, and each verification builds a target
+  // submap and registers to it (0: every keyframe is a candidate). On
+  // paper-birch-25m 3 m kept 9 of 24 candidates with the same ATE (0.77 cm)
+  // and DBH (RMSE 0.30 / 0.29 cm); on its 10-minute version, 325 candidates
+  // took the back-end 81 s.
+  double loop_candidate_spacing_m = 3.0;
   // The source is the keyframe's cloud with this many neighbours on each side;
   // the target the candidate's with this many (keyframes).
   int loop_source_keyframes = 1;
@@ -187,6 +194,7 @@ struct OdometryOptions {
     v("loop_closure", loop_closure, "close loops and optimise the keyframe pose graph");
     v("loop_search_radius_m", loop_search_radius_m, "loop candidates within this distance in the odometry frame (m)");
     v("loop_min_time_gap_s", loop_min_time_gap_s, "... and at least this long before (s)");
+    v("loop_candidate_spacing_m", loop_candidate_spacing_m, "at most one loop candidate per this much path (m); 0: every keyframe");
     v("loop_voxel_m", loop_voxel_m, "voxel size of the keyframe clouds registered for loops (m)");
     v("loop_source_voxel_m", loop_source_voxel_m, "voxel size of the loop registration's source cloud (m); 0: twice loop_voxel_m");
     v("loop_source_keyframes", loop_source_keyframes, "source: the keyframe and this many on each side");

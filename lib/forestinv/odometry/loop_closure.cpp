@@ -89,8 +89,11 @@ std::vector<LoopClosure> FindLoopClosures(const std::vector<KeyframeCloud>& keyf
                                           const config::OdometryOptions& o) {
   std::vector<LoopClosure> loops;
   const int64_t gap_ns = static_cast<int64_t>(o.loop_min_time_gap_s * 1e9);
+  double path_since_candidate = 0;  // along the keyframes since the last candidate (m)
   for (size_t i = 0; i < keyframes.size(); ++i) {
     const Eigen::Vector3d p = keyframes[i].world_from_body.translation();
+    if (i > 0) path_since_candidate += (p - keyframes[i - 1].world_from_body.translation()).norm();
+    if (!loops.empty() && path_since_candidate < o.loop_candidate_spacing_m) continue;
     double best = o.loop_search_radius_m;
     size_t best_j = i;
     for (size_t j = 0; j < i; ++j) {
@@ -107,6 +110,7 @@ std::vector<LoopClosure> FindLoopClosures(const std::vector<KeyframeCloud>& keyf
     loop.later = i;
     loop.guess_distance_m = best;
     loops.push_back(loop);
+    path_since_candidate = 0;
   }
   // Consecutive keyframes of a pass often find the same earlier keyframe:
   // candidates with the same target submap share one tree (built once, ~half
