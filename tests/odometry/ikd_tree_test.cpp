@@ -234,21 +234,25 @@ TEST(IkdTree, DownsampledInsertionAgreesWithBruteForceThroughMixedChanges) {
   };
 
   IkdTree tree;
+  // One downsampled batch of random points into both.
+  const auto batch = [&](uint32_t seed, uint32_t first_tag) {
+    const auto points = RandomPoints(1500, 3.0f, seed);
+    tree.InsertDownsampled(points, tags_from(points.size(), first_tag), voxel);
+    model_downsampled(points, first_tag);
+  };
+  const auto delete_box = [&](const IkdBox& box) {
+    tree.DeleteBox(box);
+    model.erase(std::remove_if(model.begin(), model.end(), [&](const Entry& e) { return box.Contains(e.point); }),
+                model.end());
+  };
   const auto built = RandomPoints(1500, 2.0f, 71);  // ~6 points per cube: crowded
   tree.Build(built, tags_from(built.size(), 0));
   for (size_t i = 0; i < built.size(); ++i) model.push_back({built[i], static_cast<uint32_t>(i)});
-  const auto first = RandomPoints(1500, 3.0f, 72);
-  tree.InsertDownsampled(first, tags_from(first.size(), 10000), voxel);
-  model_downsampled(first, 10000);
+  batch(72, 10000);
   expect_same(tree, "a downsampled batch over a built tree");
 
-  const IkdBox box{Eigen::Vector3f(-1, -3, -3), Eigen::Vector3f(0.5f, 3, 3)};
-  tree.DeleteBox(box);
-  model.erase(std::remove_if(model.begin(), model.end(), [&](const Entry& e) { return box.Contains(e.point); }),
-              model.end());
-  const auto second = RandomPoints(1500, 3.0f, 73);
-  tree.InsertDownsampled(second, tags_from(second.size(), 20000), voxel);
-  model_downsampled(second, 20000);
+  delete_box({Eigen::Vector3f(-1, -3, -3), Eigen::Vector3f(0.5f, 3, 3)});
+  batch(73, 20000);
   expect_same(tree, "a box delete and a second batch");
 
   const auto extra = RandomPoints(300, 3.0f, 74);
@@ -256,24 +260,16 @@ TEST(IkdTree, DownsampledInsertionAgreesWithBruteForceThroughMixedChanges) {
     tree.Insert(extra[i], 30000 + static_cast<uint32_t>(i));
     model.push_back({extra[i], 30000 + static_cast<uint32_t>(i)});
   }
-  const auto third = RandomPoints(1500, 3.0f, 75);
-  tree.InsertDownsampled(third, tags_from(third.size(), 40000), voxel);
-  model_downsampled(third, 40000);
+  batch(75, 40000);
   expect_same(tree, "plain inserts and a third batch");
 
   // A tree filled by downsampled batches only has no crowded cube: a box
   // delete filters the index instead of dropping it.
   tree = IkdTree();
   model.clear();
-  tree.InsertDownsampled(third, tags_from(third.size(), 40000), voxel);
-  model_downsampled(third, 40000);
-  const IkdBox corner{Eigen::Vector3f(1, 1, -3), Eigen::Vector3f(3, 3, 3)};
-  tree.DeleteBox(corner);
-  model.erase(std::remove_if(model.begin(), model.end(), [&](const Entry& e) { return corner.Contains(e.point); }),
-              model.end());
-  const auto fourth = RandomPoints(1500, 3.0f, 76);
-  tree.InsertDownsampled(fourth, tags_from(fourth.size(), 50000), voxel);
-  model_downsampled(fourth, 50000);
+  batch(75, 40000);
+  delete_box({Eigen::Vector3f(1, 1, -3), Eigen::Vector3f(3, 3, 3)});
+  batch(76, 50000);
   expect_same(tree, "a second box delete and a fourth batch");
 }
 
