@@ -166,6 +166,25 @@ TEST(BagScanner, UnfinishedRecording) {
   EXPECT_EQ(scanner.connections().size(), 3u);
 }
 
+// rosbag parses the data of a connection record as a header too, trusting the
+// length of every field in it (ros::Header::parse); one running past the
+// record's end read past rosbag's buffer (rosbag_reader_fuzz).
+TEST(BagScanner, IndexProblemFindsAConnectionHeaderFieldPastItsRecord) {
+  ScratchDir dir;
+  const std::string path = Survey(dir, BagCompression::kNone);
+  const BagFileHead head = ReadBagFileHead(path);
+  ASSERT_EQ(IndexProblem(path, head), "");
+  std::string bytes = testing::ReadFile(path);
+  uint32_t header_len = 0;  // of the index's first record, a connection
+  std::memcpy(&header_len, &bytes[head.index_pos], 4);
+  const size_t first_field = head.index_pos + 4 + header_len + 4;
+  const uint32_t past = 1u << 16;
+  std::memcpy(&bytes[first_field], &past, 4);
+  testing::WriteFile(dir / "damaged.bag", bytes);
+  EXPECT_EQ(IndexProblem(dir / "damaged.bag", head),
+            "malformed connection header in the index at byte " + std::to_string(head.index_pos));
+}
+
 TEST(BagScanner, RealBz2BagCutInHalf) {
   std::string real;
   FORESTINV_REQUIRE_SHARED("rosbag/robot_localization_test1.bag", real);

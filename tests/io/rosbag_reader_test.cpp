@@ -391,6 +391,25 @@ TEST(RosbagReader, TruncatedBagFailsUnlessAllowed) {
     ASSERT_LE(d.messages[i - 1].stamp_ns, d.messages[i].stamp_ns);
 }
 
+// rosbag_reader_fuzz: the index's copy of the /fix connection record holds a
+// header field of 31092 bytes in its 3211 bytes of data, which ros::Header::parse
+// read past rosbag's buffer (heap-buffer-overflow in rosbag::Bag::open). The
+// index is refused before rosbag reads it; the records themselves are whole.
+TEST(RosbagReader, FuzzedIndexConnectionHeaderFieldPastItsRecord) {
+  const std::string path =
+      std::string(FORESTINV_SOURCE_DIR) + "/tests/io/regressions/index-connection-data-field-past-its-end.bag";
+  const std::string problem = "its index unusable (malformed connection header in the index at byte 11431)";
+  EXPECT_THAT(ErrorOf([&] { OpenSurvey(path, {}); }),
+              AllOf(StartsWith(path + ": truncated bag: readable up to byte 17189 of 17189 "), HasSubstr(problem)));
+  config::InputOptions options;
+  options.allow_truncated = true;
+  auto reader = OpenSurvey(path, options);
+  EXPECT_THAT(reader->Stats().truncation, HasSubstr(problem));
+  const Drained d = Drain(*reader);
+  EXPECT_GT(d.scans, 0u);
+  EXPECT_GT(d.imu, 0u);
+}
+
 TEST(RosbagReader, NotABagMissingOrEmpty) {
   ScratchDir dir;
   testing::WriteFile(dir / "notes.bag", "hello world\nmore");

@@ -279,6 +279,15 @@ std::string IndexProblem(const std::string& path, const BagFileHead& head) {
     const uint8_t op = Op(r.fields);
     Info info{0, 0};
     if (op == kOpConnection) {
+      // Its data is a header too (type, md5sum, message_definition), which
+      // rosbag parses as it does the record's own, trusting every field length
+      // in it (ros::Header::parse: a field of 31092 bytes in 3211 bytes of data
+      // read past rosbag's buffer, rosbag_reader_fuzz).
+      std::vector<uint8_t> data(r.data_len);
+      Fields connection;
+      if (!ReadAt(in, r.data_pos, r.data_len, data.data()) || !ParseFields(data.data(), r.data_len, &connection)) {
+        return "malformed connection header in the index at byte " + std::to_string(pos);
+      }
       ++connections;
     } else if (op == kOpChunkInfo && Get(r.fields, "chunk_pos", &info.chunk_pos) &&
                Get(r.fields, "count", &info.connections)) {

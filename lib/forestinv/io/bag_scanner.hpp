@@ -48,8 +48,9 @@ std::vector<std::string> ReadChunkCompressions(const std::string& path, const Ba
 // Why the index of a closed bag cannot be handed to rosbag_storage, which
 // trusts its lengths (a damaged connection record header made it allocate
 // 2.3 GB: rosbag_reader_fuzz); "" when every index record, chunk header and
-// chunk index record lies within the file and declares sizes its chunk can
-// hold.
+// chunk index record lies within the file, declares sizes its chunk can hold
+// and has headers whose fields lie within them (a connection record's data is
+// one: its type, md5sum and message definition).
 std::string IndexProblem(const std::string& path, const BagFileHead& head);
 
 // Why a message record the index of a bag (one IndexProblem finds sound)

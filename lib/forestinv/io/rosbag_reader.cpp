@@ -83,12 +83,14 @@ std::unique_ptr<SurveyReader> OpenRosbag(const std::string& path, const config::
                 static_cast<unsigned long long>(scanner.readable_bytes()),
                 static_cast<unsigned long long>(scanner.file_bytes()), entries.size(),
                 entries.empty() ? 0.0 : (entries.back().time_ns - entries.front().time_ns) * 1e-9);
+  const std::string why_not_indexed =
+      index_problem.empty() ? std::string() : ", its index unusable (" + index_problem + ")";
   if (!options.allow_truncated) {
-    throw Error(path + ": truncated bag: " + buf +
-                (index_problem.empty() ? std::string() : ", its index unusable (" + index_problem + ")") +
+    throw Error(path + ": truncated bag: " + buf + why_not_indexed +
                 "; rerun with --allow-truncated to process the readable part");
   }
-  return MakeReader(path, head.file_size, options, std::move(backend), std::string("truncated bag: ") + buf);
+  return MakeReader(path, head.file_size, options, std::move(backend),
+                    std::string("truncated bag: ") + buf + why_not_indexed);
 }
 
 }  // namespace forestinv::io
