@@ -185,6 +185,64 @@ TEST(BagScanner, IndexProblemFindsAConnectionHeaderFieldPastItsRecord) {
             "malformed connection header in the index at byte " + std::to_string(head.index_pos));
 }
 
+// Where the first chunk of a compression keeps its declared size, and where it ends.
+struct ChunkSpan {
+  size_t size_field = 0;  // the value of its size= field
+  size_t end = 0;
+};
+ChunkSpan FindChunk(const std::string& bytes, const std::string& compression) {
+  const size_t k = bytes.find("compression=" + compression);
+  EXPECT_NE(k, std::string::npos);
+  uint32_t header_len = 0, data_len = 0;
+  std::memcpy(&header_len, &bytes[k - 8], 4);  // the field's length, then the header's before it
+  const size_t data_len_pos = k - 4 + header_len;
+  std::memcpy(&data_len, &bytes[data_len_pos], 4);
+  ChunkSpan span;
+  span.size_field = bytes.find("size=", k - 4) + 5;
+  span.end = data_len_pos + 4 + data_len;
+  return span;
+}
+
+// rosbag reads a compressed chunk's records from a buffer of the size its
+// header declares, trusting every length in them; IndexedRecordProblem
+// decompresses the chunk to check them.
+TEST(BagScanner, IndexedRecordProblemChecksRecordsInCompressedChunks) {
+  for (const BagCompression compression : {BagCompression::kLz4, BagCompression::kBz2}) {
+    SCOPED_TRACE(CompressionName(compression));
+    ScratchDir dir;
+    const std::string path = Survey(dir, compression);
+    const BagFileHead head = ReadBagFileHead(path);
+    const std::string bytes = testing::ReadFile(path);
+    const ChunkSpan chunk = FindChunk(bytes, CompressionName(compression));
+
+    // The first index entry after the chunk points one byte into its record:
+    // rosbag would take a length of the header for the header's own (2^24 or more).
+    std::string shifted = bytes;
+    uint32_t index_header_len = 0, offset = 0;
+    std::memcpy(&index_header_len, &shifted[chunk.end], 4);
+    const size_t first_offset = chunk.end + 4 + index_header_len + 4 + 8;
+    std::memcpy(&offset, &shifted[first_offset], 4);
+    ++offset;
+    std::memcpy(&shifted[first_offset], &offset, 4);
+    testing::WriteFile(dir / "shifted.bag", shifted);
+    EXPECT_EQ(IndexProblem(dir / "shifted.bag", head), "");
+    EXPECT_THAT(IndexedRecordProblem(dir / "shifted.bag", head),
+                HasSubstr(": the message record its index puts at offset " + std::to_string(offset) +
+                          " has a header running past its end"));
+
+    // The chunk declares 1000 bytes more than it decompresses to: rosbag's bz2
+    // path leaves them unwritten, its lz4 path throws.
+    std::string longer = bytes;
+    uint32_t declared = 0;
+    std::memcpy(&declared, &longer[chunk.size_field], 4);
+    declared += 1000;
+    std::memcpy(&longer[chunk.size_field], &declared, 4);
+    testing::WriteFile(dir / "longer.bag", longer);
+    EXPECT_EQ(IndexProblem(dir / "longer.bag", head), "");
+    EXPECT_THAT(IndexedRecordProblem(dir / "longer.bag", head), HasSubstr(" unreadable ("));
+  }
+}
+
 TEST(BagScanner, RealBz2BagCutInHalf) {
   std::string real;
   FORESTINV_REQUIRE_SHARED("rosbag/robot_localization_test1.bag", real);

@@ -203,15 +203,42 @@ std::vector<ChunkInfo> ReadChunkInfos(std::ifstream& in, const BagFileHead& head
 // the message record in its chunk.
 constexpr uint64_t kIndexEntryBytes = 12;
 
-// Why the record at `offset` of an uncompressed chunk of `chunk_bytes` bytes
-// (from file byte `chunk_data`) runs past the chunk's end; "" when it does not.
-std::string StoredRecordProblem(std::ifstream& in, uint64_t chunk_data, uint32_t chunk_bytes, uint32_t offset) {
+// The bytes of one chunk as rosbag holds them to read its records: an
+// uncompressed chunk's from the file, a compressed chunk's decompressed here.
+struct ChunkBytes {
+  std::ifstream* file = nullptr;
+  uint64_t file_pos = 0;                        // of the chunk's data, when read from the file
+  const std::vector<uint8_t>* bytes = nullptr;  // decompressed, else nullptr
+  uint64_t size = 0;
+  bool Read(uint64_t pos, uint64_t n, void* out) const {
+    if (pos > size || n > size - pos) return false;
+    if (bytes == nullptr) return ReadAt(*file, file_pos + pos, n, out);
+    if (n > 0) std::memcpy(out, bytes->data() + pos, n);  // `out` is null for an empty header
+    return true;
+  }
+};
+
+// Why the message record the index puts at `offset` of a chunk is not one
+// rosbag can read within it; "" when it is. rosbag reads it from its chunk
+// buffer without a bounds check: the header at the length the record declares,
+// every field at the length the header declares (ros::Header::parse), then the
+// data at the length the record declares. (It would skip a connection record
+// found there, but takes the connection header after it for the next record,
+// which no v2.0 bag holds: a record that is not a message is refused.)
+std::string IndexedRecordProblemAt(const ChunkBytes& chunk, uint64_t offset) {
   uint32_t header_len = 0, data_len = 0;
-  if (!ReadAt(in, chunk_data + offset, 4, &header_len) || header_len > chunk_bytes - offset - 8 ||
-      !ReadAt(in, chunk_data + offset + 4 + header_len, 4, &data_len)) {
+  if (chunk.size < 8 || offset > chunk.size - 8) return "lies past its end";
+  if (!chunk.Read(offset, 4, &header_len) || header_len > chunk.size - offset - 8) {
     return "has a header running past its end";
   }
-  if (data_len > chunk_bytes - offset - 8 - header_len) {
+  std::vector<uint8_t> header(header_len);
+  Fields fields;
+  if (!chunk.Read(offset + 4, header_len, header.data()) || !ParseFields(header.data(), header_len, &fields)) {
+    return "has a malformed header";
+  }
+  if (Op(fields) != kOpMessageData) return "is no message record (op " + std::to_string(int(Op(fields))) + ")";
+  const uint64_t data_pos = offset + 8 + header_len;
+  if (!chunk.Read(offset + 4 + header_len, 4, &data_len) || data_len > chunk.size - data_pos) {
     return "declares " + std::to_string(data_len) + " bytes of data, past its end";
   }
   return "";
@@ -327,6 +354,7 @@ std::string IndexProblem(const std::string& path, const BagFileHead& head) {
 std::string IndexedRecordProblem(const std::string& path, const BagFileHead& head) {
   std::ifstream in(path, std::ios::binary);
   FileRecord r;
+  std::vector<uint8_t> compressed, decompressed;
   for (const ChunkInfo& info : ReadChunkInfos(in, head)) {
     const std::string at = " at byte " + std::to_string(info.chunk_pos);
     if (!ReadRecord(in, info.chunk_pos, head.file_size, &r).empty() || Op(r.fields) != kOpChunk) {
@@ -334,9 +362,23 @@ std::string IndexedRecordProblem(const std::string& path, const BagFileHead& hea
     }
     uint32_t declared = 0;
     Get(r.fields, "size", &declared);
-    const bool stored = GetString(r.fields, "compression") == "none";
-    const uint64_t chunk_data = r.data_pos;
-    const uint32_t chunk_bytes = stored ? r.data_len : declared;
+    const std::string compression = GetString(r.fields, "compression");
+    ChunkBytes chunk;
+    if (compression == "none") {
+      chunk.file = &in;
+      chunk.file_pos = r.data_pos;
+      chunk.size = r.data_len;  // rosbag reads what the record holds
+    } else if (info.connections > 0) {
+      // rosbag decompresses into a buffer of the declared size, and a bz2
+      // stream that ends short of it leaves the rest unwritten (its bz2 path
+      // checks no size); the records are checked in the bytes decompressed here.
+      compressed.resize(r.data_len);
+      std::string why = ReadAt(in, r.data_pos, r.data_len, compressed.data()) ? "" : "read error";
+      if (why.empty()) why = Decompress(compression, compressed, declared, &decompressed);
+      if (!why.empty()) return "chunk" + at + " unreadable (" + why + ")";
+      chunk.bytes = &decompressed;
+      chunk.size = decompressed.size();
+    }
     // The index data records after the chunk, one per connection.
     uint64_t pos = r.end;
     for (uint32_t k = 0; k < info.connections; ++k, pos = r.end) {
@@ -354,12 +396,7 @@ std::string IndexedRecordProblem(const std::string& path, const BagFileHead& hea
       for (uint32_t e = 0; e < count; ++e) {
         uint32_t offset = 0;
         std::memcpy(&offset, entries.data() + e * kIndexEntryBytes + 8, 4);
-        std::string problem;
-        if (chunk_bytes < 8 || offset > chunk_bytes - 8) {
-          problem = "lies past its end";
-        } else if (stored) {
-          problem = StoredRecordProblem(in, chunk_data, chunk_bytes, offset);
-        }
+        const std::string problem = IndexedRecordProblemAt(chunk, offset);
         if (!problem.empty()) {
           return "chunk" + at + ": the message record its index puts at offset " + std::to_string(offset) + " " +
                  problem;

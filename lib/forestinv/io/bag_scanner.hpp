@@ -56,9 +56,11 @@ std::string IndexProblem(const std::string& path, const BagFileHead& head);
 // Why a message record the index of a bag (one IndexProblem finds sound)
 // points at does not lie within its chunk, which rosbag_storage trusts too (it
 // allocated the 4 GB a damaged record declared: rosbag_reader_fuzz); "" when
-// every one fits. The lengths of a record in an uncompressed chunk are read
-// from the file; in a compressed chunk only its offset is checked, against the
-// size the chunk header declares.
+// every one fits: its header, every field in it and its data. A record in an
+// uncompressed chunk is read from the file; a compressed chunk is decompressed
+// first (once more than rosbag will), which fails unless it yields exactly the
+// size its header declares (rosbag's bz2 path leaves the rest of its buffer
+// unwritten).
 std::string IndexedRecordProblem(const std::string& path, const BagFileHead& head);
 
 // "bz2", "lz4", "none", or "mixed: bz2, none" (sorted), "none" when empty.
