@@ -1,5 +1,8 @@
 #include "forestinv/io/ros2_writer.hpp"
 
+#include <ros/serialization.h>
+#include <rosbag/exceptions.h>
+
 #include <filesystem>
 
 #include "forestinv/core/error.hpp"
@@ -143,7 +146,14 @@ void Ros2BagWriter::Close() {
 void ConvertRosbagToRos2(const std::string& bag_path, const std::string& folder, const Ros2WriterOptions& options) {
   const BagFileHead head = ReadBagFileHead(bag_path);
   if (!head.is_bag || !head.IndexInFile()) throw Error(bag_path + ": not a complete ROS1 bag");
-  auto backend = OpenIndexedBagBackend(bag_path, head);
+  // The backend checks the index and the records it points at before rosbag
+  // reads them (IndexProblem, IndexedRecordProblem), as for OpenRosbag.
+  std::unique_ptr<BagBackend> backend;
+  try {
+    backend = OpenIndexedBagBackend(bag_path, head);
+  } catch (const rosbag::BagException& e) {
+    throw Error(bag_path + ": not a complete ROS1 bag (" + e.what() + ")");
+  }
   std::vector<std::string> topics;
   std::map<std::string, std::string> types;
   for (const auto& t : backend->Topics()) {
@@ -157,13 +167,22 @@ void ConvertRosbagToRos2(const std::string& bag_path, const std::string& folder,
   RawBagMessage m;
   while (backend->Next(&m)) {
     const std::string& type = types[*m.topic];
-    if (type == "sensor_msgs/PointCloud2") {
-      const RawPointCloud2 cloud = ParsePointCloud2(m);
-      writer.WritePointCloud2(*m.topic, m.receive_ns, cloud, cloud.stamp_ns, cloud.frame_id);
-    } else if (type == "sensor_msgs/Imu") {
-      writer.WriteImu(*m.topic, m.receive_ns, ParseImu(m), 1.0, "imu");
-    } else {
-      writer.WriteNavSatFix(*m.topic, m.receive_ns, ParseNavSatFix(m), "gnss");
+    // As the reader does (rosbag_reader.cpp, CutShortIsBad): the codec would
+    // advance a null pointer over an empty message, and throws its own type
+    // for one cut short.
+    const std::string at = bag_path + ": " + *m.topic + " at " + std::to_string(m.receive_ns) + " ns: ";
+    if (m.size == 0) throw Error(at + "message cut short (0 bytes)");
+    try {
+      if (type == "sensor_msgs/PointCloud2") {
+        const RawPointCloud2 cloud = ParsePointCloud2(m);
+        writer.WritePointCloud2(*m.topic, m.receive_ns, cloud, cloud.stamp_ns, cloud.frame_id);
+      } else if (type == "sensor_msgs/Imu") {
+        writer.WriteImu(*m.topic, m.receive_ns, ParseImu(m), 1.0, "imu");
+      } else {
+        writer.WriteNavSatFix(*m.topic, m.receive_ns, ParseNavSatFix(m), "gnss");
+      }
+    } catch (const ros::serialization::StreamOverrunException& e) {
+      throw Error(at + "message cut short (" + e.what() + ")");
     }
   }
   writer.Close();

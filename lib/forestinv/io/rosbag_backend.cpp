@@ -17,9 +17,14 @@ namespace ser = ros::serialization;
 class IndexedBagBackend : public BagBackend {
  public:
   IndexedBagBackend(const std::string& path, const BagFileHead& head) : path_(path), head_(head) {
-    // Before rosbag reads the index: it reads as many index entries as a
-    // record's count says, past the record (2.3 GB allocated for the garbage
-    // header after it: rosbag_reader_fuzz).
+    // Before rosbag reads the index: it trusts every length in it (a
+    // connection header field past its record read past rosbag's buffer), and
+    // it reads as many index entries as a record's count says, past the record
+    // (2.3 GB allocated for the garbage header after it: rosbag_reader_fuzz).
+    // OpenRosbag has checked the index already, to fall back on the records;
+    // a caller that has not (ConvertRosbagToRos2) relies on this.
+    const std::string index_problem = IndexProblem(path, head);
+    if (!index_problem.empty()) throw Error(path + ": damaged index (" + index_problem + ")");
     const std::string problem = IndexedRecordProblem(path, head);
     if (!problem.empty()) throw Error(path + ": damaged record (" + problem + ")");
     bag_.open(path, rosbag::bagmode::Read);

@@ -33,9 +33,10 @@ class BagBackend {
   virtual bool Next(RawBagMessage* m) = 0;
 };
 
-// Through rosbag_storage and the bag's index. Throws rosbag::BagException when
-// the index the header points at is not (all) there, Error when a message
-// record it points at lies outside its chunk (IndexedRecordProblem).
+// Through rosbag_storage and the bag's index. Throws Error when the index is
+// damaged (IndexProblem) or a message record it points at lies outside its
+// chunk (IndexedRecordProblem), both checked before rosbag reads them;
+// rosbag::BagException when the index the header points at is not (all) there.
 std::unique_ptr<BagBackend> OpenIndexedBagBackend(const std::string& path, const BagFileHead& head);
 
 // Through the linear scanner: every complete record up to the first cut-off one.
