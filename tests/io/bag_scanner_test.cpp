@@ -185,6 +185,32 @@ TEST(BagScanner, IndexProblemFindsAConnectionHeaderFieldPastItsRecord) {
             "malformed connection header in the index at byte " + std::to_string(head.index_pos));
 }
 
+// rosbag reads a chunk info record's (connection, count) pairs and then the
+// next record from where they end, not from where the record's data length
+// says: 8 more bytes in the first of them made it read them as the next
+// header's length, and allocate 4 GiB (found reading rosbag's code).
+TEST(BagScanner, IndexProblemFindsAChunkInfoLongerThanItsConnections) {
+  ScratchDir dir;
+  const std::string path = Survey(dir, BagCompression::kNone);
+  const BagFileHead head = ReadBagFileHead(path);
+  ASSERT_GE(head.chunk_count, 2u);
+  const std::string bytes = testing::ReadFile(path);
+  const size_t field = bytes.find(std::string("chunk_pos="), head.index_pos);  // a chunk info's first field
+  ASSERT_NE(field, std::string::npos);
+  const size_t record = field - 8;
+  uint32_t header_len = 0, data_len = 0;
+  std::memcpy(&header_len, &bytes[record], 4);
+  std::memcpy(&data_len, &bytes[record + 4 + header_len], 4);
+  const size_t data_end = record + 8 + header_len + data_len;
+  std::string longer = bytes.substr(0, data_end) + std::string("\xf0\xff\xff\xff\0\0\0\0", 8) + bytes.substr(data_end);
+  const uint32_t longer_len = data_len + 8;
+  std::memcpy(&longer[record + 4 + header_len], &longer_len, 4);
+  testing::WriteFile(dir / "longer.bag", longer);
+  EXPECT_EQ(IndexProblem(dir / "longer.bag", ReadBagFileHead(dir / "longer.bag")),
+            "chunk info in the index at byte " + std::to_string(record) + " holds " + std::to_string(longer_len) +
+                " bytes for " + std::to_string(data_len / 8) + " connections");
+}
+
 // Where the first chunk of a compression keeps its declared size, and where it ends.
 struct ChunkSpan {
   size_t size_field = 0;  // the value of its size= field

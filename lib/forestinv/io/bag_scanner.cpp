@@ -202,6 +202,8 @@ std::vector<ChunkInfo> ReadChunkInfos(std::ifstream& in, const BagFileHead& head
 // An index data record (version 1) entry: uint32 sec, nsec, and the offset of
 // the message record in its chunk.
 constexpr uint64_t kIndexEntryBytes = 12;
+// A chunk info record's entry: uint32 connection id and its message count.
+constexpr uint64_t kChunkInfoEntryBytes = 8;
 
 // The bytes of one chunk as rosbag holds them to read its records: an
 // uncompressed chunk's from the file, a compressed chunk's decompressed here.
@@ -318,6 +320,13 @@ std::string IndexProblem(const std::string& path, const BagFileHead& head) {
       ++connections;
     } else if (op == kOpChunkInfo && Get(r.fields, "chunk_pos", &info.chunk_pos) &&
                Get(r.fields, "count", &info.connections)) {
+      // rosbag reads `count` (connection, message count) pairs after the
+      // header, whatever the data length says, and the next record from where
+      // they end (8 bytes more made it allocate 4 GiB for the header it found there).
+      if (r.data_len != uint64_t(kChunkInfoEntryBytes) * info.connections) {
+        return "chunk info in the index at byte " + std::to_string(pos) + " holds " + std::to_string(r.data_len) +
+               " bytes for " + std::to_string(info.connections) + " connections";
+      }
       infos.push_back(info);
     } else {
       return "unexpected record op " + std::to_string(int(op)) + " in the index at byte " + std::to_string(pos);
