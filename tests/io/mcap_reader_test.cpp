@@ -230,6 +230,16 @@ TEST(McapReader, CutShortFallsBackToALinearScanOfTheWholeChunks) {
   }
 }
 
+// rosbag_reader_fuzz: a file without a summary (read linearly) whose one
+// message names a channel no channel record declares; the ROS 2 reader took a
+// topic for it from an empty list.
+TEST(McapReader, MessageOnAnUndeclaredChannelIsAnError) {
+  const std::string path = std::string(FORESTINV_SOURCE_DIR) +
+                           "/tests/fuzz/regressions/rosbag_reader/mcap-message-on-undeclared-channel.mcap";
+  EXPECT_THAT(ErrorOf([&] { McapReader r(path); }),
+              AllOf(StartsWith(path + ": message on channel "), HasSubstr(", which no channel record declares")));
+}
+
 TEST(McapReader, BadMagicNamesTheFile) {
   ScratchDir dir;
   testing::WriteFile(dir / "x.mcap", "#ROSBAG V2.0\nnot mcap at all");

@@ -358,6 +358,15 @@ void McapReader::LinearScan() {
     }
     pos += mcap::kRecordPrefix + len;
   }
+  // A channel record comes before the messages on it: a message on a channel
+  // none declares is damaged, and cannot be read as any type (the ROS 2
+  // reader took a topic for it that was not there: rosbag_reader_fuzz).
+  for (const McapMessageRef& m : messages_) {
+    if (!FindChannel(m.channel_id)) {
+      Fail(m.chunk == kNoChunk ? m.offset : chunks_[m.chunk].record_pos,
+           "message on channel " + std::to_string(m.channel_id) + ", which no channel record declares");
+    }
+  }
   readable_bytes_ = pos;
   truncated_ = !complete;
 }
