@@ -35,6 +35,15 @@
 // fuzzer on one core): 30 s: ATE RMSE 0.39 cm, max 0.80 cm (0.1 m map: ~0.6 /
 // 1.3); 17.6 ms/scan median on 1 thread, 13.5 ms on 2 (p95 37 / 35 ms), 4.5× /
 // 5.6× real time.
+// 2026-12-22 evening, after the ikd-tree's cube index (no box search per
+// insertion), compaction by renumbering (no whole rebuild), radix-sorted voxel
+// centroids, shared loop targets, a 0.2 m loop source and one loop candidate
+// per 3 m: `forestinv odometry` on the whole 180 s survey (demo seed, quiet
+// machine, 2 threads): front-end 22.5 s (was 28.7), 10.4 ms/scan median, p95
+// 15.7; back-end 1.4 s (was ~4.5; 9 loops instead of 24, ATE 0.77 cm either
+// way). One thread, share of CPU: kNN 53 % (a node's first load is half of
+// it: memory latency), the tree's insert/delete/rebuild ~15 %. This bench was
+// not rerun (a fuzzer held the other core).
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag.
 #include <benchmark/benchmark.h>
