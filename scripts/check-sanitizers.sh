@@ -43,9 +43,10 @@ if [ "$which" = tsan ] || [ "$which" = all ]; then
   build=${FORESTINV_TSAN_BUILD:-build-tsan}
   configure "$build" thread
   modules=(dem trees segment odometry)
+  # Set before the build too: gtest_discover_tests runs each test binary when it is linked.
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp:${TSAN_OPTIONS:-}"
   # shellcheck disable=SC2046
   nice -n 10 cmake --build "$build" -j"$jobs" --target $(printf 'forestinv_%s_tests ' "${modules[@]}")
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp:${TSAN_OPTIONS:-}"
   start=$(date +%s)
   tstatus=0
   nice -n 10 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 3600 \
