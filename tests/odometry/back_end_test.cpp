@@ -16,6 +16,7 @@
 #include <cstdio>
 
 #include "forestinv/config/sectioned_config.hpp"
+#include "forestinv/core/geodesy.hpp"
 #include "forestinv/odometry/lidar_inertial_odometry.hpp"
 #include "forestinv/pipeline/simulate.hpp"
 #include "odometry/trajectory_alignment.hpp"
@@ -62,7 +63,10 @@ class LoopSurveyTest : public ::testing::Test {
     pipeline::Simulate(config::ResolveSections<config::SimConfig>(
                            pipeline::FindSimPreset("paper-birch-25m"),
                            {"run.seed=3", "run.threads=2", "scene.plot_size_x_m=14", "scene.plot_size_y_m=14",
-                            "platform.speed_m_s=1.0", "platform.duration_s=56", "sensor.points_per_second=40000"}),
+                            "platform.speed_m_s=1.0", "platform.duration_s=56", "sensor.points_per_second=40000",
+                            // A receiver under the canopy: metre-level errors wandering over 5 s.
+                            "gnss.enabled=true", "gnss.horizontal_noise_m=0.5", "gnss.horizontal_bias_m=0.5",
+                            "gnss.bias_time_constant_s=5"}),
                        survey_, false);
     const auto t0 = std::chrono::steady_clock::now();
     result_ = new OdometryResult(Run(2));
@@ -72,14 +76,14 @@ class LoopSurveyTest : public ::testing::Test {
     delete result_;
     delete dir_;
   }
-  static OdometryResult Run(int threads) {
+  static OdometryResult Run(int threads, const config::OdometryOptions& options = config::OdometryOptions()) {
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
     config::InputOptions input;
     input.imu_from_lidar_xyz_qxyzw = {0, 0, 0.1, 0, 0, 0, 1};  // the simulator's default
     Eigen::Isometry3d imu_from_lidar = Eigen::Isometry3d::Identity();
     imu_from_lidar.translation() = Eigen::Vector3d(0, 0, 0.1);
     auto reader = io::OpenSurvey(survey_ + "/survey.bag", input);
-    return RunOdometry(*reader, config::OdometryOptions(), imu_from_lidar);
+    return RunOdometry(*reader, options, imu_from_lidar);
   }
   static ::forestinv::testing::ScratchDir* dir_;
   static std::string survey_;
@@ -133,6 +137,55 @@ TEST_F(LoopSurveyTest, ClosesLoopsAndMeetsTheBar) {
   EXPECT_GT(r.map.size(), 50000u);
   const auto& scan = r.map.Field("scan_index");
   EXPECT_EQ(*std::max_element(scan.begin(), scan.end()), double(r.trajectory.size() - 1));
+}
+
+// The simulator's world frame is the ENU frame at gnss.origin_*; the
+// georeferenced trajectory is compared with the truth there, and with the
+// fixes' own error.
+TEST_F(LoopSurveyTest, GeoreferencesTheMapFromTheFixes) {
+  const OdometryResult& r = *result_;
+  ASSERT_TRUE(r.gnss.has_origin);
+  ASSERT_TRUE(r.georeference.valid) << r.georeference.why_not;
+  EXPECT_GT(r.gnss.observations.size(), 250u);  // 5 Hz over the 56 s
+  EXPECT_FALSE(r.gnss_in_graph);
+  const config::GnssSimOptions sim_gnss;  // the simulator's origin and antenna (defaults)
+  const LocalTangentFrame world({sim_gnss.origin_latitude_deg, sim_gnss.origin_longitude_deg, sim_gnss.origin_altitude_m});
+  const LocalTangentFrame fitted(r.gnss.origin);
+  const auto truth = io::ReadTum(survey_ + "/trajectory.tum");
+  auto georeferenced_error = [&](const OdometryResult& run) {
+    double sum = 0;
+    for (const auto& pose : run.trajectory) {
+      const Eigen::Vector3d enu = world.EnuFromGeodetic(
+          fitted.GeodeticFromEnu(run.georeference.enu_from_map * pose.world_from_body.translation()));
+      sum += (enu - testing::TruthAt(truth, pose.stamp_ns).translation()).head<2>().squaredNorm();
+    }
+    return std::sqrt(sum / static_cast<double>(run.trajectory.size()));
+  };
+  double fix_sum = 0;
+  const Eigen::Vector3d antenna(sim_gnss.antenna_in_body_m[0], sim_gnss.antenna_in_body_m[1],
+                                sim_gnss.antenna_in_body_m[2]);
+  for (const auto& obs : r.gnss.observations) {
+    const Eigen::Vector3d enu = world.EnuFromGeodetic(fitted.GeodeticFromEnu(obs.enu_m));
+    fix_sum += (enu - testing::TruthAt(truth, obs.stamp_ns) * antenna).head<2>().squaredNorm();
+  }
+  const double fixes_rms = std::sqrt(fix_sum / static_cast<double>(r.gnss.observations.size()));
+  const double aligned_rms = georeferenced_error(r);
+  // The odometry's antenna lever arm is left at 0 here while the simulated
+  // antenna sits 0.3 m above the body: the fit absorbs it into the height.
+  config::OdometryOptions in_graph;
+  in_graph.gnss_in_graph = true;
+  const OdometryResult fused = Run(2, in_graph);
+  ASSERT_TRUE(fused.georeference.valid);
+  EXPECT_TRUE(fused.gnss_in_graph);
+  const testing::Ate ate = testing::ComputeAte(r.trajectory, truth);
+  const testing::Ate fused_ate = testing::ComputeAte(fused.trajectory, truth);
+  std::printf("GNSS: %zu fixes, horizontal error RMS %.3f m; georeferenced trajectory %.3f m (fixes in the graph: "
+              "%.3f m); ATE %.2f cm (fixes in the graph: %.2f cm)\n",
+              r.gnss.observations.size(), fixes_rms, aligned_rms, georeferenced_error(fused), ate.rmse_m * 100,
+              fused_ate.rmse_m * 100);
+  EXPECT_LT(aligned_rms, 0.7 * fixes_rms);  // the fixes' errors average down
+  EXPECT_LT(aligned_rms, 0.5);
+  EXPECT_LE(fused_ate.rmse_m, ate.rmse_m + 0.003);  // the scaled fixes do not bend the trajectory
 }
 
 TEST_F(LoopSurveyTest, SameResultOnOneThread) {

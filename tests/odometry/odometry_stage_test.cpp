@@ -24,7 +24,8 @@ TEST(OdometryStage, WritesItsOutputsFromASurveyLog) {
   const std::string survey = dir / "sim";
   Simulate(config::ResolveSections<config::SimConfig>(
                FindSimPreset("paper-birch-25m"),
-               {"run.seed=5", "run.threads=2", "platform.duration_s=8", "sensor.points_per_second=30000"}),
+               {"run.seed=5", "run.threads=2", "platform.duration_s=8", "sensor.points_per_second=30000",
+                "gnss.enabled=true"}),
            survey, false);
   const auto stage = MakeOdometryStage();
   EXPECT_EQ(stage->Name(), "odometry");
@@ -72,6 +73,20 @@ TEST(OdometryStage, WritesItsOutputsFromASurveyLog) {
   for (const char* key : {"distance_m", "ms_per_scan_median", "ms_per_scan_p95", "keyframes", "map_points"}) {
     EXPECT_TRUE(result.metrics.contains(key)) << key;
   }
+
+  // 8 s at 0.5 m/s is too little path to find the heading from 5 Hz fixes:
+  // the georeference says so, and so does a warning.
+  const auto georeference = nlohmann::json::parse(::forestinv::testing::ReadFile(context.OutputPath("georeference.json")));
+  EXPECT_FALSE(georeference["georeferenced"].get<bool>());
+  EXPECT_EQ(georeference["gnss_topic"], "/gnss/fix");
+  EXPECT_GE(georeference["fixes"].get<int>(), 40);
+  EXPECT_NE(georeference["reason"].get<std::string>().find("gnss_min_extent_m"), std::string::npos)
+      << georeference.dump();
+  EXPECT_EQ(result.metrics["gnss_fixes"], georeference["fixes"]);
+  EXPECT_FALSE(result.metrics["georeferenced"].get<bool>());
+  bool warned = false;
+  for (const auto& w : result.warnings) warned = warned || w.find("GNSS") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 }  // namespace

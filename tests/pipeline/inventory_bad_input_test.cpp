@@ -99,7 +99,7 @@ TEST(InventoryBadInputTest, NoTrunkPointsGivesValidEmptyOutputs) {
   const RunReport report = RunStages(dir / "work", dir / "map.pcd");
   EXPECT_EQ(report.ran.size(), 5u);
   EXPECT_EQ(ReadFile(dir / "work/report/trees.csv"),
-            "tree_id,x_m,y_m,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,arc_coverage_deg,n_points,quality,"
+            "tree_id,x_m,y_m,latitude_deg,longitude_deg,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,arc_coverage_deg,n_points,quality,"
             "quality_reason\n");
   const auto summary = nlohmann::json::parse(ReadFile(dir / "work/report/summary.json"));
   EXPECT_EQ(summary["n_trees"], 0);

@@ -174,7 +174,7 @@ TEST_F(InventoryStagesTest, ReportTablesAgreeWithTheFits) {
   std::string header, line;
   std::getline(lines, header);
   EXPECT_EQ(header,
-            "tree_id,x_m,y_m,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,arc_coverage_deg,n_points,quality,"
+            "tree_id,x_m,y_m,latitude_deg,longitude_deg,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,arc_coverage_deg,n_points,quality,"
             "quality_reason");
   int rows = 0;
   while (std::getline(lines, line)) rows += line.empty() ? 0 : 1;

@@ -61,25 +61,25 @@ TEST(TreeTableTest, CsvBytesForTwoTrees) {
   const std::string csv = TreesCsv({GoodTree(), FailedTree()});
   // Ordered by tree_id; unknown values empty; the reason quoted (comma, quotes).
   EXPECT_EQ(csv,
-            "tree_id,x_m,y_m,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,arc_coverage_deg,n_points,"
-            "quality,quality_reason\n"
-            "3,,,,,,,,,0,few_points,\"12 points, \"\"min_points\"\" 30\"\n"
-            "7,1.235,0.000,100.500,23.46,18.200,0.04321,0.51,245.0,812,ok,\n");
+            "tree_id,x_m,y_m,latitude_deg,longitude_deg,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,"
+            "arc_coverage_deg,n_points,quality,quality_reason\n"
+            "3,,,,,,,,,,,0,few_points,\"12 points, \"\"min_points\"\" 30\"\n"
+            "7,1.235,0.000,,,100.500,23.46,18.200,0.04321,0.51,245.0,812,ok,\n");
 }
 
 TEST(TreeTableTest, CsvDecimalCommaVariant) {
   const std::string csv = TreesCsv({GoodTree(), FailedTree()}, true);
   EXPECT_EQ(csv,
-            "tree_id;x_m;y_m;z_base_m;dbh_cm;height_m;basal_area_m2;fit_rmse_cm;arc_coverage_deg;n_points;"
-            "quality;quality_reason\n"
-            "3;;;;;;;;;0;few_points;\"12 points, \"\"min_points\"\" 30\"\n"
-            "7;1,235;0,000;100,500;23,46;18,200;0,04321;0,51;245,0;812;ok;\n");
+            "tree_id;x_m;y_m;latitude_deg;longitude_deg;z_base_m;dbh_cm;height_m;basal_area_m2;fit_rmse_cm;"
+            "arc_coverage_deg;n_points;quality;quality_reason\n"
+            "3;;;;;;;;;;;0;few_points;\"12 points, \"\"min_points\"\" 30\"\n"
+            "7;1,235;0,000;;;100,500;23,46;18,200;0,04321;0,51;245,0;812;ok;\n");
 }
 
 TEST(TreeTableTest, EmptyTableIsTheHeader) {
   EXPECT_EQ(TreesCsv({}),
-            "tree_id,x_m,y_m,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,arc_coverage_deg,n_points,"
-            "quality,quality_reason\n");
+            "tree_id,x_m,y_m,latitude_deg,longitude_deg,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,"
+            "arc_coverage_deg,n_points,quality,quality_reason\n");
 }
 
 TEST(TreeTableTest, EqualIdsKeepTheirOrder) {
@@ -115,7 +115,29 @@ TEST(TreeTableTest, GeoJsonPointsWithAttributes) {
   EXPECT_EQ(good["properties"]["arc_coverage_deg"], 245.0);
   EXPECT_EQ(good["properties"]["n_points"], 812);
   EXPECT_EQ(good["properties"]["quality"], "ok");
-  EXPECT_EQ(good["properties"].size(), 13u);  // the 12 CSV columns and quality_class
+  EXPECT_TRUE(good["properties"]["latitude_deg"].is_null());
+  EXPECT_EQ(good["properties"].size(), 15u);  // the 14 CSV columns and quality_class
+}
+
+TEST(TreeTableTest, GeoreferencedTreesAreWgs84PointsInCsvAndGeoJson) {
+  TreeRow good = GoodTree();
+  good.latitude_deg = 61.848312345678;
+  good.longitude_deg = -24.295;
+  const std::string csv = TreesCsv({good});
+  EXPECT_NE(csv.find("\n7,1.235,0.000,61.84831235,-24.29500000,100.500,"), std::string::npos) << csv;
+  const auto j = nlohmann::json::parse(TreesGeoJson({good, FailedTree()}));
+  EXPECT_FALSE(j.contains("crs"));  // RFC 7946: WGS 84 longitude, latitude
+  EXPECT_EQ(j["features"][1]["geometry"]["coordinates"], nlohmann::json::parse("[-24.295, 61.84831235]"));
+  EXPECT_EQ(j["features"][1]["properties"]["x_m"], 1.235);
+  EXPECT_TRUE(j["features"][0]["geometry"].is_null());
+  // A projected CRS named for the map keeps the map coordinates.
+  const auto projected = nlohmann::json::parse(TreesGeoJson({good}, "EPSG:25832"));
+  EXPECT_EQ(projected["features"][0]["geometry"]["coordinates"], nlohmann::json::parse("[1.235, 0.0]"));
+  // A table where some positioned tree lacks them stays in the map frame.
+  TreeRow other = GoodTree();
+  other.tree_id = 8;
+  const auto mixed = nlohmann::json::parse(TreesGeoJson({good, other}));
+  EXPECT_EQ(mixed["features"][0]["geometry"]["coordinates"], nlohmann::json::parse("[1.235, 0.0]"));
 }
 
 TEST(TreeTableTest, GeoJsonHasOneFeatureALine) {

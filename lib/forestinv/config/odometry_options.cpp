@@ -76,6 +76,17 @@ bool OdometryOptions::Check(std::string* why) const {
   if (!Positive(graph_loop_sigma_deg)) return Reject(why, "graph_loop_sigma_deg", "> 0");
   if (!Positive(graph_loop_loss_sigmas)) return Reject(why, "graph_loop_loss_sigmas", "> 0");
   if (!Positive(graph_gravity_sigma_deg)) return Reject(why, "graph_gravity_sigma_deg", "> 0");
+  for (const double x : gnss_antenna_in_body_m) {
+    if (!std::isfinite(x) || std::abs(x) > 10.0) return Reject(why, "gnss_antenna_in_body_m", "within 10 m of the body");
+  }
+  if (!Positive(gnss_min_sigma_m)) return Reject(why, "gnss_min_sigma_m", "> 0");
+  if (!Positive(gnss_default_sigma_m)) return Reject(why, "gnss_default_sigma_m", "> 0");
+  if (!(gnss_max_sigma_m >= gnss_min_sigma_m) || !std::isfinite(gnss_max_sigma_m)) {
+    return Reject(why, "gnss_max_sigma_m", ">= gnss_min_sigma_m");
+  }
+  if (!Positive(gnss_loss_sigmas)) return Reject(why, "gnss_loss_sigmas", "> 0");
+  if (!(gnss_min_extent_m >= 0) || !std::isfinite(gnss_min_extent_m)) return Reject(why, "gnss_min_extent_m", ">= 0");
+  if (!Positive(gnss_graph_sigma_scale)) return Reject(why, "gnss_graph_sigma_scale", "> 0");
   if (!Positive(time_offset_warn_s)) return Reject(why, "time_offset_warn_s", "> 0");
   if (!Positive(lidar_only_prediction_sigma_m)) return Reject(why, "lidar_only_prediction_sigma_m", "> 0");
   if (!Positive(lidar_only_prediction_sigma_deg)) return Reject(why, "lidar_only_prediction_sigma_deg", "> 0");

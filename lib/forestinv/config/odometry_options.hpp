@@ -2,6 +2,7 @@
 // LiDAR-inertial odometry (config section "odometry"): IMU initialisation,
 // the error-state Kalman filter's noise model, scan-to-map registration
 // against the incremental k-d tree map, keyframes and the output map.
+#include <array>
 #include <string>
 
 namespace forestinv::config {
@@ -149,6 +150,33 @@ struct OdometryOptions {
   // them observable, so they do not drift) with this 1-sigma (deg).
   double graph_gravity_sigma_deg = 0.05;
 
+  // --- GNSS (a sensor_msgs/NavSatFix topic in the log, input.gnss_topic) ---
+  // Georeference the outputs from the fixes (odometry/georeference.json: the
+  // map frame's pose in the east-north-up frame at the first fix, and WGS84
+  // positions downstream). See odometry/gnss.hpp for why the fixes only tie
+  // the frame by default.
+  bool gnss = true;
+  // The antenna in the body (IMU) frame (m).
+  std::array<double, 3> gnss_antenna_in_body_m{0, 0, 0};
+  // A fix's 1-sigma per axis is the root of its reported covariance, at least
+  // this (m); a fix reporting none (covariance type UNKNOWN) takes the default;
+  // a fix reporting worse than the maximum is dropped.
+  double gnss_min_sigma_m = 0.3;
+  double gnss_default_sigma_m = 3.0;
+  double gnss_max_sigma_m = 30.0;
+  // Cauchy loss scale (in sigmas) on every fix: multipath jumps of tens of
+  // metres under a canopy do not pull the fit.
+  double gnss_loss_sigmas = 3.0;
+  // The fixes must span this much horizontally (m) for the heading to be found.
+  double gnss_min_extent_m = 10.0;
+  // Also constrain the keyframes by the fixes in the pose graph (for long
+  // open transects, where the odometry's drift can exceed the GNSS error),
+  // each fix's sigma multiplied by gnss_graph_sigma_scale: fixes seconds apart
+  // share most of their error, so they are not independent (5 Hz fixes over a
+  // 20 s correlation time: ~100 per independent one, so ×10).
+  bool gnss_in_graph = false;
+  double gnss_graph_sigma_scale = 10.0;
+
   // --- Time offset check ---
   // The IMU–LiDAR time offset left in the data is estimated from the scan
   // poses' rotation increments against the gyro; above this (s) a warning.
@@ -210,6 +238,15 @@ struct OdometryOptions {
     v("graph_loop_sigma_m", graph_loop_sigma_m, "loop constraint translation 1-sigma (m)");
     v("graph_loop_sigma_deg", graph_loop_sigma_deg, "loop constraint rotation 1-sigma (deg)");
     v("graph_loop_loss_sigmas", graph_loop_loss_sigmas, "Cauchy loss scale of loop constraints (sigmas)");
+    v("gnss", gnss, "georeference the outputs from the log's GNSS fixes, when it has them");
+    v("gnss_antenna_in_body_m", gnss_antenna_in_body_m, "GNSS antenna position in the body (IMU) frame: x y z (m)");
+    v("gnss_min_sigma_m", gnss_min_sigma_m, "floor on a fix's 1-sigma per axis (m)");
+    v("gnss_default_sigma_m", gnss_default_sigma_m, "1-sigma of a fix that reports no covariance (m)");
+    v("gnss_max_sigma_m", gnss_max_sigma_m, "fixes reporting a 1-sigma above this are dropped (m)");
+    v("gnss_loss_sigmas", gnss_loss_sigmas, "Cauchy loss scale of the fixes (sigmas)");
+    v("gnss_min_extent_m", gnss_min_extent_m, "georeference only when the fixes span this horizontally (m)");
+    v("gnss_in_graph", gnss_in_graph, "also constrain the keyframes by the fixes in the pose graph");
+    v("gnss_graph_sigma_scale", gnss_graph_sigma_scale, "fix sigma multiplier in the pose graph (correlated errors)");
     v("graph_gravity_sigma_deg", graph_gravity_sigma_deg, "keyframe roll/pitch held to the filter's with this 1-sigma (deg)");
     v("time_offset_warn_s", time_offset_warn_s, "warn when the estimated IMU-LiDAR time offset exceeds this (s)");
     v("lidar_only_prediction_sigma_m", lidar_only_prediction_sigma_m,

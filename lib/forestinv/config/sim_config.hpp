@@ -43,6 +43,7 @@ struct SimConfig {
   SensorOptions sensor;
   PlatformOptions platform;
   ImuSimOptions imu;
+  GnssSimOptions gnss;
 
   template <class V>
   void VisitSections(V&& v) {
@@ -51,6 +52,7 @@ struct SimConfig {
     v("sensor", sensor);
     v("platform", platform);
     v("imu", imu);
+    v("gnss", gnss);
   }
 };
 

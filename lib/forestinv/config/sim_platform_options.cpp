@@ -81,4 +81,29 @@ bool ImuSimOptions::Check(std::string* why) const {
   return true;
 }
 
+bool GnssSimOptions::Check(std::string* why) const {
+  if (!Positive(rate_hz) || rate_hz > 100.0) return Fail(why, "rate_hz", "> 0 and <= 100", rate_hz);
+  if (!std::isfinite(origin_latitude_deg) || std::abs(origin_latitude_deg) > 89.0) {
+    return Fail(why, "origin_latitude_deg", "within [-89, 89]", origin_latitude_deg);
+  }
+  if (!std::isfinite(origin_longitude_deg) || std::abs(origin_longitude_deg) > 180.0) {
+    return Fail(why, "origin_longitude_deg", "within [-180, 180]", origin_longitude_deg);
+  }
+  if (!std::isfinite(origin_altitude_m) || std::abs(origin_altitude_m) > 10000.0) {
+    return Fail(why, "origin_altitude_m", "within [-10000, 10000]", origin_altitude_m);
+  }
+  const std::pair<const char*, double> non_negative[] = {
+      {"horizontal_noise_m", horizontal_noise_m}, {"vertical_noise_m", vertical_noise_m},
+      {"horizontal_bias_m", horizontal_bias_m},   {"vertical_bias_m", vertical_bias_m},
+  };
+  for (const auto& [key, value] : non_negative) {
+    if (!NonNegative(value)) return Fail(why, key, ">= 0", value);
+  }
+  if (!Positive(bias_time_constant_s)) return Fail(why, "bias_time_constant_s", "> 0", bias_time_constant_s);
+  for (const double x : antenna_in_body_m) {
+    if (!std::isfinite(x) || std::abs(x) > 10.0) return Fail(why, "antenna_in_body_m", "within 10 m of the body", x);
+  }
+  return true;
+}
+
 }  // namespace forestinv::config

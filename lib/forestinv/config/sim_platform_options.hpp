@@ -1,6 +1,7 @@
 #pragma once
 // The simulated platform, its path and its IMU (simulate config sections
 // "platform" and "imu").
+#include <array>
 #include <string>
 
 namespace forestinv::config {
@@ -53,6 +54,43 @@ struct ImuSimOptions {
     v("accel_bias_walk_m_s3_sqrt_hz", accel_bias_walk_m_s3_sqrt_hz, "accelerometer bias random walk");
     v("gyro_bias_initial_rad_s", gyro_bias_initial_rad_s, "1-sigma initial gyro bias");
     v("accel_bias_initial_m_s2", accel_bias_initial_m_s2, "1-sigma initial accelerometer bias");
+  }
+  bool Check(std::string* why) const;
+};
+
+// A GNSS receiver on the platform, written as sensor_msgs/NavSatFix. The
+// simulator's world frame is the east-north-up tangent frame at origin_*.
+// Error model: white noise plus a first-order Gauss–Markov bias per axis
+// (σ bias_sigma, correlation time bias_time_constant_s), the slowly wandering
+// multipath error of a receiver under a canopy; the covariance written is the
+// total error's (noise² + bias²), as a receiver would report it.
+struct GnssSimOptions {
+  bool enabled = false;
+  double rate_hz = 5.0;
+  double origin_latitude_deg = 61.8483;  // a boreal plot (Hyytiälä, Finland)
+  double origin_longitude_deg = 24.2950;
+  double origin_altitude_m = 180.0;  // above the WGS84 ellipsoid
+  double horizontal_noise_m = 0.5;   // 1-sigma white noise
+  double vertical_noise_m = 1.0;
+  double horizontal_bias_m = 1.0;  // 1-sigma of the Gauss-Markov bias
+  double vertical_bias_m = 2.0;
+  double bias_time_constant_s = 60.0;
+  // The antenna in the body (IMU) frame (m).
+  std::array<double, 3> antenna_in_body_m{0, 0, 0.3};
+
+  template <class V>
+  void Visit(V& v) {
+    v("enabled", enabled, "write a GNSS NavSatFix topic");
+    v("rate_hz", rate_hz, "fixes per second");
+    v("origin_latitude_deg", origin_latitude_deg, "latitude of the world frame's origin (deg, WGS84)");
+    v("origin_longitude_deg", origin_longitude_deg, "longitude of the world frame's origin (deg, WGS84)");
+    v("origin_altitude_m", origin_altitude_m, "ellipsoidal height of the world frame's origin (m)");
+    v("horizontal_noise_m", horizontal_noise_m, "1-sigma white noise, east and north (m)");
+    v("vertical_noise_m", vertical_noise_m, "1-sigma white noise, up (m)");
+    v("horizontal_bias_m", horizontal_bias_m, "1-sigma of the wandering (Gauss-Markov) bias, east and north (m)");
+    v("vertical_bias_m", vertical_bias_m, "1-sigma of the wandering bias, up (m)");
+    v("bias_time_constant_s", bias_time_constant_s, "correlation time of the bias (s)");
+    v("antenna_in_body_m", antenna_in_body_m, "antenna position in the body (IMU) frame: x y z (m)");
   }
   bool Check(std::string* why) const;
 };

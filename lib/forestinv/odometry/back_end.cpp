@@ -19,12 +19,25 @@ Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
 }  // namespace
 
 BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o,
-                                bool gravity, std::vector<Eigen::Isometry3d>* keyframe_poses) {
+                                bool gravity, std::vector<Eigen::Isometry3d>* keyframe_poses,
+                                const std::vector<GnssObservation>* gnss) {
   BackEndResult result;
   keyframe_poses->clear();
   for (const auto& k : keyframes) keyframe_poses->push_back(k.world_from_body);
-  if (!o.loop_closure || keyframes.size() < 3) return result;
-  result.loops = FindLoopClosures(keyframes, o);
+  const bool use_gnss = gnss != nullptr && o.gnss && !gnss->empty();
+  PoseGraphGnss graph_gnss;
+  if (use_gnss && o.gnss_in_graph) {
+    const GnssAlignment start = AlignToGnss(*gnss, *keyframe_poses, gravity, o);
+    if (start.valid) {
+      graph_gnss.observations = *gnss;
+      for (auto& obs : graph_gnss.observations) obs.sigma_m *= o.gnss_graph_sigma_scale;
+      graph_gnss.enu_from_map = start.enu_from_map;
+      graph_gnss.levelled = gravity;
+      graph_gnss.cauchy_scale = o.gnss_loss_sigmas * o.gnss_loss_sigmas;
+      result.gnss_in_graph = true;
+    }
+  }
+  if (o.loop_closure && keyframes.size() >= 3) result.loops = FindLoopClosures(keyframes, o);
   std::vector<PoseGraphEdge> edges;
   constexpr double kDeg = M_PI / 180.0;
   for (size_t k = 1; k < keyframes.size(); ++k) {
@@ -53,13 +66,16 @@ BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, con
     edges.push_back(e);
     ++result.loops_closed;
   }
-  if (result.loops_closed == 0) return result;
-  result.graph = OptimisePoseGraph(*keyframe_poses, edges, gravity ? o.graph_gravity_sigma_deg * kDeg : 0.0);
-  for (size_t k = 0; k < keyframes.size(); ++k) {
-    result.max_correction_m = std::max(
-        result.max_correction_m, (result.graph.poses[k].translation() - (*keyframe_poses)[k].translation()).norm());
+  if ((result.loops_closed > 0 || result.gnss_in_graph) && !edges.empty()) {
+    result.graph = OptimisePoseGraph(*keyframe_poses, edges, gravity ? o.graph_gravity_sigma_deg * kDeg : 0.0,
+                                     result.gnss_in_graph ? &graph_gnss : nullptr);
+    for (size_t k = 0; k < keyframes.size(); ++k) {
+      result.max_correction_m = std::max(
+          result.max_correction_m, (result.graph.poses[k].translation() - (*keyframe_poses)[k].translation()).norm());
+    }
+    *keyframe_poses = result.graph.poses;
   }
-  *keyframe_poses = result.graph.poses;
+  if (use_gnss) result.georeference = AlignToGnss(*gnss, *keyframe_poses, gravity, o);
   return result;
 }
 

@@ -28,16 +28,22 @@ namespace forestinv::odometry {
 struct BackEndResult {
   std::vector<LoopClosure> loops;  // every candidate verified
   size_t loops_closed = 0;         // accepted and kept in the graph
-  PoseGraphResult graph;           // empty poses when no loop was closed
+  PoseGraphResult graph;           // empty poses when the graph was not solved
   double max_correction_m = 0;     // largest keyframe position change
+  bool gnss_in_graph = false;      // the fixes constrained the keyframes
+  GnssAlignment georeference;      // enu_from_map for the final keyframes (valid with GNSS)
 };
 
 // The pose graph over `keyframes` (odometry edges between consecutive ones,
-// accepted loops, gravity factors) solved; `keyframe_poses` replaced by the
-// optimised ones. Nothing changes when no loop is accepted.
-// gravity: add the roll/pitch factors (not LiDAR-only, where the frame is not levelled).
+// accepted loops, gravity factors, and GNSS fixes with gnss_in_graph) solved;
+// `keyframe_poses` replaced by the optimised ones. Nothing changes when no
+// loop is accepted and no fix is in the graph. With `gnss` observations (and
+// odometry.gnss), the final keyframes are aligned to them: the georeference.
+// gravity: add the roll/pitch factors (not LiDAR-only, where the frame is not
+// levelled); it also makes the GNSS alignment yaw-only.
 BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& options,
-                                bool gravity, std::vector<Eigen::Isometry3d>* keyframe_poses);
+                                bool gravity, std::vector<Eigen::Isometry3d>* keyframe_poses,
+                                const std::vector<GnssObservation>* gnss = nullptr);
 
 // Applies the keyframe corrections (odometry → optimised poses, both sorted
 // by stamp) to every pose of `trajectory`, interpolated in time, and to every

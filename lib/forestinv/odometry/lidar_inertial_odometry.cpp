@@ -71,6 +71,10 @@ class Odometry {
   }
 
   void Add(io::LogMessage& message) {
+    if (message.kind == io::LogMessage::Kind::kGnss) {
+      gnss_fixes_.push_back(message.gnss);
+      return;
+    }
     if (lidar_only_) {
       if (message.kind == io::LogMessage::Kind::kScan) ProcessLidarOnly(message.scan);
       return;
@@ -388,19 +392,28 @@ class Odometry {
   }
 
   void RunBackEnd() {
-    if (!o_.loop_closure || keyframe_clouds_.size() < 3) return;
-    std::vector<Eigen::Isometry3d> optimised;
-    BackEndResult b = OptimiseKeyframes(keyframe_clouds_, o_, /*gravity=*/!lidar_only_, &optimised);
-    result_.loops = std::move(b.loops);
-    result_.loops_closed = b.loops_closed;
-    result_.max_loop_correction_m = b.max_correction_m;
-    if (b.loops_closed == 0) return;
+    if (keyframe_clouds_.empty()) return;
     std::vector<int64_t> stamps;
     std::vector<Eigen::Isometry3d> odometry;
     for (const auto& k : keyframe_clouds_) {
       stamps.push_back(k.stamp_ns);
       odometry.push_back(k.world_from_body);
     }
+    if (o_.gnss && !gnss_fixes_.empty()) {
+      result_.gnss = MakeGnssObservations(gnss_fixes_, result_.front_end_trajectory, stamps, odometry, o_);
+    }
+    std::vector<Eigen::Isometry3d> optimised;
+    BackEndResult b = OptimiseKeyframes(keyframe_clouds_, o_, /*gravity=*/!lidar_only_, &optimised,
+                                        result_.gnss.has_origin ? &result_.gnss.observations : nullptr);
+    result_.loops = std::move(b.loops);
+    result_.loops_closed = b.loops_closed;
+    result_.max_loop_correction_m = b.max_correction_m;
+    result_.gnss_in_graph = b.gnss_in_graph;
+    result_.georeference = b.georeference;
+    if (result_.gnss.has_origin && !b.georeference.valid) {
+      result_.warnings.push_back("the log's GNSS fixes do not georeference the map: " + b.georeference.why_not);
+    }
+    if (b.graph.poses.empty()) return;
     CorrectTrajectoryAndMap(stamps, odometry, optimised, &result_.trajectory, &result_.map);
     for (size_t k = 0; k < result_.keyframes.size(); ++k) result_.keyframes[k].world_from_body = optimised[k];
     result_.distance_m = 0;
@@ -410,6 +423,7 @@ class Odometry {
     }
   }
 
+  std::vector<GnssFix> gnss_fixes_;
   config::OdometryOptions o_;
   Eigen::Isometry3d imu_from_lidar_;
   bool lidar_only_ = false;

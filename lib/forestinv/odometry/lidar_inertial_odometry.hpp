@@ -19,6 +19,7 @@
 #include "forestinv/core/point_cloud.hpp"
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/io/tum.hpp"
+#include "forestinv/odometry/gnss.hpp"
 #include "forestinv/odometry/imu_init.hpp"
 #include "forestinv/odometry/loop_closure.hpp"
 #include "forestinv/odometry/time_offset.hpp"
@@ -67,6 +68,13 @@ struct OdometryResult {
   std::vector<LoopClosure> loops;
   size_t loops_closed = 0;
   double max_loop_correction_m = 0;
+
+  // GNSS: the log's fixes as observations (empty without a GNSS topic or with
+  // odometry.gnss off), whether they were in the pose graph, and the
+  // georeference (enu_from_map of the final poses; valid when it could be found).
+  GnssObservations gnss;
+  bool gnss_in_graph = false;
+  GnssAlignment georeference;
 
   // The IMU–LiDAR time offset check (not run LiDAR-only).
   TimeOffsetEstimate time_offset;

@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <cmath>
 #include <memory>
 
 #include "forestinv/core/error.hpp"
@@ -59,9 +60,11 @@ struct GravityError {
 }  // namespace
 
 PoseGraphResult OptimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
-                                  const std::vector<PoseGraphEdge>& edges, double gravity_sigma_rad) {
+                                  const std::vector<PoseGraphEdge>& edges, double gravity_sigma_rad,
+                                  const PoseGraphGnss* gnss) {
   PoseGraphResult result;
   result.poses = initial;
+  if (gnss != nullptr) result.enu_from_map = gnss->enu_from_map;
   if (initial.size() < 2 || edges.empty()) return result;
   const size_t n = initial.size();
   std::vector<Eigen::Vector3d> t(n);
@@ -90,6 +93,25 @@ PoseGraphResult OptimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
                                nullptr, q[i].coeffs().data());
     }
   }
+  Eigen::Vector3d t_em = result.enu_from_map.translation();
+  double yaw = std::atan2(result.enu_from_map.linear()(1, 0), result.enu_from_map.linear()(0, 0));
+  Eigen::Quaterniond q_em(result.enu_from_map.linear());
+  if (gnss != nullptr && !gnss->observations.empty()) {
+    if (!gnss->levelled) problem.AddParameterBlock(q_em.coeffs().data(), 4, new ceres::EigenQuaternionManifold());
+    for (const GnssObservation& obs : gnss->observations) {
+      if (obs.keyframe >= n) throw Error("odometry: GNSS observation on a keyframe out of range");
+      const size_t k = obs.keyframe;
+      auto* loss = new ceres::CauchyLoss(gnss->cauchy_scale);
+      if (gnss->levelled) {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GnssYawError, 3, 1, 3, 3, 4>(new GnssYawError(obs)),
+                                 loss, &yaw, t_em.data(), t[k].data(), q[k].coeffs().data());
+      } else {
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<GnssRotationError, 3, 4, 3, 3, 4>(new GnssRotationError(obs)), loss,
+            q_em.coeffs().data(), t_em.data(), t[k].data(), q[k].coeffs().data());
+      }
+    }
+  }
   problem.SetParameterBlockConstant(t[0].data());
   problem.SetParameterBlockConstant(q[0].coeffs().data());
 
@@ -108,6 +130,12 @@ PoseGraphResult OptimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
   result.iterations = static_cast<int>(summary.iterations.size());
   result.initial_cost = summary.initial_cost;
   result.final_cost = summary.final_cost;
+  if (gnss != nullptr && !gnss->observations.empty()) {
+    result.enu_from_map = Eigen::Isometry3d::Identity();
+    result.enu_from_map.linear() = gnss->levelled ? Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix()
+                                                  : q_em.normalized().toRotationMatrix();
+    result.enu_from_map.translation() = t_em;
+  }
   for (size_t i = 0; i < n; ++i) {
     result.poses[i] = Eigen::Isometry3d::Identity();
     result.poses[i].linear() = q[i].normalized().toRotationMatrix();

@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "forestinv/odometry/gnss.hpp"
+
 namespace forestinv::odometry {
 
 struct PoseGraphEdge {
@@ -21,8 +23,19 @@ struct PoseGraphEdge {
   double cauchy_scale = 0;
 };
 
+// GNSS fixes as factors on the keyframes they are attached to, through a free
+// enu_from_map transform (yaw + translation when levelled; the first pose
+// stays the map frame's anchor).
+struct PoseGraphGnss {
+  std::vector<GnssObservation> observations;  // with the sigma to use in the graph
+  Eigen::Isometry3d enu_from_map = Eigen::Isometry3d::Identity();  // starting value
+  bool levelled = true;
+  double cauchy_scale = 9.0;  // on the whitened squared residual
+};
+
 struct PoseGraphResult {
   std::vector<Eigen::Isometry3d> poses;
+  Eigen::Isometry3d enu_from_map = Eigen::Isometry3d::Identity();  // with GNSS factors
   bool converged = false;
   int iterations = 0;
   double initial_cost = 0, final_cost = 0;
@@ -30,8 +43,9 @@ struct PoseGraphResult {
 
 // Optimises from `initial`; gravity_sigma_rad > 0 adds a roll/pitch factor on
 // every pose holding its body-frame "up" to the one in `initial`.
-// Single-threaded: the same result every run.
+// `gnss` (may be null) adds the fixes. Single-threaded: the same result every run.
 PoseGraphResult OptimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
-                                  const std::vector<PoseGraphEdge>& edges, double gravity_sigma_rad);
+                                  const std::vector<PoseGraphEdge>& edges, double gravity_sigma_rad,
+                                  const PoseGraphGnss* gnss = nullptr);
 
 }  // namespace forestinv::odometry

@@ -22,6 +22,7 @@
 #include "forestinv/pipeline/sim_truth_writer.hpp"
 #include "forestinv/pipeline/work_dir.hpp"
 #include "forestinv/sim/forest_scene.hpp"
+#include "forestinv/sim/gnss_synth.hpp"
 #include "forestinv/sim/imu_synth.hpp"
 #include "forestinv/sim/lidar_model.hpp"
 #include "forestinv/sim/platform_trajectory.hpp"
@@ -36,7 +37,7 @@ namespace {
 
 // Independent seeds per component, so changing e.g. the IMU noise does not
 // move a single tree.
-enum SeedSalt : uint64_t { kSceneSalt = 1, kForestSalt = 2, kPathSalt = 3, kImuSalt = 4, kScanSalt = 5 };
+enum SeedSalt : uint64_t { kSceneSalt = 1, kForestSalt = 2, kPathSalt = 3, kImuSalt = 4, kScanSalt = 5, kGnssSalt = 6 };
 uint64_t SubSeed(uint64_t seed, SeedSalt salt) { return seed * 0x9E3779B97F4A7C15ULL + salt; }
 
 // Clearance between the platform path and any stem: a vehicle ~0.8 m wide
@@ -117,6 +118,10 @@ class SurveyLogWriter {
   void WriteImu(const std::string& topic, int64_t receive_ns, const ImuSample& s, double scale) {
     if (ros1_) ros1_->WriteImu(topic, receive_ns, s, scale, "imu");
     if (ros2_) ros2_->WriteImu(topic, receive_ns, s, scale, "imu");
+  }
+  void WriteNavSatFix(const std::string& topic, int64_t receive_ns, const GnssFix& fix) {
+    if (ros1_) ros1_->WriteNavSatFix(topic, receive_ns, fix, "gnss");
+    if (ros2_) ros2_->WriteNavSatFix(topic, receive_ns, fix, "gnss");
   }
   void WritePointCloud2(const std::string& topic, int64_t receive_ns, const io::EncodedCloud& c, int64_t stamp_ns) {
     if (ros1_) ros1_->WritePointCloud2(topic, receive_ns, c, stamp_ns, "lidar");
@@ -199,6 +204,10 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
     const auto model = sim::MakeLidarModel(config.sensor);
     const std::vector<ImuSample> imu = sim::SynthesizeImu(
         *trajectory, config.imu, sim::kStandardGravityMs2, SubSeed(seed, kImuSalt), config.run.start_stamp_ns);
+    const std::vector<GnssFix> gnss =
+        config.gnss.enabled ? sim::SynthesizeGnss(*trajectory, config.gnss, SubSeed(seed, kGnssSalt),
+                                                  config.run.start_stamp_ns)
+                            : std::vector<GnssFix>{};
     for (const auto& t : forest.trees) result.trees += t.sapling ? 0 : 1;
     spdlog::info("simulate: {} primitives, {} trees, {:.0f} s survey", forest.geometry.NumPrimitives(),
                  result.trees, trajectory->DurationS());
@@ -215,7 +224,7 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
     // Truth labels go to a sidecar bag, so the survey log is exactly what a real
     // survey would be and no stage can read the answers by accident.
     io::RosbagWriter label_bag((tmp / "truth_labels.bag").string(), io::BagCompression::kLz4);
-    size_t next_imu = 0;
+    size_t next_imu = 0, next_gnss = 0;
     PointCloud truth_map;
     const int64_t num_frames = sim::NumSurveyFrames(*trajectory, *model);
     Progress progress("simulate", static_cast<uint64_t>(num_frames), "frames");
@@ -229,6 +238,10 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
             bag.WriteImu(topics.imu, imu[next_imu].stamp_ns, imu[next_imu], accel_scale);
             ++next_imu;
           }
+          while (next_gnss < gnss.size() && gnss[next_gnss].stamp_ns <= frame_end_ns) {
+            bag.WriteNavSatFix(topics.gnss, gnss[next_gnss].stamp_ns, gnss[next_gnss]);
+            ++next_gnss;
+          }
           const int64_t stamp_ns = frame_start_ns + lidar_clock_shift_ns;
           const io::EncodedCloud cloud = io::EncodeScan(ToScanPoints(frame, stamp_ns), layout);
           bag.WritePointCloud2(topics.lidar, frame_end_ns, cloud, stamp_ns);
@@ -240,6 +253,7 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
     for (; next_imu < imu.size(); ++next_imu) {
       bag.WriteImu(topics.imu, imu[next_imu].stamp_ns, imu[next_imu], accel_scale);
     }
+    for (; next_gnss < gnss.size(); ++next_gnss) bag.WriteNavSatFix(topics.gnss, gnss[next_gnss].stamp_ns, gnss[next_gnss]);
     bag.Close();
     label_bag.Close();
     progress.Finish();

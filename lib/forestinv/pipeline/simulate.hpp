@@ -29,6 +29,7 @@ struct SimulateResult {
 // Topics written, by sensor model (the real drivers' defaults).
 struct SimTopics {
   std::string lidar, imu, labels;
+  std::string gnss = "/gnss/fix";  // written when gnss.enabled
 };
 SimTopics TopicsForSensor(const std::string& model);
 

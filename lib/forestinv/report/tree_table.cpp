@@ -17,6 +17,7 @@ constexpr int kPositionDecimals = 3;
 constexpr int kDbhDecimals = 2;
 constexpr int kBasalAreaDecimals = 5;
 constexpr int kArcDecimals = 1;
+constexpr int kDegreeDecimals = 8;
 
 // `value` rounded to `decimals` as the CSV shows it; null when unknown.
 nlohmann::ordered_json Rounded(double value, int decimals) {
@@ -58,13 +59,15 @@ std::vector<TreeRow> SortedByTreeId(const std::vector<TreeRow>& rows) {
 }
 
 std::string TreesCsv(const std::vector<TreeRow>& rows, bool decimal_comma) {
-  CsvText csv({"tree_id", "x_m", "y_m", "z_base_m", "dbh_cm", "height_m", "basal_area_m2", "fit_rmse_cm",
+  CsvText csv({"tree_id", "x_m", "y_m", "latitude_deg", "longitude_deg", "z_base_m", "dbh_cm", "height_m", "basal_area_m2", "fit_rmse_cm",
                "arc_coverage_deg", "n_points", "quality", "quality_reason"},
               decimal_comma);
   for (const TreeRow& r : SortedByTreeId(rows)) {
     csv.Add(r.tree_id)
         .Add(r.x_m, kPositionDecimals)
         .Add(r.y_m, kPositionDecimals)
+        .Add(r.latitude_deg, kDegreeDecimals)
+        .Add(r.longitude_deg, kDegreeDecimals)
         .Add(r.z_base_m, kPositionDecimals)
         .Add(r.dbh_cm, kDbhDecimals)
         .Add(r.height_m, kPositionDecimals)
@@ -87,11 +90,22 @@ std::string TreesGeoJson(const std::vector<TreeRow>& rows, const std::string& cr
     out += "\"crs\":" + crs.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + ",";
   }
   out += "\"features\":[";
+  bool wgs84 = crs_name.empty(), any_position = false;
+  for (const TreeRow& r : rows) {
+    if (!std::isfinite(r.x_m) || !std::isfinite(r.y_m)) continue;
+    any_position = true;
+    wgs84 = wgs84 && std::isfinite(r.latitude_deg) && std::isfinite(r.longitude_deg);
+  }
+  wgs84 = wgs84 && any_position;
   bool first = true;
   for (const TreeRow& r : SortedByTreeId(rows)) {
     nlohmann::ordered_json f;
     f["type"] = "Feature";
-    if (std::isfinite(r.x_m) && std::isfinite(r.y_m)) {
+    if (wgs84 && std::isfinite(r.x_m) && std::isfinite(r.y_m)) {
+      f["geometry"] = {{"type", "Point"},
+                       {"coordinates",
+                        {Rounded(r.longitude_deg, kDegreeDecimals), Rounded(r.latitude_deg, kDegreeDecimals)}}};
+    } else if (std::isfinite(r.x_m) && std::isfinite(r.y_m)) {
       f["geometry"] = {
           {"type", "Point"},
           {"coordinates", {Rounded(r.x_m, kPositionDecimals), Rounded(r.y_m, kPositionDecimals)}}};
@@ -102,6 +116,8 @@ std::string TreesGeoJson(const std::vector<TreeRow>& rows, const std::string& cr
     p["tree_id"] = r.tree_id;
     p["x_m"] = Rounded(r.x_m, kPositionDecimals);
     p["y_m"] = Rounded(r.y_m, kPositionDecimals);
+    p["latitude_deg"] = Rounded(r.latitude_deg, kDegreeDecimals);
+    p["longitude_deg"] = Rounded(r.longitude_deg, kDegreeDecimals);
     p["z_base_m"] = Rounded(r.z_base_m, kPositionDecimals);
     p["dbh_cm"] = Rounded(r.dbh_cm, kDbhDecimals);
     p["height_m"] = Rounded(r.height_m, kPositionDecimals);

@@ -17,6 +17,8 @@ struct TreeRow {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   int tree_id = -1;
   double x_m = kNaN, y_m = kNaN;   // stem centre at breast height, map frame
+  // The same place in WGS84 when the survey was georeferenced (GNSS), else NaN.
+  double latitude_deg = kNaN, longitude_deg = kNaN;
   double z_base_m = kNaN;          // ground at the stem base
   double dbh_cm = kNaN;            // diameter at breast height
   double height_m = kNaN;          // tree height above the ground
@@ -41,20 +43,22 @@ double BasalAreaM2(double dbh_cm);
 std::vector<TreeRow> SortedByTreeId(const std::vector<TreeRow>& rows);
 
 // trees.csv: header
-//   tree_id,x_m,y_m,z_base_m,dbh_cm,height_m,basal_area_m2,fit_rmse_cm,
-//   arc_coverage_deg,n_points,quality,quality_reason
+//   tree_id,x_m,y_m,latitude_deg,longitude_deg,z_base_m,dbh_cm,height_m,
+//   basal_area_m2,fit_rmse_cm,arc_coverage_deg,n_points,quality,quality_reason
 // then one row per tree ordered by tree_id. Decimals: positions and heights 3
-// (mm), dbh_cm and fit_rmse_cm 2 (0.1 mm), basal_area_m2 5 (0.1 cm²),
-// arc_coverage_deg 1. With decimal_comma: ';' separators and decimal commas.
+// (mm), latitude and longitude 8 (~1 mm), dbh_cm and fit_rmse_cm 2 (0.1 mm),
+// basal_area_m2 5 (0.1 cm²), arc_coverage_deg 1. With decimal_comma: ';'
+// separators and decimal commas.
 std::string TreesCsv(const std::vector<TreeRow>& rows, bool decimal_comma = false);
 
 // trees.geojson: a FeatureCollection with one Point feature per tree
-// (coordinates [x_m, y_m] as given, ordered by tree_id; null geometry when the
-// position is unknown) whose properties are every column of trees.csv plus
-// "quality_class" (TreeQualityName), numbers rounded as in trees.csv and null
-// when unknown. A non-empty crs_name is written as the legacy (2008) GeoJSON
-// "crs" member that QGIS reads; RFC 7946 itself assumes WGS 84 longitude and
-// latitude, which a local or projected map frame is not.
+// (ordered by tree_id; null geometry when the position is unknown) whose
+// properties are every column of trees.csv plus "quality_class"
+// (TreeQualityName), numbers rounded as in trees.csv and null when unknown.
+// Coordinates: [longitude_deg, latitude_deg] (RFC 7946's WGS 84, so any GIS
+// places the trees on the Earth) when crs_name is empty and every positioned
+// row has them; otherwise [x_m, y_m] as given, with a non-empty crs_name
+// written as the legacy (2008) GeoJSON "crs" member that QGIS reads.
 // One feature a line.
 std::string TreesGeoJson(const std::vector<TreeRow>& rows, const std::string& crs_name = "");
 

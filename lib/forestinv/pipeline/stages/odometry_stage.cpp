@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "forestinv/config/odometry_options.hpp"
 #include "forestinv/core/error.hpp"
@@ -14,6 +15,7 @@
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/io/tum.hpp"
 #include "forestinv/odometry/lidar_inertial_odometry.hpp"
+#include "forestinv/pipeline/work_dir.hpp"
 
 namespace forestinv::pipeline {
 namespace {
@@ -61,6 +63,43 @@ void WriteLoops(const std::string& path, const odometry::OdometryResult& r) {
   csv.Close();
 }
 
+// Where the map frame sits on the Earth, from the log's GNSS fixes: the
+// east-north-up frame's origin (the first usable fix, WGS84) and the map
+// frame's pose in it, or why there is none. Written for every run, so a
+// later stage or a user's script can tell "no GNSS" from "not run".
+nlohmann::json GeoreferenceJson(const odometry::OdometryResult& r, const std::string& gnss_topic) {
+  const odometry::GnssObservations& g = r.gnss;
+  const odometry::GnssAlignment& a = r.georeference;
+  nlohmann::json j;
+  j["georeferenced"] = a.valid;
+  j["gnss_topic"] = gnss_topic;
+  j["fixes"] = g.fixes;
+  j["fixes_used"] = g.observations.size();
+  j["fixes_dropped"] = {{"no_fix", g.dropped_no_fix}, {"sigma_too_large", g.dropped_sigma},
+                        {"outside_trajectory", g.dropped_outside}};
+  if (!a.valid) {
+    j["reason"] = gnss_topic.empty() ? "the log has no GNSS (NavSatFix) topic"
+                  : g.observations.empty() ? "no usable GNSS fix during the trajectory"
+                                           : a.why_not;
+    return j;
+  }
+  const Eigen::Quaterniond q(a.enu_from_map.linear());
+  const Eigen::Vector3d t = a.enu_from_map.translation();
+  j["frame"] = "map frame -> east-north-up (ENU) tangent frame at the origin, WGS84";
+  j["origin"] = {{"latitude_deg", g.origin.latitude_deg},
+                 {"longitude_deg", g.origin.longitude_deg},
+                 {"ellipsoidal_height_m", g.origin.altitude_m}};
+  j["enu_from_map_xyz_qxyzw"] = {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
+  j["map_heading_deg"] = std::atan2(a.enu_from_map.linear()(1, 0), a.enu_from_map.linear()(0, 0)) * 180.0 / M_PI;
+  j["in_pose_graph"] = r.gnss_in_graph;
+  j["fit"] = {{"observations", a.used},
+              {"outliers", a.outliers},
+              {"residual_rms_horizontal_m", a.rms_horizontal_m},
+              {"residual_rms_vertical_m", a.rms_vertical_m},
+              {"extent_m", a.extent_m}};
+  return j;
+}
+
 double Percentile(std::vector<double> values, double fraction) {
   if (values.empty()) return 0;
   const size_t k = std::min(values.size() - 1, static_cast<size_t>(fraction * (values.size() - 1) + 0.5));
@@ -78,12 +117,12 @@ class OdometryStage : public Stage {
   bool AppliesTo(InputKind kind) const override { return kind == InputKind::kSurveyLog; }
   std::vector<std::string> Outputs() const override {
     return {"odometry/trajectory.tum", "odometry/keyframes.tum", "odometry/map.pcd", "odometry/diagnostics.csv",
-            "odometry/loops.csv"};
+            "odometry/loops.csv", "odometry/georeference.json"};
   }
   nlohmann::json Params(const config::Config& config) const override {
     return {{"input", config.ToJson()["input"]}, {"odometry", config.ToJson()["odometry"]}};
   }
-  int Version() const override { return 2; }  // 2: loop closure and pose graph
+  int Version() const override { return 3; }  // 2: loop closure and pose graph; 3: GNSS georeference
 
   StageResult Run(const StageContext& context) const override {
     const config::OdometryOptions& options = context.config->odometry;
@@ -106,6 +145,8 @@ class OdometryStage : public Stage {
     io::WritePointCloud(context.OutputPath("map.pcd"), r.map);
     WriteDiagnostics(context.OutputPath("diagnostics.csv"), r.diagnostics);
     WriteLoops(context.OutputPath("loops.csv"), r);
+    const nlohmann::json georeference = GeoreferenceJson(r, reader->Summary().gnss_topic);
+    WriteFileAtomic(context.OutputPath("georeference.json"), georeference.dump(2) + "\n");
     const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
 
     std::vector<double> ms;
@@ -139,7 +180,13 @@ class OdometryStage : public Stage {
                       {"front_end_s", r.front_end_s},
                       {"time_offset_check_s", r.time_offset_check_s},
                       {"back_end_s", r.back_end_s},
-                      {"write_s", write_s}};
+                      {"write_s", write_s},
+                      {"gnss_fixes", r.gnss.fixes},
+                      {"georeferenced", r.georeference.valid}};
+    if (r.georeference.valid) {
+      result.metrics["gnss_residual_rms_horizontal_m"] = r.georeference.rms_horizontal_m;
+      result.metrics["gnss_outliers"] = r.georeference.outliers;
+    }
     if (r.time_offset.valid) result.metrics["time_offset_estimate_s"] = r.time_offset.offset_s;
     for (const auto& w : r.warnings) result.warnings.push_back(w);
     if (r.scans_before_init > 0) {
