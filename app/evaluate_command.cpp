@@ -6,10 +6,12 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "forestinv/core/error.hpp"
+#include "forestinv/core/geodesy.hpp"
 #include "forestinv/eval/inventory_match.hpp"
 #include "forestinv/eval/trajectory_metrics.hpp"
 #include "forestinv/io/csv_reader.hpp"
@@ -28,6 +30,9 @@ struct InventoryArgs {
   // the truth frame with the trajectories' alignment (a SLAM map starts in
   // its own frame).
   std::string estimate_trajectory_path, truth_trajectory_path;
+  // Match by the latitude_deg/longitude_deg columns of every file instead of
+  // x_m, y_m: the absolute accuracy of a georeferenced (GNSS) inventory.
+  bool geodetic = false;
   eval::InventoryMatchOptions options;
   bool json = false;
 };
@@ -122,16 +127,55 @@ void AlignTrees(const InventoryArgs& a, std::vector<eval::EstimatedTree>* trees)
   }
 }
 
+// Replaces each tree's x_m, y_m by the east and north (m) of its
+// latitude_deg/longitude_deg in the ENU frame `frame` (NaN where a row has
+// none; a file without the columns is an error).
+template <class Tree>
+void PlaceGeodetic(const std::string& path, const LocalTangentFrame& frame, std::vector<Tree>* trees) {
+  const io::CsvTable t = io::CsvTable::Read(path);
+  if (!t.HasColumn("latitude_deg") || !t.HasColumn("longitude_deg")) {
+    throw Error(path + ": no latitude_deg/longitude_deg columns (--geodetic needs a georeferenced inventory)");
+  }
+  const auto lat = t.Doubles("latitude_deg"), lon = t.Doubles("longitude_deg");
+  for (size_t r = 0; r < trees->size(); ++r) {
+    Tree& tree = (*trees)[r];
+    if (!std::isfinite(lat[r]) || !std::isfinite(lon[r])) {
+      tree.x_m = tree.y_m = std::nan("");
+      continue;
+    }
+    const Eigen::Vector3d enu = frame.EnuFromGeodetic({lat[r], lon[r], frame.Origin().altitude_m});
+    tree.x_m = enu.x();
+    tree.y_m = enu.y();
+  }
+}
+
 int RunInventory(const InventoryArgs& a) {
   auto est = ReadEstimatedTrees(a.trees_path);
   if (a.estimate_trajectory_path.empty() != a.truth_trajectory_path.empty()) {
     throw Error("evaluate inventory: --estimate-trajectory and --truth-trajectory go together");
   }
+  if (a.geodetic && !a.estimate_trajectory_path.empty()) {
+    throw Error("evaluate inventory: --geodetic compares absolute positions; it takes no trajectories");
+  }
   if (!a.estimate_trajectory_path.empty()) AlignTrees(a, &est);
   auto truth = ReadTruthTrees(a.truth_path);
+  std::optional<LocalTangentFrame> frame;
+  if (a.geodetic) {
+    const io::CsvTable t = io::CsvTable::Read(a.truth_path);
+    const auto lat = t.HasColumn("latitude_deg") ? t.Doubles("latitude_deg") : std::vector<double>{};
+    const auto lon = t.HasColumn("longitude_deg") ? t.Doubles("longitude_deg") : std::vector<double>{};
+    for (size_t r = 0; r < lat.size() && !frame; ++r) {
+      if (std::isfinite(lat[r]) && std::isfinite(lon[r])) frame.emplace(Geodetic{lat[r], lon[r], 0.0});
+    }
+    if (!frame) throw Error(a.truth_path + ": no tree with latitude_deg/longitude_deg (--geodetic)");
+    PlaceGeodetic(a.truth_path, *frame, &truth);
+    PlaceGeodetic(a.trees_path, *frame, &est);
+  }
   const size_t num_truth_rows = truth.size();
   for (const std::string& path : a.uncounted_paths) {
-    for (eval::TruthTree t : ReadTruthTrees(path)) {
+    auto uncounted = ReadTruthTrees(path);
+    if (frame) PlaceGeodetic(path, *frame, &uncounted);
+    for (eval::TruthTree t : uncounted) {
       t.inventory = false;
       truth.push_back(t);
     }
@@ -148,6 +192,7 @@ int RunInventory(const InventoryArgs& a) {
     j["truth"] = a.truth_path;
     j["uncounted"] = a.uncounted_paths;
     j["options"] = {{"radius_m", a.options.radius_m},
+                    {"geodetic", a.geodetic},
                     {"min_dbh_cm", a.options.min_dbh_cm},
                     {"min_visible_fraction", a.options.min_visible_fraction},
                     {"max_dbh_difference_cm", std::isfinite(a.options.max_dbh_difference_cm)
@@ -212,7 +257,8 @@ int RunInventory(const InventoryArgs& a) {
   out += fmt::format("  {:<26}{:>10.3f}\n", "recall", m.recall);
   out += fmt::format("  {:<26}{:>10.3f}\n", "precision", m.precision);
   out += fmt::format("  {:<26}{:>10.3f}\n", "F1", m.f1);
-  out += fmt::format("  {:<26}{:>10.3f} m\n", "position RMSE", m.position_rmse_m);
+  out += fmt::format("  {:<26}{:>10.3f} m{}\n", "position RMSE", m.position_rmse_m,
+                     a.geodetic ? " (absolute, WGS84)" : "");
   out += fmt::format("\nDBH ({} pairs)\n", m.num_dbh_pairs);
   out += fmt::format("  {:<26}{:>10.2f} cm\n", "RMSE", m.dbh_rmse_cm);
   out += fmt::format("  {:<26}{:>10.2f} cm\n", "bias (estimate - truth)", m.dbh_bias_cm);
@@ -342,6 +388,9 @@ void AddEvaluateCommand(CLI::App* app, int* exit_code) {
                 "The run's odometry/trajectory.tum: with --truth-trajectory, trees are moved into the truth "
                 "frame by the trajectories' SE(3) alignment");
   i->add_option("--truth-trajectory", inv->truth_trajectory_path, "The true trajectory (TUM), e.g. from `simulate`");
+  i->add_flag("--geodetic", inv->geodetic,
+              "Match by latitude_deg/longitude_deg (a survey georeferenced from GNSS) instead of x_m, y_m: "
+              "position RMSE is then the absolute error; widen --radius-m to the GNSS error");
   i->add_flag("--json", inv->json, "Print JSON instead of text");
   i->callback([inv, exit_code] { *exit_code = RunInventory(*inv); });
 

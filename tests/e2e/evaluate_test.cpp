@@ -130,6 +130,37 @@ TEST_F(EvaluateInventoryTest, AnEstimateOnAnUncountedTreeIsIgnored) {
   EXPECT_THAT(r.output, HasSubstr("missing.csv"));
 }
 
+// A georeferenced inventory against georeferenced truth: the map frame's
+// x_m, y_m are meaningless to the truth, latitude and longitude are not. Each
+// estimate is 1e-5° of latitude north of its tree: at 60° N, 1.114 m (the
+// meridian radius of curvature there, 6 383 454 m, × 1e-5 × π/180).
+TEST_F(EvaluateInventoryTest, GeodeticMatchesByLatitudeAndLongitude) {
+  const std::string truth = dir_ / "geo_truth.csv", trees = dir_ / "geo_trees.csv";
+  WriteFile(truth,
+            "tree_id,x_m,y_m,dbh_cm,latitude_deg,longitude_deg\n"
+            "1,0.0,0.0,20.0,60.000000000,25.000000000\n"
+            "2,5.0,0.0,30.0,60.000000000,25.000090000\n");
+  WriteFile(trees,
+            "tree_id,x_m,y_m,latitude_deg,longitude_deg,dbh_cm,quality\n"
+            "7,-40.0,12.0,60.000010000,25.000000000,21.0,ok\n"
+            "8,-35.0,12.0,60.000010000,25.000090000,30.0,ok\n");
+  const std::string args = "--trees " + Quote(trees) + " --truth " + Quote(truth);
+  auto r = RunForestinv("--quiet evaluate inventory --json --geodetic --radius-m 2 " + args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["metrics"]["true_positives"], 2);
+  EXPECT_EQ(j["metrics"]["false_positives"], 0);
+  EXPECT_NEAR(j["metrics"]["position_rmse_m"].get<double>(), 1.1141, 1e-3);
+  EXPECT_DOUBLE_EQ(j["metrics"]["dbh_rmse_cm"].get<double>(), std::sqrt(0.5));
+  // Without --geodetic the map coordinates match nothing.
+  r = RunForestinv("--quiet evaluate inventory --json --radius-m 2 " + args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["metrics"]["true_positives"], 0);
+  // An inventory that was not georeferenced has nothing to compare.
+  r = RunForestinv("evaluate inventory --geodetic " + Args());
+  ExpectOneLineError(r, truth_, "latitude_deg");
+}
+
 // A SLAM map in its own frame: the truth turned by 90° about z and shifted
 // by (100, 0). The trajectories (a straight line along x in the estimate's
 // frame, along y in the truth's) give the transform, and with it every tree

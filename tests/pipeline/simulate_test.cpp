@@ -10,7 +10,9 @@
 
 #include "forestinv/config/sectioned_config.hpp"
 #include "forestinv/core/error.hpp"
+#include "forestinv/core/geodesy.hpp"
 #include "forestinv/io/cloud_file.hpp"
+#include "forestinv/io/csv_reader.hpp"
 #include "forestinv/io/geotiff.hpp"
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/io/tum.hpp"
@@ -130,6 +132,18 @@ TEST_F(SimulateTest, SaplingsAreListedApartFromTheInventory) {
 TEST_F(SimulateTest, TruthFilesAgreeWithEachOther) {
   const auto trees = ReadTruthTrees(Out("trees.csv"));
   ASSERT_FALSE(trees.empty());
+  // Latitude and longitude are the breast-height centre in the ENU frame at
+  // the default gnss.origin_* (to a millimetre: read back at height 0, not
+  // the stem's, the ellipsoid normal leans by ~0.3 mm over the plot).
+  const io::CsvTable table = io::CsvTable::Read(Out("trees.csv"));
+  const auto lat = table.Doubles("latitude_deg"), lon = table.Doubles("longitude_deg");
+  const config::GnssSimOptions gnss;
+  const LocalTangentFrame world({gnss.origin_latitude_deg, gnss.origin_longitude_deg, gnss.origin_altitude_m});
+  for (size_t k = 0; k < trees.size(); ++k) {
+    const Eigen::Vector3d enu = world.EnuFromGeodetic({lat[k], lon[k], 0.0});
+    const Eigen::Vector3d bh = trees[k].breast_height_centre_m;
+    EXPECT_LT((enu.head<2>() - bh.head<2>()).norm(), 1e-3) << trees[k].tree_id;
+  }
   const PointCloud map = io::ReadPointCloud(Out("truth_map.pcd"));
   const auto& label = map.Field("label");
   const auto& tree_id = map.Field("tree_id");

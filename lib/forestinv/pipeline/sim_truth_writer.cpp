@@ -5,16 +5,20 @@
 #include <sstream>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/core/geodesy.hpp"
 #include "forestinv/io/csv_writer.hpp"
 
 namespace forestinv::pipeline {
 namespace {
 
+// Until 2026-12-24 without the last two (a folder simulated then still reads).
 const std::vector<std::string> kTreeColumns = {
     "tree_id", "x_m",     "y_m",      "z_base_m", "dbh_cm", "height_m",
-    "lean_deg", "forked", "visible_fraction", "bh_x_m", "bh_y_m", "bh_z_m"};
+    "lean_deg", "forked", "visible_fraction", "bh_x_m", "bh_y_m", "bh_z_m", "latitude_deg", "longitude_deg"};
+constexpr size_t kOldTreeColumns = 12;
 
-void WriteRows(const std::string& path, const std::vector<sim::TreeTruth>& trees, bool saplings) {
+void WriteRows(const std::string& path, const std::vector<sim::TreeTruth>& trees, bool saplings,
+               const LocalTangentFrame& world) {
   io::CsvWriter csv(path, kTreeColumns);
   int64_t sapling_id = 0;
   for (const auto& t : trees) {
@@ -31,6 +35,8 @@ void WriteRows(const std::string& path, const std::vector<sim::TreeTruth>& trees
         .Add(t.breast_height_centre_m.x(), 4)
         .Add(t.breast_height_centre_m.y(), 4)
         .Add(t.breast_height_centre_m.z(), 4);
+    const Geodetic g = world.GeodeticFromEnu(t.breast_height_centre_m);
+    csv.Add(g.latitude_deg, 9).Add(g.longitude_deg, 9);
     csv.EndRow();
   }
   csv.Close();
@@ -38,12 +44,14 @@ void WriteRows(const std::string& path, const std::vector<sim::TreeTruth>& trees
 
 }  // namespace
 
-void WriteTruthTrees(const std::string& path, const std::vector<sim::TreeTruth>& trees) {
-  WriteRows(path, trees, false);
+void WriteTruthTrees(const std::string& path, const std::vector<sim::TreeTruth>& trees,
+                     const LocalTangentFrame& world) {
+  WriteRows(path, trees, false, world);
 }
 
-void WriteTruthSaplings(const std::string& path, const std::vector<sim::TreeTruth>& trees) {
-  WriteRows(path, trees, true);
+void WriteTruthSaplings(const std::string& path, const std::vector<sim::TreeTruth>& trees,
+                        const LocalTangentFrame& world) {
+  WriteRows(path, trees, true, world);
 }
 
 std::vector<sim::TreeTruth> ReadTruthTrees(const std::string& path) {
@@ -51,9 +59,15 @@ std::vector<sim::TreeTruth> ReadTruthTrees(const std::string& path) {
   if (!in) throw Error(path + ": no such file");
   std::string line;
   std::getline(in, line);
-  std::string expected;
-  for (const auto& c : kTreeColumns) expected += (expected.empty() ? "" : ",") + c;
-  if (line != expected) throw Error(path + ": not a forestinv truth trees.csv (header '" + line + "')");
+  std::string expected, expected_old;
+  for (size_t c = 0; c < kTreeColumns.size(); ++c) {
+    expected += (c ? "," : "") + kTreeColumns[c];
+    if (c < kOldTreeColumns) expected_old += (c ? "," : "") + kTreeColumns[c];
+  }
+  if (line != expected && line != expected_old) {
+    throw Error(path + ": not a forestinv truth trees.csv (header '" + line + "')");
+  }
+  const size_t columns = line == expected ? kTreeColumns.size() : kOldTreeColumns;
   std::vector<sim::TreeTruth> trees;
   int line_no = 1;
   while (std::getline(in, line)) {
@@ -63,9 +77,8 @@ std::vector<sim::TreeTruth> ReadTruthTrees(const std::string& path) {
     std::string cell;
     std::vector<double> v;
     while (std::getline(ss, cell, ',')) v.push_back(cell.empty() ? std::nan("") : std::stod(cell));
-    if (v.size() != kTreeColumns.size()) {
-      throw Error(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(kTreeColumns.size()) +
-                  " cells");
+    if (v.size() != columns) {
+      throw Error(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(columns) + " cells");
     }
     sim::TreeTruth t;
     t.tree_id = static_cast<int32_t>(v[0]);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "forestinv/core/geodesy.hpp"
 #include "forestinv/core/point_cloud.hpp"
 #include "forestinv/core/raster.hpp"
 #include "forestinv/io/tum.hpp"
@@ -12,12 +13,16 @@
 
 namespace forestinv::pipeline {
 
-// trees.csv: one row per inventory tree (saplings excluded), ordered by tree_id.
-void WriteTruthTrees(const std::string& path, const std::vector<sim::TreeTruth>& trees);
+// trees.csv: one row per inventory tree (saplings excluded), ordered by tree_id;
+// latitude_deg/longitude_deg of the breast-height centre with the world frame
+// as the ENU frame `world` (the simulator's gnss.origin_*).
+void WriteTruthTrees(const std::string& path, const std::vector<sim::TreeTruth>& trees,
+                     const LocalTangentFrame& world);
 // saplings.csv: the saplings (thin understory stems, DBH < 7 cm) in trees.csv's
 // columns, tree_id −1, −2, ... in scene order. Not inventory trees, but they
 // stand in the plot: `evaluate inventory --uncounted` ignores an estimate on one.
-void WriteTruthSaplings(const std::string& path, const std::vector<sim::TreeTruth>& trees);
+void WriteTruthSaplings(const std::string& path, const std::vector<sim::TreeTruth>& trees,
+                        const LocalTangentFrame& world);
 // Reads a trees.csv or saplings.csv written by the above (for evaluation and tests).
 std::vector<sim::TreeTruth> ReadTruthTrees(const std::string& path);
 

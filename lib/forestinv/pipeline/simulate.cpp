@@ -265,8 +265,11 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
       poses.push_back({s.stamp_ns, trajectory->StateAt(t).world_from_body});
     }
     io::WriteTum((tmp / "trajectory.tum").string(), poses);
-    WriteTruthTrees((tmp / "trees.csv").string(), forest.trees);
-    WriteTruthSaplings((tmp / "saplings.csv").string(), forest.trees);
+    // The world frame is the ENU frame at gnss.origin_* (with or without fixes written).
+    const LocalTangentFrame world(
+        {config.gnss.origin_latitude_deg, config.gnss.origin_longitude_deg, config.gnss.origin_altitude_m});
+    WriteTruthTrees((tmp / "trees.csv").string(), forest.trees, world);
+    WriteTruthSaplings((tmp / "saplings.csv").string(), forest.trees, world);
     io::WriteGeoTiff((tmp / "dem.tif").string(), SampleTruthDem(terrain, 0.5));
     if (config.run.write_truth_map) io::WritePointCloud((tmp / "truth_map.pcd").string(), truth_map);
     WriteFileAtomic((tmp / "sim_config.json").string(), config::SectionsToJson(config).dump(2) + "\n");
