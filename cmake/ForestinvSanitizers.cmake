@@ -5,6 +5,12 @@ if(FORESTINV_SANITIZE)
   add_compile_options(-fsanitize=${FORESTINV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=${FORESTINV_SANITIZE})
 endif()
+# ThreadSanitizer cannot see the synchronisation inside Debian's (uninstrumented)
+# libtbb, so every TSan build compiles forestinv's parallel loops against a
+# std::thread stand-in for the part of TBB it uses (tests/sanitizers/tbb_shim).
+if(FORESTINV_SANITIZE MATCHES "thread")
+  include_directories(BEFORE ${PROJECT_SOURCE_DIR}/tests/sanitizers/tbb_shim)
+endif()
 if(FORESTINV_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "FORESTINV_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")

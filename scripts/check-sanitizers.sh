@@ -2,8 +2,9 @@
 # scripts/check-sanitizers.sh [asan|tsan|all] [ctest args...]: builds the suite
 # with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, every
 # module) and with ThreadSanitizer (build-tsan/, the threaded modules: dem,
-# trees, segment, odometry, whose TBB/OpenMP loops run over scans, slices and
-# trees) and runs ctest in each, niced. Any sanitizer report fails the test
+# trees, segment, odometry, whose TBB loops run over scans, slices and trees;
+# TBB replaced by tests/sanitizers/tbb_shim so that TSan sees every hand-off)
+# and runs ctest in each, niced. Any sanitizer report fails the test
 # it happens in. Too slow for CI on two cores (a full ASan build alone takes
 # longer than CI's 30 minutes); run it before every submission (README).
 #   FORESTINV_ASAN_BUILD / FORESTINV_TSAN_BUILD  build directories
