@@ -85,6 +85,31 @@ TEST(FitPlane, RecoversAKnownPlane) {
   EXPECT_FALSE(FitPlane(line, &plane));
 }
 
+// A ring of a spinning LiDAR on flat ground, 10 m out: four returns 0.35 m
+// apart lie within 1.4 cm of their chord, so with a centimetre of range noise
+// the fitted normal may turn anywhere about the arc, and the thickness gate
+// would still pass it; the spread does not. A square patch is as
+// two-dimensional as it gets.
+TEST(FitPlane, SpreadTellsAStringOfPointsFromAPatch) {
+  std::vector<IkdNeighbour> arc;
+  for (int i = 0; i < 4; ++i) {
+    const double a = 0.035 * i;
+    arc.push_back({Eigen::Vector3f(float(10 * std::cos(a)), float(10 * std::sin(a)), 0), 0, 0});
+  }
+  Plane plane;
+  ASSERT_TRUE(FitPlane(arc, &plane));
+  EXPECT_LT(plane.thickness_m, config::OdometryOptions().plane_max_thickness_m);
+  EXPECT_LT(plane.spread, 0.02);
+  EXPECT_LT(plane.spread, config::OdometryOptions().plane_min_spread);
+  std::vector<IkdNeighbour> patch;
+  for (const auto& xy : {Eigen::Vector2f(0, 0), Eigen::Vector2f(0.05f, 0), Eigen::Vector2f(0, 0.05f),
+                         Eigen::Vector2f(0.05f, 0.05f)}) {
+    patch.push_back({Eigen::Vector3f(xy.x(), xy.y(), 1.0f), 0, 0});
+  }
+  ASSERT_TRUE(FitPlane(patch, &plane));
+  EXPECT_NEAR(plane.spread, 1.0, 1e-3);
+}
+
 TEST(RegisterScan, ConvergesToTheTruePoseFromAWrongPrior) {
   const NavState truth = TruePose();
   const IkdTree map = MapOf(Yard(1, true, 40000));

@@ -34,6 +34,7 @@ bool OdometryOptions::Check(std::string* why) const {
   if (plane_neighbours < 3 || plane_neighbours > 20) return Reject(why, "plane_neighbours", "in [3, 20]");
   if (!Positive(plane_max_neighbour_distance_m)) return Reject(why, "plane_max_neighbour_distance_m", "> 0");
   if (!Positive(plane_max_thickness_m)) return Reject(why, "plane_max_thickness_m", "> 0");
+  if (!(plane_min_spread >= 0 && plane_min_spread < 1)) return Reject(why, "plane_min_spread", "in [0, 1)");
   if (!Positive(point_noise_m)) return Reject(why, "point_noise_m", "> 0");
   if (!Positive(max_residual_m)) return Reject(why, "max_residual_m", "> 0");
   if (max_iterations < 1 || max_iterations > 50) return Reject(why, "max_iterations", "in [1, 50]");

@@ -51,6 +51,9 @@ struct OdometryOptions {
   // centre and DBH read ~2 cm small; 0.03 m (with the 0.1 m map below):
   // scale error 0.14 %, DBH bias −0.5 cm (2026-12-20, simulated MID360).
   double plane_max_thickness_m = 0.03;
+  // ...and the neighbours span two dimensions: their second principal spread
+  // is at least this fraction of their largest (Plane::spread).
+  double plane_min_spread = 0.1;
   // 1-sigma of a point-to-plane residual (m): range noise plus plane roughness.
   double point_noise_m = 0.03;
   // Residuals beyond this (m) are outliers and dropped.
@@ -208,6 +211,7 @@ struct OdometryOptions {
     v("plane_max_neighbour_distance_m", plane_max_neighbour_distance_m,
       "use a plane only when its farthest neighbour is within this (m)");
     v("plane_max_thickness_m", plane_max_thickness_m, "... and every neighbour within this of the plane (m)");
+    v("plane_min_spread", plane_min_spread, "... and the neighbours' second principal spread at least this fraction of their largest");
     v("point_noise_m", point_noise_m, "1-sigma point-to-plane residual (m)");
     v("max_residual_m", max_residual_m, "residuals beyond this are outliers (m)");
     v("max_iterations", max_iterations, "filter iterations per scan, at most");

@@ -57,7 +57,7 @@ void MatchPoints(const std::vector<Eigen::Vector3d>& points_body, const IkdTree&
         const Eigen::Vector3d q = x.world_from_body * p + x.position_m;
         map.KNearest(q.cast<float>(), static_cast<int>(k), &neighbours, reach);
         m.found = neighbours.size() == k && FitPlane(neighbours, &m.plane) &&
-                  m.plane.thickness_m <= o.plane_max_thickness_m;
+                  m.plane.thickness_m <= o.plane_max_thickness_m && m.plane.spread >= o.plane_min_spread;
         if (nearest != nullptr) {
           nearest->count[i] = static_cast<uint8_t>(neighbours.size());
           for (size_t j = 0; j < neighbours.size(); ++j) nearest->points[i * k + j] = neighbours[j].point;
@@ -94,6 +94,7 @@ bool FitPlane(const std::vector<IkdNeighbour>& points, Plane* plane) {
   plane->normal = eig.eigenvectors().col(0);
   plane->offset = -plane->normal.dot(centroid);
   plane->thickness_m = 0;
+  plane->spread = std::sqrt(std::max(0.0, eig.eigenvalues()(1)) / eig.eigenvalues()(2));
   for (const auto& p : points) {
     plane->thickness_m = std::max(plane->thickness_m, std::abs(plane->normal.dot(p.point.cast<double>()) + plane->offset));
   }

@@ -38,6 +38,11 @@ struct Plane {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   double offset = 0;
   double thickness_m = 0;  // largest distance of a fitted point from it
+  // How two-dimensional the points are: the ratio of their second to their
+  // largest principal spread (standard deviations; 0 for collinear points, 1
+  // for an isotropic patch). A "plane" through points strung along one line
+  // (a spinning LiDAR's ring on the ground) has its normal free about that line.
+  double spread = 0;
 };
 // Least-squares plane (smallest principal axis of the points' scatter); false
 // for fewer than 3 points or collinear ones.
