@@ -200,8 +200,9 @@ TEST(StemClustersTest, ShortBlobsAreDiscarded) {
   // A shrub that segmentation called trunk: a dense ball 0.3 m across at 0.8 m.
   std::normal_distribution<double> ball(0.0, 0.08);
   for (int i = 0; i < 600; ++i) {
-    cluster_testing::AddPoint(&map, Eigen::Vector3d(2 + ball(rng), 1 + ball(rng), 0.8 + ball(rng)),
-                              SemanticClass::kTrunk, 0.0, 1);
+    // One draw per statement, z's first (as g++ evaluated the arguments).
+    const double z = ball(rng), y = ball(rng), x = ball(rng);
+    cluster_testing::AddPoint(&map, Eigen::Vector3d(2 + x, 1 + y, 0.8 + z), SemanticClass::kTrunk, 0.0, 1);
   }
   const StemClusterResult r = ClusterStems(map, config::ClusterOptions());
   EXPECT_EQ(r.stats.clusters_found, 2u);

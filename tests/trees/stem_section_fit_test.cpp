@@ -37,9 +37,11 @@ std::vector<SectionSlice> EllipseSlices(double a, double b, double major_rad, do
     for (int i = 0; i < n; ++i) {
       const double t = t_dist(*rng);
       const Eigen::Vector2d e(a * std::cos(t), b * std::sin(t));
-      s.inliers_m.push_back(
-          centre + Eigen::Vector2d(std::cos(major_rad) * e.x() - std::sin(major_rad) * e.y() + noise(*rng),
-                                   std::sin(major_rad) * e.x() + std::cos(major_rad) * e.y() + noise(*rng)));
+      // One draw per statement, y's first (as g++ evaluated the arguments):
+      // the same points from every compiler.
+      const double ny = noise(*rng), nx = noise(*rng);
+      s.inliers_m.push_back(centre + Eigen::Vector2d(std::cos(major_rad) * e.x() - std::sin(major_rad) * e.y() + nx,
+                                                     std::sin(major_rad) * e.x() + std::cos(major_rad) * e.y() + ny));
     }
     s.circle.converged = true;
     s.circle.centre_m = centre;

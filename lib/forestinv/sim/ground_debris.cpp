@@ -77,7 +77,8 @@ void AppendLogs(const UnderstoryContext& c, SceneGeometry* g) {
     Eigen::Vector2d a, b;
     bool ok = false;
     for (int k = 0; k < kPlacementTries && !ok; ++k) {
-      const Eigen::Vector2d centre(rng.Uniform(-half.x(), half.x()), rng.Uniform(-half.y(), half.y()));
+      const double cy = rng.Uniform(-half.y(), half.y()), cx = rng.Uniform(-half.x(), half.x());  // last-first, as g++ did
+      const Eigen::Vector2d centre(cx, cy);
       const double az = rng.Uniform(0, 2 * kPi);
       const Eigen::Vector2d d(std::cos(az), std::sin(az));
       a = centre - 0.5 * length * d;
@@ -121,7 +122,8 @@ void AppendRocks(const UnderstoryContext& c, SceneGeometry* g) {
     Eigen::Vector2d xy;
     bool ok = false;
     for (int k = 0; k < kPlacementTries && !ok; ++k) {
-      xy = Eigen::Vector2d(rng.Uniform(-half.x(), half.x()), rng.Uniform(-half.y(), half.y()));
+      const double ry = rng.Uniform(-half.y(), half.y()), rx = rng.Uniform(-half.x(), half.x());  // last-first, as g++ did
+      xy = Eigen::Vector2d(rx, ry);
       ok = !c.corridor->Blocks(xy, radius) && !c.HitsStem(xy, radius, 0.05);
     }
     if (!ok) continue;
@@ -132,7 +134,9 @@ void AppendRocks(const UnderstoryContext& c, SceneGeometry* g) {
     std::array<Eigen::Vector3d, 3> bump_dirs;
     std::array<double, 3> bump_freq, bump_phase;
     for (int k = 0; k < 3; ++k) {
-      bump_dirs[k] = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+      // One draw per statement (argument order is unspecified), last-first as g++ did.
+      const double bz = rng.Normal(), by = rng.Normal(), bx = rng.Normal();
+      bump_dirs[k] = Eigen::Vector3d(bx, by, bz).normalized();
       bump_freq[k] = rng.Uniform(1.5, 3.5);
       bump_phase[k] = rng.Uniform(0, 2 * kPi);
     }

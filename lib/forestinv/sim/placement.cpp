@@ -94,7 +94,9 @@ std::vector<Eigen::Vector2d> PlaceRegular(const Plot& plot, double density_per_h
       // may still be refused, e.g. in the corridor).
       bool placed = false;
       for (int k = 0; k < 8 && !placed; ++k) {
-        const Eigen::Vector2d jitter(rng->Normal(), rng->Normal());
+        // One draw per statement (argument order is unspecified), last-first as g++ did.
+        const double jy = rng->Normal(), jx = rng->Normal();
+        const Eigen::Vector2d jitter(jx, jy);
         const Eigen::Vector2d d =
             (kRegularJitter * spacing * jitter).cwiseMax(-0.3 * spacing).cwiseMin(0.3 * spacing);
         placed = acceptor->TryAdd(node + d, &out);
@@ -117,12 +119,14 @@ std::vector<Eigen::Vector2d> PlaceClustered(const Plot& plot, double density_per
   const int64_t num_parents = std::max<int64_t>(1, rng->Count(parent_density_per_m2 * 4 * px * py));
   std::vector<Eigen::Vector2d> parents;
   for (int64_t i = 0; i < num_parents; ++i) {
-    parents.emplace_back(rng->Uniform(-px, px), rng->Uniform(-py, py));
+    const double y = rng->Uniform(-py, py), x = rng->Uniform(-px, px);  // last-first, as g++ did
+    parents.emplace_back(x, y);
   }
   for (int64_t attempt = 0; attempt < count * kAttemptsPerStem && static_cast<int64_t>(out.size()) < count;
        ++attempt) {
     const Eigen::Vector2d& parent = parents[rng->Index(parents.size())];
-    acceptor->TryAdd(parent + sigma * Eigen::Vector2d(rng->Normal(), rng->Normal()), &out);
+    const double dy = rng->Normal(), dx = rng->Normal();  // last-first, as g++ did
+    acceptor->TryAdd(parent + sigma * Eigen::Vector2d(dx, dy), &out);
   }
   return out;
 }

@@ -122,7 +122,11 @@ void AppendShrubs(const UnderstoryContext& c, SceneGeometry* g) {
       // Outer shell of the ellipsoid (radius fraction ≥ 0.6), where leaves are.
       Eigen::Vector3d u;
       do {
-        u = Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+        // One draw per statement: the order of a call's arguments is
+        // unspecified (g++ and clang++ differ), and so would the scene be.
+        // Drawn last-first, as g++ evaluated them, which keeps its scenes.
+        const double uz = rng.Uniform(-1, 1), uy = rng.Uniform(-1, 1), ux = rng.Uniform(-1, 1);
+        u = Eigen::Vector3d(ux, uy, uz);
       } while (u.squaredNorm() > 1.0 || u.squaredNorm() < 0.36);
       const double x = xy.x() + half_width * u.x(), y = xy.y() + half_width * u.y();
       // The shrub follows the ground under it, so it sits on slopes.
