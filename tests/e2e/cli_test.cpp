@@ -170,6 +170,10 @@ TEST(CliTest, SensorPresetSetsTheDriversKeysAndTheModel) {
   EXPECT_DOUBLE_EQ(mid360["input"]["imu_from_lidar_xyz_qxyzw"][2].get<double>(), 0.04412);
   EXPECT_EQ(mid360["segment"]["sensor"], "mid360");
   EXPECT_EQ(config_of("--sensor vlp16")["input"]["lidar_topic"], "/velodyne_points");
+  // Spinning LiDARs get the ring-aware plane gate; the MID360 keeps the default (0).
+  EXPECT_EQ(config_of("--sensor vlp16")["odometry"]["plane_min_spread"], 0.1);
+  EXPECT_EQ(config_of("--sensor os1-64")["odometry"]["plane_min_spread"], 0.1);
+  EXPECT_EQ(mid360["odometry"]["plane_min_spread"], 0.0);
   // --config and --set still win over the preset.
   WriteFile(dir / "c.json", R"({"input": {"imu_accel_unit": "m/s2"}})");
   const nlohmann::json both =

@@ -100,7 +100,7 @@ TEST(FitPlane, SpreadTellsAStringOfPointsFromAPatch) {
   ASSERT_TRUE(FitPlane(arc, &plane));
   EXPECT_LT(plane.thickness_m, config::OdometryOptions().plane_max_thickness_m);
   EXPECT_LT(plane.spread, 0.02);
-  EXPECT_LT(plane.spread, config::OdometryOptions().plane_min_spread);
+  EXPECT_LT(plane.spread, 0.1);  // the spinning-LiDAR presets' plane_min_spread
   std::vector<IkdNeighbour> patch;
   for (const auto& xy : {Eigen::Vector2f(0, 0), Eigen::Vector2f(0.05f, 0), Eigen::Vector2f(0, 0.05f),
                          Eigen::Vector2f(0.05f, 0.05f)}) {

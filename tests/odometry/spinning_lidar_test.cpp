@@ -34,7 +34,9 @@ TEST(SpinningLidarTransect, DriftStaysUnderHalfAPercentOfTheDistance) {
   EXPECT_EQ(reader->Summary().point_time_convention.rfind("velodyne", 0), 0u) << reader->Summary().point_time_convention;
   Eigen::Isometry3d imu_from_lidar = Eigen::Isometry3d::Identity();
   imu_from_lidar.translation() = Eigen::Vector3d(0, 0, 0.25);
-  const OdometryResult r = RunOdometry(*reader, config::OdometryOptions(), imu_from_lidar);
+  config::OdometryOptions options;
+  options.plane_min_spread = 0.1;  // as configs/velodyne_vlp16.json (`--sensor vlp16`) sets it
+  const OdometryResult r = RunOdometry(*reader, options, imu_from_lidar);
   const auto truth = io::ReadTum(survey + "/trajectory.tum");
   const testing::Ate ate = testing::ComputeAte(r.trajectory, truth);
   double distance = 0;

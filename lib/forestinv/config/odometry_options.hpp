@@ -52,8 +52,13 @@ struct OdometryOptions {
   // scale error 0.14 %, DBH bias −0.5 cm (2026-12-20, simulated MID360).
   double plane_max_thickness_m = 0.03;
   // ...and the neighbours span two dimensions: their second principal spread
-  // is at least this fraction of their largest (Plane::spread).
-  double plane_min_spread = 0.1;
+  // is at least this fraction of their largest (Plane::spread). For spinning
+  // LiDARs (the vlp16 and os1-64 presets set 0.1): four returns strung along
+  // one ring pass the thickness gate with a normal free about the ring. On a
+  // simulated VLP-16 backpack transect 0.1 took ATE 5.2 -> 3.9 cm; on the
+  // MID360's crossing scan lines it changed DBH the other way (paper-birch-25m
+  // RMSE 0.30 -> 0.33 cm, its 10-minute version 0.48 -> 0.58 cm), so 0 here.
+  double plane_min_spread = 0.0;
   // 1-sigma of a point-to-plane residual (m): range noise plus plane roughness.
   double point_noise_m = 0.03;
   // Residuals beyond this (m) are outliers and dropped.
