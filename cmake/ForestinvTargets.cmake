@@ -40,6 +40,11 @@ function(forestinv_test_module module)
     add_dependencies(${_target} forestinv)  # end-to-end and fault tests run the real binary
   endif()
   include(GoogleTest)
+  # Sanitizer builds run 5-15x slower (TSan on the simulated surveys the most).
+  set(_timeout 600)
+  if(FORESTINV_SANITIZE)
+    set(_timeout 3600)
+  endif()
   gtest_discover_tests(${_target} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${module} TIMEOUT 600)
+                       PROPERTIES LABELS ${module} TIMEOUT ${_timeout})
 endfunction()
