@@ -15,19 +15,7 @@ namespace forestinv::odometry::testing {
 
 // Linear in position, slerp in rotation; clamps outside the truth's span.
 inline Eigen::Isometry3d TruthAt(const std::vector<io::StampedPose>& truth, int64_t stamp_ns) {
-  auto it = std::lower_bound(truth.begin(), truth.end(), stamp_ns,
-                             [](const io::StampedPose& p, int64_t t) { return p.stamp_ns < t; });
-  if (it == truth.begin()) return truth.front().world_from_body;
-  if (it == truth.end()) return truth.back().world_from_body;
-  const auto& b = *it;
-  const auto& a = *std::prev(it);
-  const double f = double(stamp_ns - a.stamp_ns) / double(b.stamp_ns - a.stamp_ns);
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = (1 - f) * a.world_from_body.translation() + f * b.world_from_body.translation();
-  out.linear() = Eigen::Quaterniond(a.world_from_body.linear())
-                     .slerp(f, Eigen::Quaterniond(b.world_from_body.linear()))
-                     .toRotationMatrix();
-  return out;
+  return io::PoseAt(truth, stamp_ns);
 }
 
 // The rigid transform T minimising Σ |T·from_i − to_i|².

@@ -7,17 +7,6 @@
 
 namespace forestinv::odometry {
 
-namespace {
-
-Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double f) {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = (1 - f) * a.translation() + f * b.translation();
-  out.linear() = Eigen::Quaterniond(a.linear()).slerp(f, Eigen::Quaterniond(b.linear())).toRotationMatrix();
-  return out;
-}
-
-}  // namespace
-
 BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o,
                                 bool gravity, std::vector<Eigen::Isometry3d>* keyframe_poses,
                                 const std::vector<GnssObservation>* gnss) {
@@ -97,7 +86,7 @@ void CorrectTrajectoryAndMap(const std::vector<int64_t>& stamps, const std::vect
       scan_correction[s] = keyframe_correction.back();
     } else {
       const double f = static_cast<double>(t - stamps[k - 1]) / static_cast<double>(stamps[k] - stamps[k - 1]);
-      scan_correction[s] = Interpolate(keyframe_correction[k - 1], keyframe_correction[k], f);
+      scan_correction[s] = io::InterpolatePose(keyframe_correction[k - 1], keyframe_correction[k], f);
     }
     (*trajectory)[s].world_from_body = scan_correction[s] * (*trajectory)[s].world_from_body;
   }

@@ -13,21 +13,6 @@ namespace forestinv::odometry {
 
 namespace {
 
-Eigen::Isometry3d PoseAt(const std::vector<io::StampedPose>& trajectory, int64_t stamp_ns) {
-  const auto it = std::lower_bound(trajectory.begin(), trajectory.end(), stamp_ns,
-                                   [](const io::StampedPose& p, int64_t t) { return p.stamp_ns < t; });
-  if (it == trajectory.begin()) return it->world_from_body;
-  const io::StampedPose& b = *it;
-  const io::StampedPose& a = *std::prev(it);
-  const double f = static_cast<double>(stamp_ns - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = (1 - f) * a.world_from_body.translation() + f * b.world_from_body.translation();
-  out.linear() = Eigen::Quaterniond(a.world_from_body.linear())
-                     .slerp(f, Eigen::Quaterniond(b.world_from_body.linear()))
-                     .toRotationMatrix();
-  return out;
-}
-
 Eigen::Vector3d Antenna(const config::OdometryOptions& o) {
   return {o.gnss_antenna_in_body_m[0], o.gnss_antenna_in_body_m[1], o.gnss_antenna_in_body_m[2]};
 }
@@ -113,7 +98,7 @@ GnssObservations MakeGnssObservations(const std::vector<GnssFix>& fixes,
       --k;
     }
     obs.keyframe = k;
-    obs.antenna_in_keyframe = keyframe_poses[k].inverse() * (PoseAt(trajectory, fix.stamp_ns) * antenna);
+    obs.antenna_in_keyframe = keyframe_poses[k].inverse() * (io::PoseAt(trajectory, fix.stamp_ns) * antenna);
     obs.enu_m = frame->EnuFromGeodetic(g);
     obs.sigma_m = sigma.cwiseMax(o.gnss_min_sigma_m);
     out.observations.push_back(obs);

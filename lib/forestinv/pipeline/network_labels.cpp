@@ -25,21 +25,7 @@ namespace {
 class PoseInterpolator {
  public:
   explicit PoseInterpolator(const std::vector<io::StampedPose>& poses) : poses_(poses) {}
-  Eigen::Isometry3d At(int64_t stamp_ns) const {
-    const auto it = std::lower_bound(poses_.begin(), poses_.end(), stamp_ns,
-                                     [](const io::StampedPose& p, int64_t t) { return p.stamp_ns < t; });
-    if (it == poses_.begin()) return poses_.front().world_from_body;
-    if (it == poses_.end()) return poses_.back().world_from_body;
-    const io::StampedPose& b = *it;
-    const io::StampedPose& a = *(it - 1);
-    const double f = double(stamp_ns - a.stamp_ns) / double(b.stamp_ns - a.stamp_ns);
-    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-    out.translation() = (1 - f) * a.world_from_body.translation() + f * b.world_from_body.translation();
-    out.linear() = Eigen::Quaterniond(a.world_from_body.linear())
-                       .slerp(f, Eigen::Quaterniond(b.world_from_body.linear()))
-                       .toRotationMatrix();
-    return out;
-  }
+  Eigen::Isometry3d At(int64_t stamp_ns) const { return io::PoseAt(poses_, stamp_ns); }
   // Whether the scan ending at end_ns was placed by the odometry (its pose is in the trajectory).
   bool HasPoseNear(int64_t end_ns) const {
     const auto it = std::lower_bound(poses_.begin(), poses_.end(), end_ns - kToleranceNs,
