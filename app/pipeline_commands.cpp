@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,6 +9,7 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "forestinv/core/error.hpp"
+#include "forestinv/core/geodesy.hpp"
 #include "forestinv/pipeline/runner.hpp"
 #include "forestinv/pipeline/stages.hpp"
 #include "stop_signals.hpp"
@@ -22,6 +24,35 @@ struct PipelineOptions {
   bool force = false;
   bool dry_run = false;
 };
+
+// Where the map sits on the Earth, when the log had GNSS fixes (odometry/georeference.json).
+void PrintGeoreference(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return;
+  nlohmann::json g;
+  try {
+    in >> g;
+    if (g.value("fixes", 0) == 0) return;  // no GNSS in the log: nothing to say
+    if (!g.value("georeferenced", false)) {
+      std::cout << fmt::format("not georeferenced: {}\n", g.value("reason", std::string("?")));
+      return;
+    }
+    const auto& o = g.at("origin");
+    const LocalTangentFrame enu({o.at("latitude_deg").get<double>(), o.at("longitude_deg").get<double>(),
+                                 o.at("ellipsoidal_height_m").get<double>()});
+    const auto t = g.at("enu_from_map_xyz_qxyzw").get<std::vector<double>>();
+    if (t.size() != 7) return;
+    const Geodetic start = enu.GeodeticFromEnu(Eigen::Vector3d(t[0], t[1], t[2]));  // the map frame's origin
+    const double lat = start.latitude_deg, lon = start.longitude_deg;
+    std::cout << fmt::format("georeferenced (GNSS, {} fixes, residual RMS {:.2f} m): map origin {:.6f} {} {:.6f} {}; "
+                             "trees.csv has latitude/longitude\n",
+                             g.at("fit").at("observations").get<int>(),
+                             g.at("fit").at("residual_rms_horizontal_m").get<double>(), std::abs(lat),
+                             lat >= 0 ? "N" : "S", std::abs(lon), lon >= 0 ? "E" : "W");
+  } catch (const nlohmann::json::exception&) {
+    return;  // the stage wrote it; a damaged file is not worth failing the headline for
+  }
+}
 
 // The plot's headline figures and where the report is, once there is one.
 void PrintHeadline(const std::string& work_dir) {
@@ -42,6 +73,7 @@ void PrintHeadline(const std::string& work_dir) {
             << fmt::format("trees: {}  stems/ha: {}  basal area: {} m2/ha  QMD: {} cm  Lorey's height: {} m  area: {} m2\n",
                            number("n_trees", 0), number("stems_per_ha", 0), number("basal_area_m2_per_ha", 1),
                            number("qmd_cm", 1), number("lorey_height_m", 1), number("area_m2", 0));
+  PrintGeoreference(std::filesystem::path(work_dir) / "odometry" / "georeference.json");
 }
 
 int RunPipeline(const PipelineOptions& o, const std::string& only_stage) {

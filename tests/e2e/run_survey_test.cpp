@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "support/test_support.hpp"
@@ -27,14 +28,18 @@ using ::testing::HasSubstr;
 TEST(RunSurveyTest, BagToInventoryThenNothingToDo) {
   ScratchDir dir;
   const std::string sim = dir / "sim", work = dir / "work";
-  auto r = RunForestinv("--quiet simulate --preset demo-small --seed 6 --set platform.duration_s=40 --out '" + sim +
-                        "'");
+  // With a GNSS receiver (the simulator's default error: 1 m bias wandering
+  // over a minute): the fixes only georeference, so the figures below are the
+  // same as without them.
+  auto r = RunForestinv("--quiet simulate --preset demo-small --seed 6 --set platform.duration_s=40 "
+                        "--set gnss.enabled=true --out '" + sim + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string run = "--quiet run '" + sim + "/survey.bag' --work '" + work +
                           "' --set 'input.imu_from_lidar_xyz_qxyzw=[0,0,0.1,0,0,0,1]'";
   r = RunForestinv(run);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("report: " + work + "/report/report.html"));
+  EXPECT_THAT(r.output, HasSubstr("georeferenced (GNSS"));
 
   r = RunForestinv("--quiet evaluate trajectory --json --estimate '" + work + "/odometry/trajectory.tum' --truth '" +
                    sim + "/trajectory.tum'");
@@ -65,6 +70,17 @@ TEST(RunSurveyTest, BagToInventoryThenNothingToDo) {
   // seen; 2026-12-20: 0.80 / −0.54; 2.13 / −1.98 cm before the plane gate).
   EXPECT_LT(inventory["dbh_rmse_cm"].get<double>(), 0.9);
   EXPECT_LT(std::abs(inventory["dbh_bias_cm"].get<double>()), 0.5);
+
+  // Absolute positions from the fixes alone: every tree within a few metres
+  // (the GNSS bias), found by latitude and longitude.
+  r = RunForestinv("--quiet evaluate inventory --json --geodetic --radius-m 4 --min-visible 0.3 --trees '" + work +
+                   "/report/trees.csv' --truth '" + sim + "/trees.csv' --uncounted '" + sim + "/saplings.csv'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto geodetic = nlohmann::json::parse(r.output)["metrics"];
+  std::printf("georeferenced inventory: recall %.3f, absolute position RMSE %.2f m\n",
+              geodetic["recall"].get<double>(), geodetic["position_rmse_m"].get<double>());
+  EXPECT_GE(geodetic["recall"].get<double>(), 0.9);
+  EXPECT_LT(geodetic["position_rmse_m"].get<double>(), 1.5);  // measured 2026-12-24: 0.60 m
 
   r = RunForestinv(run);  // a second run finds everything up to date
   ASSERT_EQ(r.exit_code, 0) << r.output;
