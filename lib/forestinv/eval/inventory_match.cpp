@@ -39,7 +39,9 @@ class TruthGrid {
 
  private:
   int64_t Cell(double v) const { return static_cast<int64_t>(std::floor(v / cell_m_)); }
-  static int64_t Key(int64_t cx, int64_t cy) { return (cx << 32) ^ (cy & 0xffffffffLL); }
+  static int64_t Key(int64_t cx, int64_t cy) {  // unsigned shift: a negative one is undefined in C++17
+    return static_cast<int64_t>((static_cast<uint64_t>(cx) << 32) ^ (static_cast<uint64_t>(cy) & 0xffffffffULL));
+  }
   double cell_m_;
   std::unordered_map<int64_t, std::vector<int>> cells_;
 };

@@ -22,7 +22,11 @@ constexpr double kBandM = 2.0;
 // or a stray point far above the canopy).
 constexpr int kMaxBands = 200;
 
-int64_t CellKey(int64_t cx, int64_t cy) { return (cx << 32) ^ (cy & 0xffffffffll); }
+// Shifted as unsigned: a negative cell index shifted left is undefined
+// behaviour in C++17 (UBSan flagged it on plots left or below the origin).
+int64_t CellKey(int64_t cx, int64_t cy) {
+  return static_cast<int64_t>((static_cast<uint64_t>(cx) << 32) ^ (static_cast<uint64_t>(cy) & 0xffffffffULL));
+}
 
 // Stems' axis positions at the centre of one height band, hashed into square
 // cells of the search radius: a point's candidates lie in its cell and the eight around it.
