@@ -62,7 +62,11 @@ inline const FaultInputs& Inputs() {
     // Keyed by the binary, so a rebuild makes them anew.
     const Fingerprint fp = FingerprintPath(FORESTINV_BINARY);
     const std::string key = HashHex(HashString(fp.head_tail_hash + std::to_string(fp.mtime_ns) + FORESTINV_SOURCE_DIR));
-    const fs::path base = fs::temp_directory_path() / ("forestinv-faults-" + std::to_string(getuid()));
+    // One folder per build tree: suites of two builds (a sanitizer build and
+    // the Release one, say) running at once must not clear each other's
+    // inputs (on 2026-12-24 that failed 39 fault tests of the other suite).
+    const fs::path base = fs::temp_directory_path() / ("forestinv-faults-" + std::to_string(getuid())) /
+                          HashHex(HashString(FORESTINV_BINARY));
     fs::create_directories(base);
     const fs::path dir = base / key;
     const int lock = open((base.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0600);
