@@ -9,8 +9,8 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "forestinv/core/error.hpp"
-#include "forestinv/core/geodesy.hpp"
 #include "forestinv/pipeline/runner.hpp"
+#include "forestinv/pipeline/stages/georeference_file.hpp"
 #include "forestinv/pipeline/stages.hpp"
 #include "stop_signals.hpp"
 
@@ -27,31 +27,24 @@ struct PipelineOptions {
 
 // Where the map sits on the Earth, when the log had GNSS fixes (odometry/georeference.json).
 void PrintGeoreference(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return;
-  nlohmann::json g;
+  if (!std::filesystem::exists(path)) return;
+  pipeline::MapGeoreference g;
   try {
-    in >> g;
-    if (g.value("fixes", 0) == 0) return;  // no GNSS in the log: nothing to say
-    if (!g.value("georeferenced", false)) {
-      std::cout << fmt::format("not georeferenced: {}\n", g.value("reason", std::string("?")));
-      return;
-    }
-    const auto& o = g.at("origin");
-    const LocalTangentFrame enu({o.at("latitude_deg").get<double>(), o.at("longitude_deg").get<double>(),
-                                 o.at("ellipsoidal_height_m").get<double>()});
-    const auto t = g.at("enu_from_map_xyz_qxyzw").get<std::vector<double>>();
-    if (t.size() != 7) return;
-    const Geodetic start = enu.GeodeticFromEnu(Eigen::Vector3d(t[0], t[1], t[2]));  // the map frame's origin
-    const double lat = start.latitude_deg, lon = start.longitude_deg;
-    std::cout << fmt::format("georeferenced (GNSS, {} fixes, residual RMS {:.2f} m): map origin {:.6f} {} {:.6f} {}; "
-                             "trees.csv has latitude/longitude\n",
-                             g.at("fit").at("observations").get<int>(),
-                             g.at("fit").at("residual_rms_horizontal_m").get<double>(), std::abs(lat),
-                             lat >= 0 ? "N" : "S", std::abs(lon), lon >= 0 ? "E" : "W");
-  } catch (const nlohmann::json::exception&) {
-    return;  // the stage wrote it; a damaged file is not worth failing the headline for
+    g = pipeline::ReadGeoreferenceFile(path.string());
+  } catch (const Error&) {
+    return;  // the report stage reads it too, and says what is wrong with it
   }
+  if (g.fixes == 0) return;  // no GNSS in the log: nothing to say
+  if (!g.georeferenced) {
+    std::cout << fmt::format("not georeferenced: {}\n", g.reason);
+    return;
+  }
+  const Geodetic start = g.GeodeticOf(Eigen::Vector3d::Zero());  // the map frame's origin
+  const double lat = start.latitude_deg, lon = start.longitude_deg;
+  std::cout << fmt::format("georeferenced (GNSS, {} fixes, residual RMS {:.2f} m): map origin {:.6f} {} {:.6f} {}; "
+                           "trees.csv has latitude/longitude\n",
+                           g.observations, g.residual_rms_horizontal_m, std::abs(lat), lat >= 0 ? "N" : "S",
+                           std::abs(lon), lon >= 0 ? "E" : "W");
 }
 
 // The plot's headline figures and where the report is, once there is one.

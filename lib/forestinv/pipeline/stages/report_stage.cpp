@@ -6,12 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <optional>
 #include <sstream>
 
 #include "forestinv/core/error.hpp"
-#include "forestinv/core/geodesy.hpp"
-#include "forestinv/core/xyz_qxyzw.hpp"
 #include "forestinv/core/semantic_class.hpp"
 #include "forestinv/io/crs.hpp"
 #include "forestinv/io/geotiff.hpp"
@@ -20,6 +17,7 @@
 #include "forestinv/io/png.hpp"
 #include "forestinv/pipeline/manifest.hpp"
 #include "forestinv/pipeline/stages/fit_dbh_stage.hpp"
+#include "forestinv/pipeline/stages/georeference_file.hpp"
 #include "forestinv/pipeline/stages/stage_maps.hpp"
 #include "forestinv/pipeline/work_dir.hpp"
 #include "forestinv/report/report_products.hpp"
@@ -39,29 +37,6 @@ std::string ReadText(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-// The map frame's place on the Earth from the odometry's georeference.json,
-// when it found one; nothing for a map input or a log without usable GNSS.
-struct MapGeoreference {
-  LocalTangentFrame enu{Geodetic{}};
-  Eigen::Isometry3d enu_from_map = Eigen::Isometry3d::Identity();
-};
-std::optional<MapGeoreference> ReadGeoreference(const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(ReadText(path));
-    if (!j.at("georeferenced").get<bool>()) return std::nullopt;
-    const auto& o = j.at("origin");
-    MapGeoreference g{LocalTangentFrame(Geodetic{o.at("latitude_deg").get<double>(), o.at("longitude_deg").get<double>(),
-                                                 o.at("ellipsoidal_height_m").get<double>()})};
-    const auto v = j.at("enu_from_map_xyz_qxyzw").get<std::vector<double>>();
-    if (v.size() != 7) throw Error(path + ": enu_from_map_xyz_qxyzw must hold 7 numbers");
-    g.enu_from_map = IsometryFromXyzQxyzw({v[0], v[1], v[2], v[3], v[4], v[5], v[6]});
-    return g;
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(path + ": not a forestinv georeference (" + e.what() + ")");
-  }
 }
 
 void WriteBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
@@ -216,14 +191,13 @@ class ReportStage : public Stage {
     const std::string georeference_path =
         context.input_kind == InputKind::kSurveyLog ? context.InputPath(kGeoreference) : std::string();
     if (!georeference_path.empty()) {
-      if (const auto g = ReadGeoreference(georeference_path)) {
-        for (auto& row : inputs.trees) {
-          if (!std::isfinite(row.x_m) || !std::isfinite(row.y_m)) continue;
-          const double z = std::isfinite(row.z_base_m) ? row.z_base_m : 0.0;
-          const Geodetic place = g->enu.GeodeticFromEnu(g->enu_from_map * Eigen::Vector3d(row.x_m, row.y_m, z));
-          row.latitude_deg = place.latitude_deg;
-          row.longitude_deg = place.longitude_deg;
-        }
+      const MapGeoreference g = ReadGeoreferenceFile(georeference_path);
+      for (auto& row : inputs.trees) {
+        if (!g.georeferenced || !std::isfinite(row.x_m) || !std::isfinite(row.y_m)) continue;
+        const double z = std::isfinite(row.z_base_m) ? row.z_base_m : 0.0;
+        const Geodetic place = g.GeodeticOf(Eigen::Vector3d(row.x_m, row.y_m, z));
+        row.latitude_deg = place.latitude_deg;
+        row.longitude_deg = place.longitude_deg;
       }
     }
     // The map's coordinate system travels in the DEM (normalize-dem writes it there).
