@@ -32,7 +32,17 @@ nlohmann::json MetricsJson(const eval::SegmentationMetrics& m) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json iou = nlohmann::json::object();
   for (int c = 1; c < kNumSemanticClasses; ++c) iou[SemanticClassName(static_cast<SemanticClass>(c))] = num(m.iou[c]);
+  // confusion[truth class][predicted class]: point counts.
+  nlohmann::json confusion = nlohmann::json::object();
+  for (int t = 1; t < kNumSemanticClasses; ++t) {
+    nlohmann::json row = nlohmann::json::object();
+    for (int p = 0; p < kNumSemanticClasses; ++p) {
+      row[SemanticClassName(static_cast<SemanticClass>(p))] = m.confusion[t][p];
+    }
+    confusion[SemanticClassName(static_cast<SemanticClass>(t))] = row;
+  }
   return {{"iou", iou},
+          {"confusion", confusion},
           {"miou", num(m.miou)},
           {"overall_accuracy", num(m.overall_accuracy)},
           {"evaluated_points", m.evaluated_points},

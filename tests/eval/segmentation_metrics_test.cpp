@@ -75,5 +75,12 @@ TEST(SegmentationMetricsTest, FormatNamesEveryClass) {
   }
 }
 
+TEST(SegmentationMetricsTest, FormatShowsWhereEachClassWent) {
+  // Two of four trunk points called foliage, the one "other" point called ground.
+  const std::string s = EvaluateSegmentation({G, T, T, T, T, F, O}, {G, T, T, F, F, F, G}).Format();
+  EXPECT_NE(s.find("trunk         0.000    0.500    0.500    0.000"), std::string::npos) << s;
+  EXPECT_NE(s.find("other         1.000    0.000    0.000    0.000"), std::string::npos) << s;
+}
+
 }  // namespace
 }  // namespace forestinv::eval

@@ -42,18 +42,38 @@ TEST(KnnBackProjectTest, HiddenPointsTakeTheLabelOfTheirOwnDepth) {
   EXPECT_NEAR(out.confidence[1], 0.9f, 1e-6);
 }
 
-TEST(KnnBackProjectTest, APointWithNothingNearInRangeGetsNoLabel) {
+TEST(KnnBackProjectTest, APointWithNothingNearInRangeTakesTheNearestSurfaceTrustedLess) {
   RangeImageSpec spec;
   spec.rows = 8;
   spec.cols = 64;
-  const RangeImage im = ProjectPoints({{5, 0, 0}, {20, 0, 0}}, {}, {}, spec);
+  // Three points in one pixel: the labelled winner at 5 m, others 15 m and 35 m behind it.
+  const RangeImage im = ProjectPoints({{5, 0, 0}, {20, 0, 0}, {40, 0, 0}}, {}, {}, spec);
+  std::vector<int8_t> cls(im.Pixels(), -1);
+  std::vector<float> conf(im.Pixels(), 0);
+  cls[im.pixel[0]] = 3;
+  conf[im.pixel[0]] = 0.8f;
+  const PointClasses out = BackProject(im, cls, conf, 4, BackProjectOptions{});
+  EXPECT_EQ(out.cls[0], 3);
+  EXPECT_NEAR(out.confidence[0], 0.8f, 1e-6);
+  EXPECT_EQ(out.cls[1], 3);
+  EXPECT_NEAR(out.confidence[1], 0.8f * 1.0f / 15.0f, 1e-6);  // 1 m cutoff over 15 m
+  EXPECT_NEAR(out.confidence[2], 0.8f * 1.0f / 35.0f, 1e-6);
+}
+
+TEST(KnnBackProjectTest, APointWithNoLabelledPixelAroundGetsNoLabel) {
+  RangeImageSpec spec;
+  spec.rows = 8;
+  spec.cols = 64;
+  // Two points 16 columns apart: only the first one's pixel is labelled.
+  const float az = -16.5f * 2 * float(M_PI) / 64;
+  const RangeImage im = ProjectPoints({{5, 0, 0}, {5 * std::cos(az), 5 * std::sin(az), 0}}, {}, {}, spec);
   std::vector<int8_t> cls(im.Pixels(), -1);
   std::vector<float> conf(im.Pixels(), 0);
   cls[im.pixel[0]] = 3;
   conf[im.pixel[0]] = 1;
   const PointClasses out = BackProject(im, cls, conf, 4, BackProjectOptions{});
   EXPECT_EQ(out.cls[0], 3);
-  EXPECT_EQ(out.cls[1], -1);  // 15 m behind the only labelled pixel
+  EXPECT_EQ(out.cls[1], -1);
   EXPECT_EQ(out.confidence[1], 0.0f);
 }
 

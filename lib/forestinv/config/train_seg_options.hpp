@@ -34,6 +34,9 @@ struct TrainSegOptions {
   double weight_decay = 1e-4;
   int warmup_steps = 100;       // then cosine decay to 5 % of the peak
   double aux_weight = 0.4;      // weight of each auxiliary (multi-layer) loss
+  // Classes weigh 1/sqrt(4 × their pixel share) in the loss, at most this: a
+  // rare class counts, without the network calling everything unsure that class.
+  double max_class_weight = 10.0;
   // Columns of the random azimuth window each training image is cut to
   // (0 = the whole image): cheaper steps, and a yaw augmentation.
   int crop_cols = 256;
@@ -64,6 +67,7 @@ struct TrainSegOptions {
     v("weight_decay", weight_decay, "AdamW weight decay");
     v("warmup_steps", warmup_steps, "steps of linear warm-up before the cosine decay");
     v("aux_weight", aux_weight, "weight of each auxiliary decoder loss");
+    v("max_class_weight", max_class_weight, "largest loss weight of a rare class (>= 1)");
     v("crop_cols", crop_cols, "columns of the random azimuth crop (0 = whole image)");
     v("flip", flip, "mirror half the crops left-right");
     v("tilt_deg", tilt_deg, "largest random roll and pitch of a training scan (deg; 0 = none)");

@@ -70,6 +70,17 @@ std::string SegmentationMetrics::Format() const {
   }
   out += fmt::format("mIoU {:.3f} over {} classes, overall accuracy {:.3f}, {} points ({} unlabelled ignored)\n", miou,
                      miou_classes, overall_accuracy, evaluated_points, ignored_points);
+  // Where each class's points went: the row of a true class, as shares of its points.
+  out += fmt::format("{:<10}", "truth \\ as");
+  for (int p = 1; p < kNumSemanticClasses; ++p) out += fmt::format(" {:>8}", SemanticClassName(static_cast<SemanticClass>(p)));
+  out += "\n";
+  for (int c = 1; c < kNumSemanticClasses; ++c) {
+    int64_t points = 0;
+    for (int p = 0; p < kNumSemanticClasses; ++p) points += confusion[c][p];
+    out += fmt::format("{:<10}", SemanticClassName(static_cast<SemanticClass>(c)));
+    for (int p = 1; p < kNumSemanticClasses; ++p) out += fmt::format(" {:>8.3f}", Ratio(confusion[c][p], points));
+    out += "\n";
+  }
   return out;
 }
 

@@ -119,6 +119,11 @@ TrainSegOutcome TrainSegmentation(const TrainSegJob& job) {
     trainer.LoadCheckpoint(checkpoint);
     spdlog::info("train-seg: resumed from {} after epoch {}", checkpoint, trainer.epochs_done());
   }
+  {
+    const auto& w = trainer.class_weights();
+    spdlog::info("train-seg: class weights ground {:.2f}, trunk {:.2f}, foliage {:.2f}, other {:.2f}", w[0], w[1], w[2],
+                 w[3]);
+  }
   nlohmann::json history = nlohmann::json::array();
   nlohmann::json training = {{"command", job.command},
                              {"sources", images.sources},

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "forestinv/core/error.hpp"
 
@@ -39,6 +40,9 @@ PointClasses BackProject(const RangeImage& image, const std::vector<int8_t>& pix
       const int r0 = px / cols, c0 = px % cols;
       const float range = image.range_m[i];
       candidates.clear();
+      // The window's pixel nearest in range, for a point none is near enough to.
+      float nearest_diff = std::numeric_limits<float>::infinity();
+      int32_t nearest = -1;
       for (int dr = -half; dr <= half; ++dr) {
         const int r = r0 + dr;
         if (r < 0 || r >= rows) continue;
@@ -48,9 +52,21 @@ PointClasses BackProject(const RangeImage& image, const std::vector<int8_t>& pix
           if (image.winner[q] < 0 || pixel_class[q] < 0) continue;
           const float diff = std::fabs(range_channel[q] - range);
           if (diff <= options.cutoff_m) candidates.emplace_back(diff, q);
+          if (diff < nearest_diff) {  // row-major scan: ties go to the first pixel
+            nearest_diff = diff;
+            nearest = q;
+          }
         }
       }
-      if (candidates.empty()) continue;
+      if (candidates.empty()) {
+        // Hidden far behind its pixel's point or alone in range (a sparse
+        // crown, grazing ground): the nearest surface in range is the best
+        // guess, trusted less the farther it is.
+        if (nearest < 0) continue;
+        out.cls[i] = pixel_class[nearest];
+        out.confidence[i] = std::max(pixel_confidence[nearest], 1e-3f) * options.cutoff_m / nearest_diff;
+        continue;
+      }
       const size_t k = std::min(candidates.size(), static_cast<size_t>(options.k));
       // Ties by pixel index: the same scan always gives the same labels.
       std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(k), candidates.end());

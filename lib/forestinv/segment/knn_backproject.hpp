@@ -6,7 +6,9 @@
 // background's label). So each point votes among the k pixels of a window
 // around its own whose ranges are nearest its own range, within a cutoff:
 // the points hidden behind a trunk's pixel take the background's label, and
-// the trunk's own points keep the trunk's.
+// the trunk's own points keep the trunk's. A point no pixel of the window is
+// within the cutoff of takes the class of the pixel nearest in range, its
+// confidence scaled by cutoff / range difference.
 #include <cstdint>
 #include <vector>
 
@@ -21,7 +23,7 @@ struct BackProjectOptions {
 };
 
 struct PointClasses {
-  std::vector<int8_t> cls;        // per point: class index, −1 when nothing voted
+  std::vector<int8_t> cls;        // per point: class index, −1 when no pixel of its window is labelled
   std::vector<float> confidence;  // per point: the winning share of the vote weight times its mean confidence (0..1)
 };
 
