@@ -24,6 +24,7 @@ struct SegmentationArgs {
   std::string lidar_topic;
   std::string kitti_classes;
   bool geometric = false;
+  std::string labelled_map_out;
   bool json = false;
   int threads = 1;
 };
@@ -67,7 +68,7 @@ int RunSegmentation(const SegmentationArgs& a) {
   job.input.lidar_topic = a.lidar_topic;
   job.kitti_class_map = a.kitti_classes;
   job.threads = a.threads;
-  job.fuse_on_truth_map = a.geometric;
+  job.fuse_on_truth_map = a.geometric || !a.labelled_map_out.empty();
   const pipeline::SegmentationEvalResult r = pipeline::EvaluateNetworkOnScans(job);
   nlohmann::json j = {{"model", job.model_path},
                       {"scans", r.scans},
@@ -75,10 +76,16 @@ int RunSegmentation(const SegmentationArgs& a) {
                       {"ms_per_scan_p95", r.ms_per_scan_p95},
                       {"network", MetricsJson(r.metrics)}};
   eval::SegmentationMetrics geometric;
+  std::vector<uint8_t> geometric_labels;
+  if (r.fused) j["network_fused_on_truth_map"] = MetricsJson(r.fused_metrics);
   if (a.geometric) {
-    geometric = pipeline::EvaluateGeometricOnTruthMap(a.sources.front(), config::SegmentOptions{});
+    geometric = pipeline::EvaluateGeometricOnTruthMap(a.sources.front(), config::SegmentOptions{}, &geometric_labels);
     j["geometric_on_truth_map"] = MetricsJson(geometric);
-    j["network_fused_on_truth_map"] = MetricsJson(r.fused_metrics);
+  }
+  if (!a.labelled_map_out.empty()) {
+    std::vector<std::pair<std::string, std::vector<uint8_t>>> classes{{"network", r.fused_labels}};
+    if (a.geometric) classes.emplace_back("geometric", std::move(geometric_labels));
+    pipeline::WriteTruthMapWithClasses(a.sources.front(), a.labelled_map_out, classes);
   }
   if (a.json) {
     std::cout << j.dump(2) << "\n";
@@ -87,10 +94,14 @@ int RunSegmentation(const SegmentationArgs& a) {
   std::cout << fmt::format("segmentation: {} scans labelled by {} ({:.1f} ms per scan median, {:.1f} p95)\n",
                            r.scans, job.model_path, r.ms_per_scan_median, r.ms_per_scan_p95);
   std::cout << r.metrics.Format();
-  if (a.geometric) {
+  if (r.fused) {
     std::cout << "\nnetwork labels of every scan fused on " << a.sources.front() << "/truth_map.pcd:\n"
               << r.fused_metrics.Format();
-    std::cout << "\ngeometric segmenter on the same map:\n" << geometric.Format();
+  }
+  if (a.geometric) std::cout << "\ngeometric segmenter on the same map:\n" << geometric.Format();
+  if (!a.labelled_map_out.empty()) {
+    std::cout << "\ntruth map with the classes of each segmenter (fields network" << (a.geometric ? ", geometric" : "")
+              << ") → " << a.labelled_map_out << "\n";
   }
   return 0;
 }
@@ -112,6 +123,9 @@ void AddEvaluateSegmentationCommand(CLI::App* evaluate, int* exit_code) {
   s->add_flag("--map", a->geometric,
               "One simulated source: also score the network's labels of all scans fused on its truth_map.pcd, and "
               "the geometric segmenter on the same map");
+  s->add_option("--write-map", a->labelled_map_out,
+                "With one simulated source: write its truth map (.pcd/.las/.ply) with the fused network class in a "
+                "`network` field (and with --map the geometric segmenter's in `geometric`) beside the true `label`");
   s->add_option("-j,--threads", a->threads, "Network threads")->capture_default_str()->check(CLI::PositiveNumber);
   s->add_flag("--json", a->json, "Print JSON instead of text");
   s->callback([a, exit_code] { *exit_code = RunSegmentation(*a); });

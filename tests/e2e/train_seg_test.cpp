@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "e2e_support.hpp"
+#include "forestinv/core/point_cloud.hpp"
+#include "forestinv/io/cloud_file.hpp"
 #include "forestinv/segment/range_model.hpp"
 
 namespace forestinv::e2e {
@@ -71,6 +73,35 @@ TEST(TrainSegTest, TrainsResumesAndEvaluatesATinyNetwork) {
   EXPECT_GT(json["scans"].get<int>(), 10);
   EXPECT_GT(json["network"]["evaluated_points"].get<int64_t>(), 10000);
   EXPECT_TRUE(json["network"]["miou"].is_number());
+  // The confusion matrix holds every evaluated point.
+  int64_t confused = 0;
+  for (const auto& [truth, row] : json["network"]["confusion"].items()) {
+    for (const auto& [as, count] : row.items()) confused += count.get<int64_t>();
+  }
+  EXPECT_EQ(confused, json["network"]["evaluated_points"].get<int64_t>());
+
+  // The truth map with each segmenter's classes: as many points, and the
+  // network field agrees with the truth exactly as often as its score says.
+  const std::string labelled = dir / "labelled.pcd";
+  r = RunForestinv("evaluate segmentation " + Quote(dir / "sim") + " --model " + Quote(model) + " --map --json" +
+                   " --write-map " + Quote(labelled));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto fused = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  const PointCloud map = io::ReadPointCloud(labelled);
+  EXPECT_EQ(map.size(), io::ReadPointCloud(dir / "sim/truth_map.pcd").size());
+  ASSERT_TRUE(map.HasField("network") && map.HasField("geometric") && map.HasField("label"));
+  const auto& truth = map.Field("label");
+  for (const char* field : {"network", "geometric"}) {
+    const auto& predicted = map.Field(field);
+    size_t agree = 0, scored = 0;  // unlabelled truth is not scored
+    for (size_t i = 0; i < map.size(); ++i) {
+      if (truth[i] == 0) continue;
+      ++scored;
+      agree += truth[i] == predicted[i];
+    }
+    const std::string key = std::string(field) == "network" ? "network_fused_on_truth_map" : "geometric_on_truth_map";
+    EXPECT_NEAR(double(agree) / double(scored), fused[key]["overall_accuracy"].get<double>(), 1e-9) << field;
+  }
 }
 
 TEST(TrainSegTest, BadSourcesAndModelsAreOneLineErrors) {

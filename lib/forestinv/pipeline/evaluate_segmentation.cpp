@@ -86,15 +86,33 @@ SegmentationEvalResult EvaluateNetworkOnScans(const SegmentationEvalJob& job) {
   if (fusion) {
     if (next_map_point != truth_map.size()) throw Error(job.sources[0] + ": truth_map.pcd has more points than the scans");
     r.fused = true;
-    r.fused_metrics = eval::EvaluateSegmentation(truth_map_labels, fusion->Labels(truth_map.xyz, nullptr));
+    r.fused_labels = fusion->Labels(truth_map.xyz, nullptr);
+    r.fused_metrics = eval::EvaluateSegmentation(truth_map_labels, r.fused_labels);
   }
   r.ms_per_scan_median = Quantile(ms, 0.5);
   r.ms_per_scan_p95 = Quantile(ms, 0.95);
   return r;
 }
 
+void WriteTruthMapWithClasses(const std::string& sim_folder, const std::string& path,
+                              const std::vector<std::pair<std::string, std::vector<uint8_t>>>& classes) {
+  const std::string map_path = (std::filesystem::path(sim_folder) / "truth_map.pcd").string();
+  if (!std::filesystem::exists(map_path)) throw Error(sim_folder + ": no truth_map.pcd");
+  PointCloud map = io::ReadPointCloud(map_path);
+  for (const auto& [name, labels] : classes) {
+    if (labels.size() != map.size()) {
+      throw Error(map_path + ": " + std::to_string(map.size()) + " points but " + std::to_string(labels.size()) +
+                  " '" + name + "' classes");
+    }
+    std::vector<double>& field = map.AddField(name, FieldType::kUInt8);
+    field.assign(labels.begin(), labels.end());
+  }
+  io::WritePointCloud(path, map);
+}
+
 eval::SegmentationMetrics EvaluateGeometricOnTruthMap(const std::string& sim_folder,
-                                                      const config::SegmentOptions& options) {
+                                                      const config::SegmentOptions& options,
+                                                      std::vector<uint8_t>* labels_out) {
   const std::string path = (std::filesystem::path(sim_folder) / "truth_map.pcd").string();
   if (!std::filesystem::exists(path)) {
     throw Error(sim_folder + ": no truth_map.pcd to score the geometric segmenter on (simulate with "
@@ -106,8 +124,10 @@ eval::SegmentationMetrics EvaluateGeometricOnTruthMap(const std::string& sim_fol
   map.RemoveField("label");
   map.RemoveField("tree_id");
   segment::SegmentStats stats;
-  const std::vector<uint8_t> labels = segment::SegmentGeometric(map, options, &stats);
-  return eval::EvaluateSegmentation(truth, labels);
+  std::vector<uint8_t> labels = segment::SegmentGeometric(map, options, &stats);
+  eval::SegmentationMetrics metrics = eval::EvaluateSegmentation(truth, labels);
+  if (labels_out) *labels_out = std::move(labels);
+  return metrics;
 }
 
 }  // namespace forestinv::pipeline

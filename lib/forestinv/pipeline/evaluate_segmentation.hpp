@@ -7,6 +7,7 @@
 // baseline the network has to beat.
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "forestinv/config/input_options.hpp"
@@ -35,6 +36,7 @@ struct SegmentationEvalResult {
   // segment stage makes of a survey when the odometry is exact.
   bool fused = false;
   eval::SegmentationMetrics fused_metrics;
+  std::vector<uint8_t> fused_labels;  // per truth-map point
   size_t scans = 0;
   double ms_per_scan_median = 0, ms_per_scan_p95 = 0;
 };
@@ -43,7 +45,15 @@ SegmentationEvalResult EvaluateNetworkOnScans(const SegmentationEvalJob& job);
 
 // The geometric segmenter on a simulated folder's truth_map.pcd against its
 // labels. Throws Error naming the folder when it has no truth map.
+// A simulated folder's truth map written to `path` (PCD, LAS or PLY by
+// extension) with one more u8 field per entry of `classes` (a class per
+// truth-map point) beside its true `label`: where a segmenter goes wrong.
+void WriteTruthMapWithClasses(const std::string& sim_folder, const std::string& path,
+                              const std::vector<std::pair<std::string, std::vector<uint8_t>>>& classes);
+
+// With `labels`, also its class for every truth-map point.
 eval::SegmentationMetrics EvaluateGeometricOnTruthMap(const std::string& sim_folder,
-                                                      const config::SegmentOptions& options);
+                                                      const config::SegmentOptions& options,
+                                                      std::vector<uint8_t>* labels = nullptr);
 
 }  // namespace forestinv::pipeline
