@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/odometry/cube_budget.hpp"
 
 namespace forestinv::odometry {
 namespace {
@@ -192,6 +193,55 @@ TEST(IkdTree, InsertDownsampledKeepsTheMostCentralPointPerVoxel) {
   std::set<uint32_t> kept_tags;
   for (const auto& n : kept) kept_tags.insert(n.tag);
   for (const auto& [key, value] : best) EXPECT_EQ(kept_tags.count(value.second), 1u);
+}
+
+// With a budget of 30 voxels per 2 m cube, a cube stops filling at 30 while
+// the cubes below budget keep every voxel, and a full cube's voxels are still
+// replaced by more central points (a budget on growth, not on refinement).
+TEST(IkdTree, InsertDownsampledWithABudgetStopsFillingFullCubes) {
+  const double voxel = 0.25;
+  IkdTree capped, free;
+  CubeBudget budget(2.0, 30);
+  auto coarse = [](const Eigen::Vector3f& p) {
+    const Eigen::Vector3f v = (p / 2.0f).array().floor();
+    return std::make_tuple(int(v.x()), int(v.y()), int(v.z()));
+  };
+  for (uint32_t batch = 0; batch < 4; ++batch) {
+    const auto points = RandomPoints(3000, 4.0f, 40 + batch);
+    const std::vector<uint32_t> tags(points.size(), batch);
+    capped.InsertDownsampled(points, tags, voxel, [&](const Eigen::Vector3f& p) { return budget.Admit(p); });
+    free.InsertDownsampled(points, tags, voxel);
+  }
+  std::map<std::tuple<int, int, int>, int> in_capped, in_free;
+  for (const auto& n : capped.Points()) ++in_capped[coarse(n.point)];
+  for (const auto& n : free.Points()) ++in_free[coarse(n.point)];
+  int full = 0;
+  for (const auto& [cube, n] : in_free) {
+    EXPECT_EQ(in_capped[cube], std::min(n, 30));
+    full += n > 30;
+  }
+  EXPECT_GT(full, 10);
+  EXPECT_GT(budget.refused(), 0u);
+  EXPECT_EQ(budget.cubes(), in_free.size());
+  // Later batches still replaced points in full cubes.
+  bool replaced = false;
+  for (const auto& n : capped.Points()) replaced = replaced || n.tag > 0;
+  EXPECT_TRUE(replaced);
+}
+
+TEST(CubeBudget, ForgetsOnlyCubesOutsideTheSquare) {
+  CubeBudget budget(1.0, 1);
+  EXPECT_TRUE(budget.Admit({0.5f, 0.5f, 0}));
+  EXPECT_FALSE(budget.Admit({0.6f, 0.4f, 0.2f}));  // same cube, full
+  EXPECT_TRUE(budget.Admit({10.5f, 0.5f, 0}));
+  EXPECT_TRUE(budget.Admit({-3.5f, 0.5f, 0}));
+  budget.ForgetOutsideSquare({0, 0, 0}, 5.0f);  // the cube at x 10 is outside
+  EXPECT_EQ(budget.cubes(), 2u);
+  EXPECT_TRUE(budget.Admit({10.2f, 0.7f, 0}));
+  EXPECT_FALSE(budget.Admit({-3.2f, 0.1f, 0.5f}));
+  CubeBudget none(1.0, 0);
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(none.Admit({0, 0, 0}));
+  EXPECT_FALSE(none.enabled());
 }
 
 // The downsampled insertion's cube index against a brute-force model through

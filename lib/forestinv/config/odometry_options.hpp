@@ -84,6 +84,16 @@ struct OdometryOptions {
   // Map points farther than this from the platform (along x or y) are deleted
   // from the registration map (m); 0 keeps everything.
   double map_radius_m = 0.0;
+  // A budget on the registration map's growth (odometry/cube_budget.hpp): a
+  // cube of map_cube_m admits at most map_cube_points voxels (0 = no budget),
+  // so the map stops growing once the plot is mapped. Off by default: on the
+  // simulated 10-minute paper-birch loop (2026-12-24) 200 kept the
+  // registration map to 3.78 M points instead of 4.78 M, ATE 0.93 cm instead
+  // of 0.87, DBH RMSE 0.40 cm instead of 0.48, but peak memory only 1.84 GB
+  // instead of 1.90: at 5 cm both maps are still filling in (crowns, ground
+  // seen from new angles) after ten loops, and the output map is not budgeted.
+  double map_cube_m = 0.5;
+  int map_cube_points = 0;
   // Voxel size of the output map (m): one point per voxel (see output_keep).
   double output_voxel_m = 0.05;
   // Which point a voxel of the output map keeps: "nearest", the one measured
@@ -224,6 +234,8 @@ struct OdometryOptions {
     v("converge_rotation_deg", converge_rotation_deg, "... and this rotation update (deg)");
     v("map_voxel_m", map_voxel_m, "on-tree voxel downsampling of the registration map (m)");
     v("map_radius_m", map_radius_m, "delete map points farther than this from the platform (m); 0 keeps all");
+    v("map_cube_m", map_cube_m, "side of the cubes the registration map's point budget is counted in (m)");
+    v("map_cube_points", map_cube_points, "most registration-map voxels per map_cube_m cube (0 = no limit)");
     v("output_voxel_m", output_voxel_m, "voxel size of the output map (m)");
     v("output_keep", output_keep, "point each output-map voxel keeps: nearest (to the sensor) | first (seen)");
     v("keyframe_distance_m", keyframe_distance_m, "new keyframe after this distance (m)");

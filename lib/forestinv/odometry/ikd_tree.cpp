@@ -241,6 +241,15 @@ IkdTree::CubeSlot& IkdTree::CubeAt(uint64_t key) {
   }
 }
 
+uint32_t IkdTree::CubeCount(uint64_t key) const {
+  if (cubes_.empty()) return 0;
+  const size_t mask = cubes_.size() - 1;
+  for (size_t s = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - cube_bits_));; s = (s + 1) & mask) {
+    if (cubes_[s].key == key) return cubes_[s].count;
+    if (cubes_[s].key == kNoCube) return 0;
+  }
+}
+
 void IkdTree::AddToCubes(const Eigen::Vector3f& p) {
   uint64_t key = 0;
   if (!CubeKey(p, cube_m_, &key)) {
@@ -276,7 +285,7 @@ void IkdTree::IndexCubes(float cube_m) {
 }
 
 size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& tags,
-                                  double voxel_m) {
+                                  double voxel_m, const std::function<bool(const Eigen::Vector3f&)>& admit_new) {
   if (tags.size() != points.size()) throw Error("ikd-tree: InsertDownsampled needs one tag per point");
   if (!(voxel_m > 0)) throw Error("ikd-tree: voxel size must be > 0");
   const float voxel = static_cast<float>(voxel_m);
@@ -300,12 +309,14 @@ size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, co
       BoxSearch({lo, lo + Eigen::Vector3f::Constant(voxel)}, &in_voxel);
       bool keep = true;
       for (const auto& q : in_voxel) keep = keep && (q.point - centre).squaredNorm() > d_new;
-      if (!keep) continue;
+      if (!keep || (in_voxel.empty() && admit_new && !admit_new(p))) continue;
       for (const auto& q : in_voxel) DeletePoint(q.point);
       root_ = InsertAt(root_, p, tags[i]);
       ++inserted;
       continue;
     }
+    // An empty cube is looked up without taking a slot: a refused point leaves none.
+    if (admit_new && CubeCount(key) == 0 && !admit_new(p)) continue;
     CubeSlot& cube = CubeAt(key);
     if (cube.count == 1 && (cube.point - centre).squaredNorm() <= d_new) continue;
     if (cube.count > 1) {

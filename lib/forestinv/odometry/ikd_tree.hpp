@@ -19,6 +19,7 @@
 // Queries are const and may run in parallel with each other, not with changes.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -81,8 +82,11 @@ class IkdTree {
   // point's cube is floor(p / voxel_m) per axis; an index of the occupied
   // cubes, kept while the cube size stays the same, answers "what does this
   // cube hold" without a box search.)
+  // `admit_new`, when given, is asked before a point fills an empty cube and
+  // the point goes in only when it says yes (a cap on the map's growth); a
+  // point that replaces a cube's point is not asked.
   size_t InsertDownsampled(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& tags,
-                           double voxel_m);
+                           double voxel_m, const std::function<bool(const Eigen::Vector3f&)>& admit_new = {});
   // Deletes every point inside `box`; returns how many were deleted.
   size_t DeleteBox(const IkdBox& box);
 
@@ -168,6 +172,8 @@ class IkdTree {
   static bool CubeKey(const Eigen::Vector3f& p, float cube_m, uint64_t* key);
   // The cube's slot, added (count 0) when absent; may grow the table.
   CubeSlot& CubeAt(uint64_t key);
+  // The points cube `key` holds (0 when it has no slot); never adds a slot.
+  uint32_t CubeCount(uint64_t key) const;
   void IndexCubes(float cube_m);
   void ForgetCubes();
   void AddToCubes(const Eigen::Vector3f& p);

@@ -9,6 +9,7 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/odometry/back_end.hpp"
+#include "forestinv/odometry/cube_budget.hpp"
 #include "forestinv/odometry/deskew.hpp"
 #include "forestinv/odometry/ikd_tree.hpp"
 #include "forestinv/odometry/imu_propagation.hpp"
@@ -63,7 +64,10 @@ class Odometry {
  public:
   Odometry(const config::OdometryOptions& options, const Eigen::Isometry3d& imu_from_lidar, bool lidar_only)
       : o_(options), imu_from_lidar_(imu_from_lidar), lidar_only_(lidar_only), noise_(ImuNoise::FromOptions(options)),
-        init_(options), output_map_(options.output_voxel_m), registration_options_(options) {
+        init_(options),
+        map_budget_(options.map_cube_m, static_cast<uint32_t>(options.map_cube_points)),
+        output_map_(options.output_voxel_m),
+        registration_options_(options) {
     result_.lidar_only = lidar_only;
     // Without the IMU the prediction can be several centimetres off (a bump):
     // registration gets more iterations to get there.
@@ -116,6 +120,7 @@ class Odometry {
     CloseKeyframeCloud();
     result_.init = init_.Result();
     result_.map = output_map_.ToCloud();
+    result_.map_budget_refused = map_budget_.refused();
     result_.front_end_trajectory = result_.trajectory;
     const auto t1 = std::chrono::steady_clock::now();
     if (!lidar_only_) CheckTimeOffset();
@@ -308,7 +313,9 @@ class Odometry {
     // on its own thread (the same maps as one after the other).
     tbb::parallel_invoke(
         [&] {
-          map_.InsertDownsampled(world, std::vector<uint32_t>(world.size(), d.scan_index), o_.map_voxel_m);
+          std::function<bool(const Eigen::Vector3f&)> admit;
+          if (map_budget_.enabled()) admit = [this](const Eigen::Vector3f& p) { return map_budget_.Admit(p); };
+          map_.InsertDownsampled(world, std::vector<uint32_t>(world.size(), d.scan_index), o_.map_voxel_m, admit);
           TrimMap();
         },
         [&] {
@@ -347,6 +354,7 @@ class Odometry {
       map_.DeleteBox(below);
       map_.DeleteBox(above);
     }
+    map_budget_.ForgetOutsideSquare(c, r);
   }
 
   void AddKeyframe(uint32_t scan_index, int64_t stamp_ns, const Eigen::Isometry3d& pose) {
@@ -439,6 +447,7 @@ class Odometry {
   std::deque<Scan> scans_;
   std::vector<Scan> still_scans_;
   IkdTree map_;
+  CubeBudget map_budget_;
   VoxelMap output_map_;
   bool trimmed_once_ = false;
   Eigen::Vector3d last_trim_ = Eigen::Vector3d::Zero();
