@@ -3,8 +3,8 @@
 //
 // The bars are mIoU ≥ 0.85 and trunk IoU ≥ 0.85, and a higher trunk
 // IoU than the geometric segmenter's. The shipped model does not meet them
-// yet (models/README.md has the figures: fused trunk IoU 0.67 against the
-// geometric segmenter's 0.80 on the same map), so this test holds the model
+// yet (models/README.md has the figures: fused trunk IoU 0.773 against the
+// geometric segmenter's 0.800 on the same map), so this test holds the model
 // to what it does reach — a floor that catches a broken model, projection or
 // fusion — and prints the comparison. Scores are per point: single scans as
 // labelled by the network, and the labelled map: every scan's votes fused on
@@ -46,12 +46,16 @@ TEST(RangeSegmenterSurveyTest, ShippedModelOnAHeldOutSurvey) {
   // Votes from many scans beat one scan's view.
   EXPECT_GT(net.fused_metrics.iou[kTrunk], net.metrics.iou[kTrunk]);
   EXPECT_GT(net.fused_metrics.overall_accuracy, net.metrics.overall_accuracy);
-  // Floors of the shipped model (measured: ground 0.883, trunk 0.670,
-  // foliage 0.862, accuracy 0.889; bars: see above).
-  EXPECT_GE(net.fused_metrics.iou[kGround], 0.86);
-  EXPECT_GE(net.fused_metrics.iou[kTrunk], 0.62);
-  EXPECT_GE(net.fused_metrics.iou[kFoliage], 0.84);
-  EXPECT_GE(net.fused_metrics.overall_accuracy, 0.87);
+  // Floors of the shipped model (measured: single scans ground 0.923, trunk
+  // 0.717, accuracy 0.943; fused ground 0.936, trunk 0.773, foliage 0.937,
+  // accuracy 0.955; bars: see above).
+  EXPECT_GE(net.metrics.iou[kGround], 0.90);
+  EXPECT_GE(net.metrics.iou[kTrunk], 0.69);
+  EXPECT_GE(net.metrics.overall_accuracy, 0.93);
+  EXPECT_GE(net.fused_metrics.iou[kGround], 0.91);
+  EXPECT_GE(net.fused_metrics.iou[kTrunk], 0.74);
+  EXPECT_GE(net.fused_metrics.iou[kFoliage], 0.91);
+  EXPECT_GE(net.fused_metrics.overall_accuracy, 0.94);
   // The geometric segmenter is still ahead on trunks: when this fails the
   // model has overtaken it and segment.method auto should switch to it.
   EXPECT_LT(net.fused_metrics.iou[kTrunk], geometric.iou[kTrunk]);

@@ -14,8 +14,8 @@ namespace forestinv::config {
 struct TrainSegOptions {
   // --- What the model is for (stored in it) ---
   std::string sensor = "mid360";  // sensor name recorded in the model; the stage checks it
-  int rows = 32;                  // range image rows
-  int cols = 512;                 // range image columns (multiple of 8)
+  int rows = 48;                  // range image rows
+  int cols = 384;                 // range image columns (multiple of 8)
   double elevation_min_deg = -7.0;  // elevation band of the rows (deg)
   double elevation_max_deg = 52.0;
   bool rows_from_ring = false;    // ring scanners: a row per laser ring
@@ -28,7 +28,7 @@ struct TrainSegOptions {
   double val_fraction = 0.1;   // the last part of each log, held out for validation
 
   // --- Optimiser ---
-  int epochs = 12;
+  int epochs = 24;
   int batch_size = 8;
   double learning_rate = 2e-3;  // AdamW peak rate, after a linear warm-up
   double weight_decay = 1e-4;
@@ -36,14 +36,14 @@ struct TrainSegOptions {
   double aux_weight = 0.4;      // weight of each auxiliary (multi-layer) loss
   // Classes weigh 1/sqrt(4 × their pixel share) in the loss, at most this: a
   // rare class counts, without the network calling everything unsure that class.
-  double max_class_weight = 10.0;
+  double max_class_weight = 3.0;
   // Columns of the random azimuth window each training image is cut to
   // (0 = the whole image): cheaper steps, and a yaw augmentation.
-  int crop_cols = 256;
+  int crop_cols = 192;
   bool flip = true;             // mirror half the crops left-right (y → −y)
   // Each training scan is tilted by a random roll and pitch up to this (deg)
   // before projection: slopes and a rocking platform (0 = never).
-  double tilt_deg = 15.0;
+  double tilt_deg = 20.0;
 
   uint64_t seed = 1;  // initial weights, shuffling, augmentation
   int threads = 0;    // 0 = all cores
