@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <random>
+#include <string>
 
 #include "forestinv/core/error.hpp"
 
@@ -114,6 +118,36 @@ TEST(RangeTrainerTest, LearnsASceneRuleAndResumesExactly) {
   // The trained model labels through the segmenter like the validation did.
   b.SaveModel(dir / "m.pt", {{"test", true}});
   EXPECT_EQ(ReadRangeModelMeta(dir / "m.pt").training["test"], true);
+}
+
+// Class weights are 1/sqrt(4 × pixel share), capped, times the per-class
+// scale; "other" never occurs in these scenes, so it takes the cap.
+TEST(RangeTrainerTest, ClassWeightsFollowTheirSharesCapAndScale) {
+  RangeModelMeta meta = TinyMeta();
+  const auto train = Scenes(6, 3), val = Scenes(2, 4);
+  config::TrainSegOptions options = TinyOptions();
+  options.max_class_weight = 2.5;
+  const RangeNetTrainer plain(options, meta, train, val);
+  options.class_weight_scale = {1, 2, 1, 0.5};
+  const RangeNetTrainer scaled(options, meta, train, val);
+  std::array<double, 4> pixels{};
+  for (const auto& s : train) {
+    for (int8_t t : ProjectTrainingScan(s, meta.spec).target) {
+      if (t >= 0) pixels[t] += 1;
+    }
+  }
+  const double total = pixels[0] + pixels[1] + pixels[2];
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(plain.class_weights()[c], std::min(2.5, 1 / std::sqrt(4 * pixels[c] / total)), 1e-5) << c;
+  }
+  EXPECT_FLOAT_EQ(plain.class_weights()[3], 2.5f);
+  EXPECT_FLOAT_EQ(scaled.class_weights()[0], plain.class_weights()[0]);
+  EXPECT_FLOAT_EQ(scaled.class_weights()[1], 2 * plain.class_weights()[1]);
+  EXPECT_FLOAT_EQ(scaled.class_weights()[3], 1.25f);
+  options.class_weight_scale = {1, 0, 1, 1};
+  std::string why;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("class_weight_scale"), std::string::npos) << why;
 }
 
 TEST(RangeTrainerTest, ACheckpointOfAnotherNetworkIsRefused) {

@@ -28,6 +28,9 @@ bool TrainSegOptions::Check(std::string* why) const {
   if (warmup_steps < 0) return reject("warmup_steps: must be >= 0");
   if (!(aux_weight >= 0) || !std::isfinite(aux_weight)) return reject("aux_weight: must be >= 0");
   if (!(max_class_weight >= 1) || !std::isfinite(max_class_weight)) return reject("max_class_weight: must be >= 1");
+  for (double f : class_weight_scale) {
+    if (!(f > 0) || !std::isfinite(f)) return reject("class_weight_scale: each must be > 0");
+  }
   if (crop_cols != 0 && (crop_cols < 8 || crop_cols % 8 != 0 || crop_cols > cols)) {
     return reject("crop_cols: must be 0 or a multiple of 8 up to cols");
   }

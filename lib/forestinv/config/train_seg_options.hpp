@@ -37,6 +37,9 @@ struct TrainSegOptions {
   // Classes weigh 1/sqrt(4 × their pixel share) in the loss, at most this: a
   // rare class counts, without the network calling everything unsure that class.
   double max_class_weight = 3.0;
+  // Then multiplied by these (ground, trunk, foliage, other): > 1 trades a
+  // class's precision for its recall.
+  std::array<double, 4> class_weight_scale{1, 1, 1, 1};
   // Columns of the random azimuth window each training image is cut to
   // (0 = the whole image): cheaper steps, and a yaw augmentation.
   int crop_cols = 192;
@@ -68,6 +71,7 @@ struct TrainSegOptions {
     v("warmup_steps", warmup_steps, "steps of linear warm-up before the cosine decay");
     v("aux_weight", aux_weight, "weight of each auxiliary decoder loss");
     v("max_class_weight", max_class_weight, "largest loss weight of a rare class (>= 1)");
+    v("class_weight_scale", class_weight_scale, "factors on the class weights (ground, trunk, foliage, other)");
     v("crop_cols", crop_cols, "columns of the random azimuth crop (0 = whole image)");
     v("flip", flip, "mirror half the crops left-right");
     v("tilt_deg", tilt_deg, "largest random roll and pitch of a training scan (deg; 0 = none)");

@@ -110,7 +110,8 @@ struct TrainerState {
     // the loss becoming all trunk; capped for classes that hardly occur.
     for (int c = 0; c < kClasses; ++c) {
       const double f = std::max(count[c] / total, 1e-4);
-      class_weights[c] = static_cast<float>(std::min(options.max_class_weight, 1.0 / std::sqrt(f * kClasses)));
+      class_weights[c] = static_cast<float>(std::min(options.max_class_weight, 1.0 / std::sqrt(f * kClasses)) *
+                                            options.class_weight_scale[c]);
     }
   }
 
