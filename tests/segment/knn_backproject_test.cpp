@@ -42,17 +42,23 @@ TEST(KnnBackProjectTest, HiddenPointsTakeTheLabelOfTheirOwnDepth) {
   EXPECT_NEAR(out.confidence[1], 0.9f, 1e-6);
 }
 
-TEST(KnnBackProjectTest, APointWithNothingNearInRangeTakesTheNearestSurfaceTrustedLess) {
+// Projects `xyz` on an 8 × 64 image, labels only the first point's pixel
+// (class 3, `confidence`) and back-projects.
+PointClasses OnlyTheFirstPixelLabelled(const std::vector<Eigen::Vector3f>& xyz, float confidence) {
   RangeImageSpec spec;
   spec.rows = 8;
   spec.cols = 64;
-  // Three points in one pixel: the labelled winner at 5 m, others 15 m and 35 m behind it.
-  const RangeImage im = ProjectPoints({{5, 0, 0}, {20, 0, 0}, {40, 0, 0}}, {}, {}, spec);
+  const RangeImage im = ProjectPoints(xyz, {}, {}, spec);
   std::vector<int8_t> cls(im.Pixels(), -1);
   std::vector<float> conf(im.Pixels(), 0);
   cls[im.pixel[0]] = 3;
-  conf[im.pixel[0]] = 0.8f;
-  const PointClasses out = BackProject(im, cls, conf, 4, BackProjectOptions{});
+  conf[im.pixel[0]] = confidence;
+  return BackProject(im, cls, conf, 4, BackProjectOptions{});
+}
+
+TEST(KnnBackProjectTest, APointWithNothingNearInRangeTakesTheNearestSurfaceTrustedLess) {
+  // Three points in one pixel: the labelled winner at 5 m, others 15 m and 35 m behind it.
+  const PointClasses out = OnlyTheFirstPixelLabelled({{5, 0, 0}, {20, 0, 0}, {40, 0, 0}}, 0.8f);
   EXPECT_EQ(out.cls[0], 3);
   EXPECT_NEAR(out.confidence[0], 0.8f, 1e-6);
   EXPECT_EQ(out.cls[1], 3);
@@ -61,17 +67,9 @@ TEST(KnnBackProjectTest, APointWithNothingNearInRangeTakesTheNearestSurfaceTrust
 }
 
 TEST(KnnBackProjectTest, APointWithNoLabelledPixelAroundGetsNoLabel) {
-  RangeImageSpec spec;
-  spec.rows = 8;
-  spec.cols = 64;
   // Two points 16 columns apart: only the first one's pixel is labelled.
   const float az = -16.5f * 2 * float(M_PI) / 64;
-  const RangeImage im = ProjectPoints({{5, 0, 0}, {5 * std::cos(az), 5 * std::sin(az), 0}}, {}, {}, spec);
-  std::vector<int8_t> cls(im.Pixels(), -1);
-  std::vector<float> conf(im.Pixels(), 0);
-  cls[im.pixel[0]] = 3;
-  conf[im.pixel[0]] = 1;
-  const PointClasses out = BackProject(im, cls, conf, 4, BackProjectOptions{});
+  const PointClasses out = OnlyTheFirstPixelLabelled({{5, 0, 0}, {5 * std::cos(az), 5 * std::sin(az), 0}}, 1.0f);
   EXPECT_EQ(out.cls[0], 3);
   EXPECT_EQ(out.cls[1], -1);
   EXPECT_EQ(out.confidence[1], 0.0f);
