@@ -3,7 +3,10 @@
 // segmenter on the same points of a simulated survey.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -51,6 +54,18 @@ nlohmann::json MetricsJson(const eval::SegmentationMetrics& m) {
 }
 
 int RunSegmentation(const SegmentationArgs& a) {
+  if (!a.labelled_map_out.empty()) {
+    // Checked before the evaluation's minutes are spent.
+    const std::filesystem::path out(a.labelled_map_out);
+    std::string ext = out.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext != ".pcd" && ext != ".las" && ext != ".ply") {
+      throw Error(a.labelled_map_out + ": --write-map takes a .pcd, .las or .ply file");
+    }
+    const std::filesystem::path dir = out.parent_path().empty() ? "." : out.parent_path();
+    if (!std::filesystem::is_directory(dir)) throw Error(a.labelled_map_out + ": folder " + dir.string() + " does not exist");
+    if (a.sources.size() != 1) throw Error("evaluate segmentation: --write-map takes one simulated source");
+  }
   pipeline::SegmentationEvalJob job;
   job.sources = a.sources;
   job.model_path = a.model;

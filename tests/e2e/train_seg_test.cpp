@@ -117,6 +117,13 @@ TEST(TrainSegTest, BadSourcesAndModelsAreOneLineErrors) {
   r = RunForestinv("train-seg x --out m.pt --set train.cols=100");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("train.cols"));
+  // A labelled map that could not be written is refused before the evaluation runs.
+  r = RunForestinv("evaluate segmentation " + Quote(dir.path().string()) + " --write-map " + Quote(dir / "map.xyz"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("map.xyz: --write-map takes a .pcd, .las or .ply file"));
+  r = RunForestinv("evaluate segmentation " + Quote(dir.path().string()) + " --write-map " + Quote(dir / "no/map.pcd"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("does not exist"));
 }
 
 }  // namespace

@@ -107,7 +107,18 @@ void WriteTruthMapWithClasses(const std::string& sim_folder, const std::string& 
     std::vector<double>& field = map.AddField(name, FieldType::kUInt8);
     field.assign(labels.begin(), labels.end());
   }
-  io::WritePointCloud(path, map);
+  // Through a temporary file of the same extension (it picks the format): a
+  // failed write never leaves half a map under the name asked for.
+  const std::filesystem::path target(path);
+  const std::filesystem::path tmp = target.parent_path() / (target.stem().string() + ".partial" + target.extension().string());
+  try {
+    io::WritePointCloud(tmp.string(), map);
+    std::filesystem::rename(tmp, target);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw;
+  }
 }
 
 eval::SegmentationMetrics EvaluateGeometricOnTruthMap(const std::string& sim_folder,
