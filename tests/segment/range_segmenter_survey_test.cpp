@@ -3,7 +3,7 @@
 //
 // The bars are mIoU ≥ 0.85 and trunk IoU ≥ 0.85, and a higher trunk
 // IoU than the geometric segmenter's. The shipped model does not meet them
-// yet (models/README.md has the figures: fused trunk IoU 0.773 against the
+// yet (models/README.md has the figures: fused trunk IoU 0.776 against the
 // geometric segmenter's 0.800 on the same map), so this test holds the model
 // to what it does reach — a floor that catches a broken model, projection or
 // fusion — and prints the comparison. Scores are per point: single scans as
@@ -46,8 +46,8 @@ TEST(RangeSegmenterSurveyTest, ShippedModelOnAHeldOutSurvey) {
   // Votes from many scans beat one scan's view.
   EXPECT_GT(net.fused_metrics.iou[kTrunk], net.metrics.iou[kTrunk]);
   EXPECT_GT(net.fused_metrics.overall_accuracy, net.metrics.overall_accuracy);
-  // Floors of the shipped model (measured: single scans ground 0.923, trunk
-  // 0.717, accuracy 0.943; fused ground 0.936, trunk 0.773, foliage 0.937,
+  // Floors of the shipped model (measured: single scans ground 0.924, trunk
+  // 0.724, accuracy 0.944; fused ground 0.937, trunk 0.776, foliage 0.938,
   // accuracy 0.955; bars: see above).
   EXPECT_GE(net.metrics.iou[kGround], 0.90);
   EXPECT_GE(net.metrics.iou[kTrunk], 0.69);
