@@ -3,8 +3,6 @@
 // segmenter on the same points of a simulated survey.
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +12,7 @@
 #include "commands.hpp"
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
+#include "forestinv/io/cloud_file.hpp"
 #include "forestinv/pipeline/evaluate_segmentation.hpp"
 #include "forestinv/pipeline/network_labels.hpp"
 
@@ -57,9 +56,7 @@ int RunSegmentation(const SegmentationArgs& a) {
   if (!a.labelled_map_out.empty()) {
     // Checked before the evaluation's minutes are spent.
     const std::filesystem::path out(a.labelled_map_out);
-    std::string ext = out.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext != ".pcd" && ext != ".las" && ext != ".ply") {
+    if (!io::IsPointCloudFile(a.labelled_map_out)) {
       throw Error(a.labelled_map_out + ": --write-map takes a .pcd, .las or .ply file");
     }
     const std::filesystem::path dir = out.parent_path().empty() ? "." : out.parent_path();

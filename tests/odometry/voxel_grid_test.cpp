@@ -56,6 +56,14 @@ TEST(VoxelMap, KeepsTheFirstPointPerVoxelWithItsFields) {
 }
 
 }  // namespace
+TEST(VoxelKey, GivesBackItsVoxel) {
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.2, -0.7, 3.9), Eigen::Vector3d(-1234.5, 987.6, -0.01),
+                                  Eigen::Vector3d(0, 0, 0)}) {
+    const Eigen::Vector3i v = VoxelOfKey(VoxelKey(p, 0.5));
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(v[a], static_cast<int>(std::floor(p[a] / 0.5))) << p.transpose();
+  }
+}
+
 TEST(VoxelMap, MatchesASetOfVoxelKeysWhileItsTableGrows) {
   // 300k random points over ~100k voxels: the table grows several times; the
   // map keeps exactly the first point of every voxel, in arrival order.

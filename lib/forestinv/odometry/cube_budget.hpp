@@ -16,7 +16,8 @@ namespace forestinv::odometry {
 
 class CubeBudget {
  public:
-  // points 0: no budget (Admit always says yes and counts nothing).
+  // points 0: no budget (Admit always says yes and counts nothing). Cubes are
+  // keyed like the output map's voxels (VoxelKey).
   CubeBudget(double cube_m, uint32_t points);
 
   // Whether a point that would fill a new voxel at p may: yes while its cube
@@ -32,10 +33,9 @@ class CubeBudget {
   uint64_t refused() const { return refused_; }
 
  private:
-  static uint64_t Key(int64_t ix, int64_t iy, int64_t iz);
   double cube_m_;
   uint32_t points_;
-  std::unordered_map<uint64_t, uint32_t> count_;
+  std::unordered_map<uint64_t, uint32_t> count_;  // per cube's VoxelKey
   uint64_t refused_ = 0;
 };
 

@@ -19,6 +19,14 @@ uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel_m) {
   return key;
 }
 
+Eigen::Vector3i VoxelOfKey(uint64_t key) {
+  constexpr int64_t kOffset = int64_t{1} << 20;
+  constexpr uint64_t kMask = (uint64_t{1} << 21) - 1;
+  Eigen::Vector3i v;
+  for (int a = 2; a >= 0; --a, key >>= 21) v[a] = static_cast<int>(static_cast<int64_t>(key & kMask) - kOffset);
+  return v;
+}
+
 namespace {
 
 // Sorts (key, index) pairs by key, ties in input order (a stable LSD radix

@@ -13,6 +13,8 @@ namespace forestinv::odometry {
 
 // Packs a voxel's integer coordinates (each within ±2^20 voxels of the origin) into one key.
 uint64_t VoxelKey(const Eigen::Vector3d& p, double voxel_m);
+// The voxel's integer coordinates back from its key: floor(p / voxel_m) per axis.
+Eigen::Vector3i VoxelOfKey(uint64_t key);
 
 // The centroid of each occupied voxel, ordered by voxel key: the result does
 // not depend on hashing, only on the points.
