@@ -45,7 +45,11 @@
 // it: memory latency), the tree's insert/delete/rebuild ~15 %. This bench was
 // not rerun (a fuzzer held the other core).
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
-// prints the error every 10 s and how much of it is a time lag.
+// prints the error every 10 s and how much of it is a time lag;
+// FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s
+// (the datasheet's 200 000 returns ~7.3k points per scan in this forest, the
+// rest is sky; 550 000 returns ~20.6k, the 20k-point scan).
+// peak_rss_mb is the process's peak so far (the 2-thread run follows the 1-thread one).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -55,7 +59,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <string>
+#include <vector>
 
 #include "forestinv/config/sectioned_config.hpp"
 #include "forestinv/io/survey_reader.hpp"
@@ -77,8 +85,11 @@ const std::string& Survey() {
     const std::string out = (fs::temp_directory_path() / ("odometry_lio_bench_" + std::to_string(getpid()))).string();
     const char* duration = std::getenv("FORESTINV_BENCH_DURATION_S");
     const std::string seconds = duration != nullptr ? duration : "30";
-    pipeline::Simulate(config::ResolveSections<config::SimConfig>(pipeline::FindSimPreset("paper-birch-25m"),
-                                                                  {"run.seed=3", "platform.duration_s=" + seconds}),
+    std::vector<std::string> sets = {"run.seed=3", "platform.duration_s=" + seconds};
+    if (const char* rate = std::getenv("FORESTINV_BENCH_POINTS_PER_SECOND")) {
+      sets.push_back(std::string("sensor.points_per_second=") + rate);
+    }
+    pipeline::Simulate(config::ResolveSections<config::SimConfig>(pipeline::FindSimPreset("paper-birch-25m"), sets),
                        out, true);
     return out;
   }();
@@ -179,6 +190,9 @@ void BM_OdometryPaperBirch(benchmark::State& state) {
   state.counters["loops_closed"] = static_cast<double>(result.loops_closed);
   state.counters["loop_candidates"] = static_cast<double>(result.loops.size());
   state.counters["distance_m"] = result.distance_m;
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
 }
 
 BENCHMARK(BM_OdometryPaperBirch)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);

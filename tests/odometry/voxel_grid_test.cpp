@@ -132,4 +132,54 @@ TEST(VoxelMap, WithRangesKeepsTheNearestObservationPerVoxel) {
   }
 }
 
+// Hits against a brute-force count per voxel, and the rarely-hit filter
+// against its definition: a voxel stays when its hits reach the fraction of
+// its most-hit face, edge or corner neighbour.
+TEST(VoxelMap, CountsHitsAndLeavesOutVoxelsFarLessHitThanANeighbour) {
+  const double voxel = 0.1;
+  std::mt19937 rng(5);
+  // A plane z = 0.05 sampled densely with noise: its voxels (z in [0, 0.1))
+  // get most hits; the noise reaches the layers above and below, rarely.
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  VoxelMap map(voxel);
+  std::map<uint64_t, uint32_t> hits;
+  for (uint32_t scan = 0; scan < 10; ++scan) {
+    std::vector<Eigen::Vector3d> points(4000);
+    for (auto& p : points) {
+      p = Eigen::Vector3d(u(rng), u(rng), 0.05 + noise(rng));
+      ++hits[VoxelKey(p, voxel)];
+    }
+    map.Add(points, {}, scan);
+  }
+  ASSERT_EQ(map.size(), hits.size());
+  const PointCloud all = map.ToCloud();
+  for (size_t k = 0; k < map.size(); ++k) ASSERT_EQ(map.hits(k), hits.at(VoxelKey(all.xyz[k], voxel))) << k;
+
+  const double fraction = 0.2;
+  size_t dropped = 0;
+  const PointCloud kept = map.ToCloud(fraction, &dropped);
+  std::set<uint64_t> kept_keys;
+  for (const auto& p : kept.xyz) kept_keys.insert(VoxelKey(p, voxel));
+  size_t expected_dropped = 0, off_plane_kept = 0;
+  for (const auto& [key, n] : hits) {
+    const Eigen::Vector3i v = VoxelOfKey(key);
+    uint32_t most = 0;
+    for (const auto& [other, m] : hits) {
+      const Eigen::Vector3i d = VoxelOfKey(other) - v;
+      if (d.cwiseAbs().maxCoeff() == 1) most = std::max(most, m);
+    }
+    const bool keep = n >= fraction * most;
+    EXPECT_EQ(kept_keys.count(key), keep ? 1u : 0u) << v.transpose();
+    if (!keep) ++expected_dropped;
+    if (keep && v.z() != 0) ++off_plane_kept;
+  }
+  EXPECT_EQ(dropped, expected_dropped);
+  EXPECT_EQ(kept.size() + dropped, map.size());
+  // The plane's 400 voxels stay; of the noise layers above and below (about
+  // 10 % of the points, ~10 hits per voxel against ~90) almost none do.
+  EXPECT_GT(dropped, 350u);
+  EXPECT_LT(off_plane_kept, 20u);
+}
+
 }  // namespace forestinv::odometry

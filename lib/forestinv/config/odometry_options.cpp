@@ -43,6 +43,9 @@ bool OdometryOptions::Check(std::string* why) const {
   if (!Positive(map_voxel_m)) return Reject(why, "map_voxel_m", "> 0");
   if (!(map_radius_m >= 0) || !std::isfinite(map_radius_m)) return Reject(why, "map_radius_m", ">= 0");
   if (!Positive(output_voxel_m)) return Reject(why, "output_voxel_m", "> 0");
+  if (!(output_min_hit_fraction >= 0 && output_min_hit_fraction < 1)) {
+    return Reject(why, "output_min_hit_fraction", "in [0, 1)");
+  }
   if (!Positive(map_cube_m)) return Reject(why, "map_cube_m", "> 0");
   if (map_cube_points < 0) return Reject(why, "map_cube_points", ">= 0");
   if (output_keep != "nearest" && output_keep != "first") {

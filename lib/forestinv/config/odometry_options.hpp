@@ -103,6 +103,15 @@ struct OdometryOptions {
   // seen. DBH on simulated paper-birch-25m (2026-12-22): first RMSE 0.71 cm,
   // bias −0.61, mean relative accuracy 97.4 %; nearest 0.33 / −0.10 / 98.9 %.
   std::string output_keep = "nearest";
+  // The output map leaves out a voxel hit fewer times than this fraction of
+  // the most-hit of its 26 neighbours (0 keeps every voxel): the shell of
+  // range noise either side of a surface, which fills over repeated passes
+  // and fattened stems the longer a survey went on. DBH on simulated surveys
+  // (2026-12-24), 0 -> 0.1: paper-birch-25m 10 min RMSE 0.48 -> 0.24 cm, bias
+  // +0.24 -> -0.04, F1 0.98 -> 1.00; its 3 min 0.30 -> 0.33, bias -0.06 ->
+  // -0.19; VLP-16 transect 0.54 -> 0.40, F1 0.983 -> 0.992; demo-small 0.45
+  // -> 0.61, bias +0.27 -> +0.17. 0.05 and 0.2 did worse on the 10 minutes.
+  double output_min_hit_fraction = 0.1;
 
   // --- Keyframes ---
   double keyframe_distance_m = 1.0;
@@ -238,6 +247,8 @@ struct OdometryOptions {
     v("map_cube_points", map_cube_points, "most registration-map voxels per map_cube_m cube (0 = no limit)");
     v("output_voxel_m", output_voxel_m, "voxel size of the output map (m)");
     v("output_keep", output_keep, "point each output-map voxel keeps: nearest (to the sensor) | first (seen)");
+    v("output_min_hit_fraction", output_min_hit_fraction,
+      "leave out output-map voxels hit fewer times than this fraction of their most-hit neighbour (0 keeps all)");
     v("keyframe_distance_m", keyframe_distance_m, "new keyframe after this distance (m)");
     v("keyframe_angle_deg", keyframe_angle_deg, "... or this rotation (deg)");
     v("loop_closure", loop_closure, "close loops and optimise the keyframe pose graph");

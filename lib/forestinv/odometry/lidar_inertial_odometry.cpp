@@ -119,7 +119,7 @@ class Odometry {
     while (!scans_.empty()) ProcessFront();
     CloseKeyframeCloud();
     result_.init = init_.Result();
-    result_.map = output_map_.ToCloud();
+    result_.map = output_map_.ToCloud(o_.output_min_hit_fraction, &result_.map_rarely_hit_dropped);
     result_.map_budget_refused = map_budget_.refused();
     result_.front_end_trajectory = result_.trajectory;
     const auto t1 = std::chrono::steady_clock::now();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "forestinv/core/error.hpp"
 
@@ -118,9 +119,13 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
       xyz_.push_back(points_world[i]);
       intensity_.push_back(intensity_i);
       scan_index_.push_back(scan_index);
+      hits_.push_back(1);
       if (ranges != nullptr) range_.push_back((*ranges)[i]);
-    } else if (ranges != nullptr && (*ranges)[i] < range_[slot_point_[slot]]) {
-      const uint32_t k = slot_point_[slot];
+      continue;
+    }
+    const uint32_t k = slot_point_[slot];
+    if (hits_[k] < std::numeric_limits<uint32_t>::max()) ++hits_[k];
+    if (ranges != nullptr && (*ranges)[i] < range_[k]) {
       xyz_[k] = points_world[i];
       intensity_[k] = intensity_i;
       scan_index_[k] = scan_index;
@@ -129,13 +134,52 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
   }
 }
 
-PointCloud VoxelMap::ToCloud() const {
+uint32_t VoxelMap::HitsOfKey(uint64_t key) const {
+  const size_t mask = slots_.size() - 1;
+  for (size_t s = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits_));; s = (s + 1) & mask) {
+    if (slots_[s] == key) return hits_[slot_point_[s]];
+    if (slots_[s] == kEmpty) return 0;
+  }
+}
+
+PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped) const {
+  std::vector<uint8_t> keep(xyz_.size(), 1);
+  if (min_hit_fraction > 0) {
+    constexpr int64_t kOffset = int64_t{1} << 20, kMask = (int64_t{1} << 21) - 1;
+    for (size_t k = 0; k < xyz_.size(); ++k) {
+      const Eigen::Vector3i v = VoxelOfKey(VoxelKey(xyz_[k], voxel_m_));
+      uint32_t most = 0;
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dz = -1; dz <= 1; ++dz) {
+            if (dx == 0 && dy == 0 && dz == 0) continue;
+            uint64_t key = 0;
+            bool inside = true;
+            for (const int64_t c : {int64_t{v.x()} + dx, int64_t{v.y()} + dy, int64_t{v.z()} + dz}) {
+              inside = inside && c + kOffset >= 0 && c + kOffset <= kMask;
+              key = (key << 21) | static_cast<uint64_t>((c + kOffset) & kMask);
+            }
+            if (inside) most = std::max(most, HitsOfKey(key));
+          }
+        }
+      }
+      if (static_cast<double>(hits_[k]) < min_hit_fraction * most) keep[k] = 0;
+    }
+  }
   PointCloud cloud;
-  cloud.xyz = xyz_;
   auto& intensity = cloud.AddField("intensity", FieldType::kFloat32);
   auto& scan = cloud.AddField("scan_index", FieldType::kUInt32);
-  intensity.assign(intensity_.begin(), intensity_.end());
-  scan.assign(scan_index_.begin(), scan_index_.end());
+  size_t left_out = 0;
+  for (size_t k = 0; k < xyz_.size(); ++k) {
+    if (!keep[k]) {
+      ++left_out;
+      continue;
+    }
+    cloud.xyz.push_back(xyz_[k]);
+    intensity.push_back(intensity_[k]);
+    scan.push_back(scan_index_[k]);
+  }
+  if (dropped != nullptr) *dropped = left_out;
   return cloud;
 }
 

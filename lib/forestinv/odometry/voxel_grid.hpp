@@ -33,9 +33,16 @@ class VoxelMap {
   void Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
            uint32_t scan_index, const std::vector<float>* ranges = nullptr);
   size_t size() const { return xyz_.size(); }
+  // How many points fell into the voxel of point k (every scan's, the kept
+  // one's included).
+  uint32_t hits(size_t k) const { return hits_[k]; }
   // Points in the order they entered, with fields "intensity" (float32) and
-  // "scan_index" (uint32).
-  PointCloud ToCloud() const;
+  // "scan_index" (uint32). With min_hit_fraction > 0, a voxel hit fewer times
+  // than that fraction of the most-hit voxel among its 26 neighbours is left
+  // out: the thin shell of range noise either side of a surface, which over
+  // repeated passes fills voxels the surface itself does not cross. *dropped
+  // (when given) gets how many were left out.
+  PointCloud ToCloud(double min_hit_fraction = 0, size_t* dropped = nullptr) const;
 
  private:
   // Open addressing over the voxel keys (kEmpty marks a free slot; VoxelKey
@@ -45,6 +52,8 @@ class VoxelMap {
   // The key's slot; *added is true when the key was new (its point index is
   // then to be set).
   size_t InsertKey(uint64_t key, bool* added);
+  // The hits of the voxel with this key (0 when it holds no point).
+  uint32_t HitsOfKey(uint64_t key) const;
   void Grow();
 
   double voxel_m_;
@@ -56,6 +65,7 @@ class VoxelMap {
   std::vector<Eigen::Vector3d> xyz_;
   std::vector<float> intensity_;
   std::vector<uint32_t> scan_index_;
+  std::vector<uint32_t> hits_;
 };
 
 }  // namespace forestinv::odometry

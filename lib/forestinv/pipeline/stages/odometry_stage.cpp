@@ -168,6 +168,7 @@ class OdometryStage : public Stage {
                       {"map_points", r.map.size()},
                       {"registration_map_points", r.diagnostics.empty() ? size_t{0} : r.diagnostics.back().map_points},
                       {"registration_map_refused_points", r.map_budget_refused},
+                      {"map_rarely_hit_voxels_dropped", r.map_rarely_hit_dropped},
                       {"ms_per_scan_median", Percentile(ms, 0.5)},
                       {"ms_per_scan_p95", Percentile(ms, 0.95)},
                       {"ms_per_scan_max", ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())},
