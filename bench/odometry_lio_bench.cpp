@@ -49,6 +49,7 @@
 // FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s
 // (the datasheet's 200 000 returns ~7.3k points per scan in this forest, the
 // rest is sky; 550 000 returns ~20.6k, the 20k-point scan).
+// FORESTINV_BENCH_MAX_REGISTRATION_POINTS=N sets odometry.max_registration_points.
 // peak_rss_mb is the process's peak so far (the 2-thread run follows the 1-thread one).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -162,7 +163,11 @@ void BM_OdometryPaperBirch(benchmark::State& state) {
   for (auto _ : state) {
     auto reader = io::OpenSurvey(survey + "/survey.bag", input);
     const auto t0 = std::chrono::steady_clock::now();
-    result = odometry::RunOdometry(*reader, config::OdometryOptions(), imu_from_lidar);
+    config::OdometryOptions options;
+    if (const char* cap = std::getenv("FORESTINV_BENCH_MAX_REGISTRATION_POINTS")) {
+      options.max_registration_points = std::atoi(cap);
+    }
+    result = odometry::RunOdometry(*reader, options, imu_from_lidar);
     wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   std::vector<double> ms;

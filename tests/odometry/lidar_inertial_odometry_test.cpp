@@ -128,6 +128,30 @@ TEST_F(OdometrySurveyTest, KeyframesAndMap) {
   EXPECT_EQ(*std::max_element(scan.begin(), scan.end()), double(r.trajectory.size() - 1));
 }
 
+// max_registration_points: no scan registers or maps more than the cap, the
+// registration map is smaller, and the trajectory still meets the bar.
+TEST_F(OdometrySurveyTest, ACapOnRegisteredPointsBoundsEachScan) {
+  const config::InputOptions input = SimInput();
+  config::OdometryOptions options;
+  options.max_registration_points = 1500;
+  auto reader = io::OpenSurvey(survey_ + "/survey.bag", input);
+  const OdometryResult capped = RunOdometry(*reader, options, ImuFromLidar(input));
+  size_t at_cap = 0;
+  for (const auto& d : capped.diagnostics) {
+    ASSERT_LE(d.registered_points, 1500u) << d.scan_index;
+    if (d.registered_points == 1500u) ++at_cap;
+  }
+  EXPECT_GT(at_cap, capped.diagnostics.size() / 2);
+  ASSERT_FALSE(result_->diagnostics.empty());
+  EXPECT_LT(capped.diagnostics.back().map_points, result_->diagnostics.back().map_points);
+  const testing::Ate ate = testing::ComputeAte(capped.trajectory, io::ReadTum(survey_ + "/trajectory.tum"));
+  std::printf("capped at 1500 points: ATE RMSE %.2f cm, max %.2f cm, registration map %zu points (uncapped %zu)\n",
+              ate.rmse_m * 100, ate.max_m * 100, capped.diagnostics.back().map_points,
+              result_->diagnostics.back().map_points);
+  EXPECT_LE(ate.rmse_m, 0.02);
+  EXPECT_LE(ate.max_m, 0.10);
+}
+
 TEST_F(OdometrySurveyTest, SameResultOnOneThread) {
   const OdometryResult one = RunOnSurvey(survey_, 1);
   ASSERT_EQ(one.trajectory.size(), result_->trajectory.size());

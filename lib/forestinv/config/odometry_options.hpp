@@ -36,6 +36,14 @@ struct OdometryOptions {
   double max_range_m = 60.0;
   // Voxel size of the scan downsampling before registration (m).
   double scan_voxel_m = 0.2;
+  // At most this many of a scan's voxel centroids, spread evenly over it, are
+  // registered and go into the registration map (0 = all): a dense scan then
+  // costs about as much as a sparse one. Simulated MID360 at 550k points/s
+  // (20.6k points per scan, ~10k centroids; 2026-12-24, 2 threads): all
+  // 20.7 ms per scan median, ATE 0.42 cm; 6000 14.3 ms, 0.45 cm; 4000 10.5 ms,
+  // 0.49 cm. Off by default: on the datasheet-rate survey (~5k centroids)
+  // 4000 made DBH RMSE 0.33 -> 0.42 cm for 12.3 -> 9.1 ms per scan.
+  int max_registration_points = 0;
 
   // --- Scan-to-map registration (iterated error-state Kalman filter) ---
   // Map neighbours per point for the local plane (FAST-LIO2 uses 5; four
@@ -231,6 +239,8 @@ struct OdometryOptions {
     v("min_range_m", min_range_m, "points nearer than this are not registered (m)");
     v("max_range_m", max_range_m, "points farther than this are not registered (m)");
     v("scan_voxel_m", scan_voxel_m, "voxel size of the scan downsampling for registration (m)");
+    v("max_registration_points", max_registration_points,
+      "register and map at most this many of a scan's voxel centroids, spread evenly (0 = all)");
     v("plane_neighbours", plane_neighbours, "map neighbours per point for its local plane");
     v("plane_max_neighbour_distance_m", plane_max_neighbour_distance_m,
       "use a plane only when its farthest neighbour is within this (m)");

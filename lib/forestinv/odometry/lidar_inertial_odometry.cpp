@@ -40,6 +40,29 @@ bool VoxelHasMoreCentralNeighbour(const Eigen::Vector3f& p, const MapNeighbours&
   return false;
 }
 
+// With at most `most` points wanted (0: all), moves an evenly spaced subset of
+// *points (every size/most-th, in their order) to the front, the others after
+// it in their order; returns the subset's size.
+size_t EvenSubsetFirst(std::vector<Eigen::Vector3d>* points, size_t most) {
+  const size_t n = points->size();
+  if (most == 0 || n <= most) return n;
+  std::vector<Eigen::Vector3d> front, back;
+  front.reserve(most);
+  back.reserve(n - most);
+  for (size_t i = 0, taken = 0; i < n; ++i) {
+    // Point i is taken when it starts a new one of `most` equal strides.
+    if (taken < most && i * most >= taken * n) {
+      front.push_back((*points)[i]);
+      ++taken;
+    } else {
+      back.push_back((*points)[i]);
+    }
+  }
+  front.insert(front.end(), back.begin(), back.end());
+  *points = std::move(front);
+  return most;
+}
+
 Eigen::Isometry3d Pose(const NavState& x) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = x.world_from_body;
@@ -291,11 +314,13 @@ class Odometry {
       kept_range.push_back(static_cast<float>(range));
       if (intensity != nullptr) kept_intensity.push_back(intensity->values[i]);
     }
-    const std::vector<Eigen::Vector3d> sparse = VoxelCentroids(kept, o_.scan_voxel_m);
-    d.registered_points = sparse.size();
+    std::vector<Eigen::Vector3d> sparse = VoxelCentroids(kept, o_.scan_voxel_m);
+    const size_t registered = EvenSubsetFirst(&sparse, static_cast<size_t>(o_.max_registration_points));
+    d.registered_points = registered;
     MapNeighbours nearest;
     if (!still && map_.size() > 0) {
-      const RegistrationResult r = RegisterScan(sparse, map_, registration_options_, &x_, &p_, &nearest);
+      const std::vector<Eigen::Vector3d> subset(sparse.begin(), sparse.begin() + static_cast<std::ptrdiff_t>(registered));
+      const RegistrationResult r = RegisterScan(subset, map_, registration_options_, &x_, &p_, &nearest);
       d.inliers = r.num_inliers;
       d.rms_residual_m = r.rms_residual_m;
       d.degeneracy = r.degeneracy;
@@ -305,7 +330,10 @@ class Odometry {
     const Eigen::Isometry3d world_from_body = Pose(x_);
     std::vector<Eigen::Vector3f> world;
     world.reserve(sparse.size());
-    for (size_t i = 0; i < sparse.size(); ++i) {
+    // With max_registration_points, only the registered subset goes into the
+    // map as well: inserting the rest cost as much as registering them, and
+    // a dense scanner's subset alone maps as densely as a sparser scanner.
+    for (size_t i = 0; i < registered; ++i) {
       const Eigen::Vector3f p = (world_from_body * sparse[i]).cast<float>();
       if (!VoxelHasMoreCentralNeighbour(p, nearest, i, o_.map_voxel_m)) world.push_back(p);
     }

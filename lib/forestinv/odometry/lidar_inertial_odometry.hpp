@@ -31,7 +31,7 @@ struct ScanDiagnostics {
   uint32_t scan_index = 0;  // among the scans processed
   int64_t stamp_ns = 0;     // end of the sweep: the pose's time
   size_t raw_points = 0;
-  size_t registered_points = 0;  // after range cut and voxel downsampling
+  size_t registered_points = 0;  // after range cut, voxel downsampling and max_registration_points
   size_t inliers = 0;            // matched to a map plane
   double rms_residual_m = 0;
   double degeneracy = 0;  // smallest eigenvalue of the pose information (see RegistrationResult)
