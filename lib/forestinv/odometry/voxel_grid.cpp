@@ -1,5 +1,7 @@
 #include "forestinv/odometry/voxel_grid.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -119,52 +121,64 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
       xyz_.push_back(points_world[i]);
       intensity_.push_back(intensity_i);
       scan_index_.push_back(scan_index);
-      hits_.push_back(1);
-      if (ranges != nullptr) range_.push_back((*ranges)[i]);
+      obs_.push_back({ranges != nullptr ? (*ranges)[i] : 0.0f, 1});
       continue;
     }
     const uint32_t k = slot_point_[slot];
-    if (hits_[k] < std::numeric_limits<uint32_t>::max()) ++hits_[k];
-    if (ranges != nullptr && (*ranges)[i] < range_[k]) {
+    Observations& o = obs_[k];
+    if (o.hits < std::numeric_limits<uint32_t>::max()) ++o.hits;
+    if (ranges != nullptr && (*ranges)[i] < o.range) {
       xyz_[k] = points_world[i];
       intensity_[k] = intensity_i;
       scan_index_[k] = scan_index;
-      range_[k] = (*ranges)[i];
+      o.range = (*ranges)[i];
     }
-  }
-}
-
-uint32_t VoxelMap::HitsOfKey(uint64_t key) const {
-  const size_t mask = slots_.size() - 1;
-  for (size_t s = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits_));; s = (s + 1) & mask) {
-    if (slots_[s] == key) return hits_[slot_point_[s]];
-    if (slots_[s] == kEmpty) return 0;
   }
 }
 
 PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped) const {
   std::vector<uint8_t> keep(xyz_.size(), 1);
   if (min_hit_fraction > 0) {
-    constexpr int64_t kOffset = int64_t{1} << 20, kMask = (int64_t{1} << 21) - 1;
-    for (size_t k = 0; k < xyz_.size(); ++k) {
-      const Eigen::Vector3i v = VoxelOfKey(VoxelKey(xyz_[k], voxel_m_));
-      uint32_t most = 0;
+    // The voxels sorted by key (x, then y, then z): for one (dx, dy) the keys
+    // of the neighbours at dz = -1..1 are a run of the sorted keys that moves
+    // forward as the voxel does, so nine forward walks over the sorted array
+    // find every neighbour (a hash lookup per neighbour was 26 cache misses).
+    const size_t n = xyz_.size();
+    std::vector<std::pair<uint64_t, uint32_t>> sorted(n);
+    for (size_t k = 0; k < n; ++k) sorted[k] = {VoxelKey(xyz_[k], voxel_m_), static_cast<uint32_t>(k)};
+    RadixSortByKey(&sorted);
+    constexpr uint64_t kY = uint64_t{1} << 21, kX = uint64_t{1} << 42;
+    // Read-only walks over chunks: the same result on any thread count.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
+      std::vector<uint32_t> most(r.size(), 0);
       for (int dx = -1; dx <= 1; ++dx) {
         for (int dy = -1; dy <= 1; ++dy) {
-          for (int dz = -1; dz <= 1; ++dz) {
-            if (dx == 0 && dy == 0 && dz == 0) continue;
-            uint64_t key = 0;
-            bool inside = true;
-            for (const int64_t c : {int64_t{v.x()} + dx, int64_t{v.y()} + dy, int64_t{v.z()} + dz}) {
-              inside = inside && c + kOffset >= 0 && c + kOffset <= kMask;
-              key = (key << 21) | static_cast<uint64_t>((c + kOffset) & kMask);
+          const uint64_t offset = static_cast<uint64_t>(dx) * kX + static_cast<uint64_t>(dy) * kY;  // mod 2^64
+          const auto lowest = [&](size_t i) { return sorted[i].first + offset - 1; };
+          size_t j = static_cast<size_t>(
+              std::lower_bound(sorted.begin(), sorted.end(), lowest(r.begin()),
+                               [](const std::pair<uint64_t, uint32_t>& e, uint64_t key) { return e.first < key; }) -
+              sorted.begin());
+          for (size_t i = r.begin(); i != r.end(); ++i) {
+            // Beyond the packing's x range there is no neighbour (and the key would wrap).
+            const int64_t x = static_cast<int64_t>(sorted[i].first >> 42) + dx;
+            if (x < 0 || x >= (int64_t{1} << 21)) continue;
+            const uint64_t lo = lowest(i), hi = lo + 2;
+            while (j < n && sorted[j].first < lo) ++j;
+            const Eigen::Vector3i v = VoxelOfKey(sorted[i].first);
+            for (size_t m = j; m < n && sorted[m].first <= hi; ++m) {
+              // A run can cross a packing edge (z wrapping into y): only true neighbours count.
+              if (m == i || ((VoxelOfKey(sorted[m].first) - v).cwiseAbs().maxCoeff() > 1)) continue;
+              most[i - r.begin()] = std::max(most[i - r.begin()], obs_[sorted[m].second].hits);
             }
-            if (inside) most = std::max(most, HitsOfKey(key));
           }
         }
       }
-      if (static_cast<double>(hits_[k]) < min_hit_fraction * most) keep[k] = 0;
-    }
+      for (size_t i = r.begin(); i != r.end(); ++i) {
+        const uint32_t k = sorted[i].second;
+        if (static_cast<double>(obs_[k].hits) < min_hit_fraction * most[i - r.begin()]) keep[k] = 0;
+      }
+    });
   }
   PointCloud cloud;
   auto& intensity = cloud.AddField("intensity", FieldType::kFloat32);

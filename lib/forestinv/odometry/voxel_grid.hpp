@@ -35,7 +35,7 @@ class VoxelMap {
   size_t size() const { return xyz_.size(); }
   // How many points fell into the voxel of point k (every scan's, the kept
   // one's included).
-  uint32_t hits(size_t k) const { return hits_[k]; }
+  uint32_t hits(size_t k) const { return obs_[k].hits; }
   // Points in the order they entered, with fields "intensity" (float32) and
   // "scan_index" (uint32). With min_hit_fraction > 0, a voxel hit fewer times
   // than that fraction of the most-hit voxel among its 26 neighbours is left
@@ -52,8 +52,6 @@ class VoxelMap {
   // The key's slot; *added is true when the key was new (its point index is
   // then to be set).
   size_t InsertKey(uint64_t key, bool* added);
-  // The hits of the voxel with this key (0 when it holds no point).
-  uint32_t HitsOfKey(uint64_t key) const;
   void Grow();
 
   double voxel_m_;
@@ -61,11 +59,16 @@ class VoxelMap {
   std::vector<uint64_t> slots_;
   std::vector<uint32_t> slot_point_;  // per slot: index into xyz_ of its voxel's point
   size_t used_ = 0;
-  std::vector<float> range_;  // per point: distance from the sensor when measured (with ranges only)
+  // Per point, together (one cache line per update): its distance from the
+  // sensor when measured (with ranges; else 0) and its voxel's hits.
+  struct Observations {
+    float range = 0;
+    uint32_t hits = 1;
+  };
+  std::vector<Observations> obs_;
   std::vector<Eigen::Vector3d> xyz_;
   std::vector<float> intensity_;
   std::vector<uint32_t> scan_index_;
-  std::vector<uint32_t> hits_;
 };
 
 }  // namespace forestinv::odometry
