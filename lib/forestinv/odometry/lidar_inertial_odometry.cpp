@@ -142,7 +142,12 @@ class Odometry {
     while (!scans_.empty()) ProcessFront();
     CloseKeyframeCloud();
     result_.init = init_.Result();
+    // The registration map is done with (the back-end registers keyframe
+    // clouds): freed before the output map is copied out, which lowers the
+    // stage's peak memory by the tree's size.
+    map_ = IkdTree();
     result_.map = output_map_.ToCloud(o_.output_min_hit_fraction, &result_.map_rarely_hit_dropped);
+    output_map_ = VoxelMap(o_.output_voxel_m);
     result_.map_budget_refused = map_budget_.refused();
     result_.front_end_trajectory = result_.trajectory;
     const auto t1 = std::chrono::steady_clock::now();
