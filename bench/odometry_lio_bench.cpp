@@ -44,6 +44,10 @@
 // way). One thread, share of CPU: kNN 53 % (a node's first load is half of
 // it: memory latency), the tree's insert/delete/rebuild ~15 %. This bench was
 // not rerun (a fuzzer held the other core).
+// 2026-12-24, a 60 s survey at FORESTINV_BENCH_POINTS_PER_SECOND=550000 (20.6k points per scan,
+// ~10k voxel centroids), quiet machine: all centroids 33.6 / 20.7 ms per scan median on 1 / 2
+// threads, ATE 0.42 cm, 2.0× / 2.9× real time; FORESTINV_BENCH_MAX_REGISTRATION_POINTS=4000
+// 18.0 / 9.7 ms, ATE 0.49 cm, 3.4× / 4.9×, and with the read-ahead thread 9.9 ms, 6.2×, peak 0.59 GB.
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag;
 // FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s
