@@ -44,27 +44,16 @@ bool VoxelHasMoreCentralNeighbour(const Eigen::Vector3f& p, const MapNeighbours&
   return false;
 }
 
-// With at most `most` points wanted (0: all), moves an evenly spaced subset of
-// *points (every size/most-th, in their order) to the front, the others after
-// it in their order; returns the subset's size.
-size_t EvenSubsetFirst(std::vector<Eigen::Vector3d>* points, size_t most) {
-  const size_t n = points->size();
-  if (most == 0 || n <= most) return n;
-  std::vector<Eigen::Vector3d> front, back;
-  front.reserve(most);
-  back.reserve(n - most);
-  for (size_t i = 0, taken = 0; i < n; ++i) {
-    // Point i is taken when it starts a new one of `most` equal strides.
-    if (taken < most && i * most >= taken * n) {
-      front.push_back((*points)[i]);
-      ++taken;
-    } else {
-      back.push_back((*points)[i]);
-    }
-  }
-  front.insert(front.end(), back.begin(), back.end());
-  *points = std::move(front);
-  return most;
+// At most `most` of `points` (0: all), evenly spaced (every size/most-th, in
+// their order): `points` itself when it has no more, else *subset, filled.
+const std::vector<Eigen::Vector3d>& EvenSubset(const std::vector<Eigen::Vector3d>& points, size_t most,
+                                               std::vector<Eigen::Vector3d>* subset) {
+  const size_t n = points.size();
+  if (most == 0 || n <= most) return points;
+  subset->resize(most);
+  // Point i*n/most starts the i-th of `most` equal strides.
+  for (size_t i = 0; i < most; ++i) (*subset)[i] = points[(i * n + most - 1) / most];
+  return *subset;
 }
 
 Eigen::Isometry3d Pose(const NavState& x) {
@@ -323,13 +312,17 @@ class Odometry {
       kept_range.push_back(static_cast<float>(range));
       if (intensity != nullptr) kept_intensity.push_back(intensity->values[i]);
     }
-    std::vector<Eigen::Vector3d> sparse = VoxelCentroids(kept, o_.scan_voxel_m);
-    const size_t registered = EvenSubsetFirst(&sparse, static_cast<size_t>(o_.max_registration_points));
-    d.registered_points = registered;
+    const std::vector<Eigen::Vector3d> sparse = VoxelCentroids(kept, o_.scan_voxel_m);
+    // With max_registration_points, only this subset is registered and goes
+    // into the map: inserting the rest cost as much as registering them, and
+    // a dense scanner's subset alone maps as densely as a sparser scanner.
+    std::vector<Eigen::Vector3d> subset;
+    const std::vector<Eigen::Vector3d>& registered =
+        EvenSubset(sparse, static_cast<size_t>(o_.max_registration_points), &subset);
+    d.registered_points = registered.size();
     MapNeighbours nearest;
     if (!still && map_.size() > 0) {
-      const std::vector<Eigen::Vector3d> subset(sparse.begin(), sparse.begin() + static_cast<std::ptrdiff_t>(registered));
-      const RegistrationResult r = RegisterScan(subset, map_, registration_options_, &x_, &p_, &nearest);
+      const RegistrationResult r = RegisterScan(registered, map_, registration_options_, &x_, &p_, &nearest);
       d.inliers = r.num_inliers;
       d.rms_residual_m = r.rms_residual_m;
       d.degeneracy = r.degeneracy;
@@ -338,12 +331,9 @@ class Odometry {
     }
     const Eigen::Isometry3d world_from_body = Pose(x_);
     std::vector<Eigen::Vector3f> world;
-    world.reserve(sparse.size());
-    // With max_registration_points, only the registered subset goes into the
-    // map as well: inserting the rest cost as much as registering them, and
-    // a dense scanner's subset alone maps as densely as a sparser scanner.
-    for (size_t i = 0; i < registered; ++i) {
-      const Eigen::Vector3f p = (world_from_body * sparse[i]).cast<float>();
+    world.reserve(registered.size());
+    for (size_t i = 0; i < registered.size(); ++i) {
+      const Eigen::Vector3f p = (world_from_body * registered[i]).cast<float>();
       if (!VoxelHasMoreCentralNeighbour(p, nearest, i, o_.map_voxel_m)) world.push_back(p);
     }
     // The registration map and the output map are independent: each is filled

@@ -58,8 +58,8 @@ struct OdometryResult {
   // voxel, with "intensity" and "scan_index".
   PointCloud map;
   size_t scans_before_init = 0;  // scans skipped while the IMU initialised
-  uint64_t map_budget_refused = 0;
-  size_t map_rarely_hit_dropped = 0;  // output-map voxels left out (output_min_hit_fraction)  // points kept out of a full cube of the registration map (map_cube_points)
+  uint64_t map_budget_refused = 0;  // points kept out of a full cube of the registration map (map_cube_points)
+  size_t map_rarely_hit_dropped = 0;  // output-map voxels left out (output_min_hit_fraction)
   double distance_m = 0;         // path length of the trajectory
   bool lidar_only = false;       // the log had no IMU: constant-velocity prediction
 

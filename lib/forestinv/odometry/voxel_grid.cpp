@@ -136,53 +136,60 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
   }
 }
 
-PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped) const {
-  std::vector<uint8_t> keep(xyz_.size(), 1);
-  if (min_hit_fraction > 0) {
-    // The voxels sorted by key (x, then y, then z): for one (dx, dy) the keys
-    // of the neighbours at dz = -1..1 are a run of the sorted keys that moves
-    // forward as the voxel does, so nine forward walks over the sorted array
-    // find every neighbour (a hash lookup per neighbour was 26 cache misses).
-    const size_t n = xyz_.size();
-    std::vector<std::pair<uint64_t, uint32_t>> sorted(n);
-    for (size_t k = 0; k < n; ++k) sorted[k] = {VoxelKey(xyz_[k], voxel_m_), static_cast<uint32_t>(k)};
-    RadixSortByKey(&sorted);
-    constexpr uint64_t kY = uint64_t{1} << 21, kX = uint64_t{1} << 42;
-    // Read-only walks over chunks: the same result on any thread count.
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
-      std::vector<uint32_t> most(r.size(), 0);
-      for (int dx = -1; dx <= 1; ++dx) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          const uint64_t offset = static_cast<uint64_t>(dx) * kX + static_cast<uint64_t>(dy) * kY;  // mod 2^64
-          const auto lowest = [&](size_t i) { return sorted[i].first + offset - 1; };
-          size_t j = static_cast<size_t>(
-              std::lower_bound(sorted.begin(), sorted.end(), lowest(r.begin()),
-                               [](const std::pair<uint64_t, uint32_t>& e, uint64_t key) { return e.first < key; }) -
-              sorted.begin());
-          for (size_t i = r.begin(); i != r.end(); ++i) {
-            // Beyond the packing's x range there is no neighbour (and the key would wrap).
-            const int64_t x = static_cast<int64_t>(sorted[i].first >> 42) + dx;
-            if (x < 0 || x >= (int64_t{1} << 21)) continue;
-            const uint64_t lo = lowest(i), hi = lo + 2;
-            while (j < n && sorted[j].first < lo) ++j;
-            const Eigen::Vector3i v = VoxelOfKey(sorted[i].first);
-            for (size_t m = j; m < n && sorted[m].first <= hi; ++m) {
-              // A run can cross a packing edge (z wrapping into y): only true neighbours count.
-              if (m == i || ((VoxelOfKey(sorted[m].first) - v).cwiseAbs().maxCoeff() > 1)) continue;
-              most[i - r.begin()] = std::max(most[i - r.begin()], obs_[sorted[m].second].hits);
-            }
+std::vector<uint32_t> VoxelMap::MostHitNeighbourHits() const {
+  // The voxels sorted by key (x, then y, then z): for one (dx, dy) the keys
+  // of the neighbours at dz = -1..1 are a run of the sorted keys that moves
+  // forward as the voxel does, so nine forward walks over the sorted array
+  // find every neighbour (a hash lookup per neighbour was 26 cache misses).
+  const size_t n = xyz_.size();
+  std::vector<std::pair<uint64_t, uint32_t>> sorted(n);
+  for (size_t k = 0; k < n; ++k) sorted[k] = {VoxelKey(xyz_[k], voxel_m_), static_cast<uint32_t>(k)};
+  RadixSortByKey(&sorted);
+  constexpr uint64_t kY = uint64_t{1} << 21, kX = uint64_t{1} << 42;
+  std::vector<uint32_t> most(n, 0);  // per point
+  // Read-only walks over chunks, each writing its own points: the same result on any thread count.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        const uint64_t offset = static_cast<uint64_t>(dx) * kX + static_cast<uint64_t>(dy) * kY;  // mod 2^64
+        const auto lowest = [&](size_t i) { return sorted[i].first + offset - 1; };
+        size_t j = static_cast<size_t>(
+            std::lower_bound(sorted.begin(), sorted.end(), lowest(r.begin()),
+                             [](const std::pair<uint64_t, uint32_t>& e, uint64_t key) { return e.first < key; }) -
+            sorted.begin());
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          // Beyond the packing's x range there is no neighbour (and the key would wrap).
+          const int64_t x = static_cast<int64_t>(sorted[i].first >> 42) + dx;
+          if (x < 0 || x >= (int64_t{1} << 21)) continue;
+          const uint64_t lo = lowest(i), hi = lo + 2;
+          while (j < n && sorted[j].first < lo) ++j;
+          const Eigen::Vector3i v = VoxelOfKey(sorted[i].first);
+          uint32_t& best = most[sorted[i].second];
+          for (size_t m = j; m < n && sorted[m].first <= hi; ++m) {
+            // A run can cross a packing edge (z wrapping into y): only true neighbours count.
+            if (m == i || (VoxelOfKey(sorted[m].first) - v).cwiseAbs().maxCoeff() > 1) continue;
+            best = std::max(best, obs_[sorted[m].second].hits);
           }
         }
       }
-      for (size_t i = r.begin(); i != r.end(); ++i) {
-        const uint32_t k = sorted[i].second;
-        if (static_cast<double>(obs_[k].hits) < min_hit_fraction * most[i - r.begin()]) keep[k] = 0;
-      }
-    });
+    }
+  });
+  return most;
+}
+
+PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped) const {
+  std::vector<uint8_t> keep(xyz_.size(), 1);
+  if (min_hit_fraction > 0) {
+    const std::vector<uint32_t> most = MostHitNeighbourHits();
+    for (size_t k = 0; k < xyz_.size(); ++k) keep[k] = obs_[k].hits >= min_hit_fraction * most[k];
   }
   PointCloud cloud;
   auto& intensity = cloud.AddField("intensity", FieldType::kFloat32);
   auto& scan = cloud.AddField("scan_index", FieldType::kUInt32);
+  const size_t kept = static_cast<size_t>(std::count(keep.begin(), keep.end(), uint8_t{1}));
+  cloud.xyz.reserve(kept);
+  intensity.reserve(kept);
+  scan.reserve(kept);
   size_t left_out = 0;
   for (size_t k = 0; k < xyz_.size(); ++k) {
     if (!keep[k]) {

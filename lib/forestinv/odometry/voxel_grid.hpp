@@ -52,6 +52,8 @@ class VoxelMap {
   // The key's slot; *added is true when the key was new (its point index is
   // then to be set).
   size_t InsertKey(uint64_t key, bool* added);
+  // Per point, the hits of the most-hit of its voxel's 26 neighbours (0 when none is occupied).
+  std::vector<uint32_t> MostHitNeighbourHits() const;
   void Grow();
 
   double voxel_m_;
