@@ -89,13 +89,17 @@ int RunSegmentation(const SegmentationArgs& a) {
                       {"network", MetricsJson(r.metrics)}};
   eval::SegmentationMetrics geometric;
   std::vector<uint8_t> geometric_labels;
-  if (r.fused) j["network_fused_on_truth_map"] = MetricsJson(r.fused_metrics);
+  if (r.fused) {
+    j["network_fused_on_truth_map"] = MetricsJson(r.fused_metrics);
+    j["network_refined_on_truth_map"] = MetricsJson(r.refined_metrics);
+  }
   if (a.geometric) {
     geometric = pipeline::EvaluateGeometricOnTruthMap(a.sources.front(), config::SegmentOptions{}, &geometric_labels);
     j["geometric_on_truth_map"] = MetricsJson(geometric);
   }
   if (!a.labelled_map_out.empty()) {
-    std::vector<std::pair<std::string, std::vector<uint8_t>>> classes{{"network", r.fused_labels}};
+    std::vector<std::pair<std::string, std::vector<uint8_t>>> classes{{"network", r.fused_labels},
+                                                                      {"refined", r.refined_labels}};
     if (a.geometric) classes.emplace_back("geometric", std::move(geometric_labels));
     pipeline::WriteTruthMapWithClasses(a.sources.front(), a.labelled_map_out, classes);
   }
@@ -109,10 +113,13 @@ int RunSegmentation(const SegmentationArgs& a) {
   if (r.fused) {
     std::cout << "\nnetwork labels of every scan fused on " << a.sources.front() << "/truth_map.pcd:\n"
               << r.fused_metrics.Format();
+    std::cout << "\nthe fused labels refined with the map's geometry (trunk confirmed by the geometric segmenter, "
+                 "stems tracked into the crown), as the segment stage does:\n"
+              << r.refined_metrics.Format();
   }
   if (a.geometric) std::cout << "\ngeometric segmenter on the same map:\n" << geometric.Format();
   if (!a.labelled_map_out.empty()) {
-    std::cout << "\ntruth map with the classes of each segmenter (fields network" << (a.geometric ? ", geometric" : "")
+    std::cout << "\ntruth map with the classes of each segmenter (fields network, refined" << (a.geometric ? ", geometric" : "")
               << ") → " << a.labelled_map_out << "\n";
   }
   return 0;
@@ -133,11 +140,12 @@ void AddEvaluateSegmentationCommand(CLI::App* evaluate, int* exit_code) {
   s->add_option("--lidar-topic", a->lidar_topic, "PointCloud2 topic of the survey logs");
   s->add_option("--kitti-classes", a->kitti_classes, "SemanticKITTI label ids to classes: \"id:class,...\"");
   s->add_flag("--map", a->geometric,
-              "One simulated source: also score the network's labels of all scans fused on its truth_map.pcd, and "
-              "the geometric segmenter on the same map");
+              "One simulated source: also score the network's labels of all scans fused on its truth_map.pcd (as "
+              "fused, and refined with the map's geometry as the segment stage does), and the geometric segmenter "
+              "on the same map");
   s->add_option("--write-map", a->labelled_map_out,
                 "With one simulated source: write its truth map (.pcd/.las/.ply) with the fused network class in a "
-                "`network` field (and with --map the geometric segmenter's in `geometric`) beside the true `label`");
+                "`network` field, refined with the map's geometry in `refined` (and with --map the geometric segmenter's in `geometric`) beside the true `label`");
   s->add_option("-j,--threads", a->threads, "Network threads")->capture_default_str()->check(CLI::PositiveNumber);
   s->add_flag("--json", a->json, "Print JSON instead of text");
   s->callback([a, exit_code] { *exit_code = RunSegmentation(*a); });

@@ -42,15 +42,15 @@ const Survey kSurveys[] = {
     {"DemoSmall", "demo-small",
      {"scene.margin_m=4", "platform.duration_s=12", "platform.still_start_s=1", "sensor.points_per_second=60000",
       "run.threads=2"},
-     {0.95, 0.88, 0.92, 0.03}},
+     {0.95, 0.93, 0.92, 0.03}},
     {"Slope20Deg", "slope-20deg",
      {"scene.plot_size_x_m=16", "scene.plot_size_y_m=16", "scene.margin_m=4", "platform.duration_s=12",
       "platform.still_start_s=1", "sensor.points_per_second=60000", "run.threads=2"},
-     {0.95, 0.85, 0.91, 0.035}},
+     {0.95, 0.90, 0.91, 0.035}},
     {"DenseConiferUnderstory", "dense-conifer-understory",
      {"scene.plot_size_x_m=16", "scene.plot_size_y_m=16", "scene.margin_m=4", "platform.duration_s=12",
       "platform.still_start_s=1", "sensor.points_per_second=60000", "run.threads=2"},
-     {0.90, 0.91, 0.90, 0.03}},
+     {0.90, 0.93, 0.90, 0.03}},
 };
 
 struct SurveyData {
@@ -133,6 +133,19 @@ TEST_P(GeometricSegmenterSurveyTest, IoUAgainstTruth) {
   EXPECT_GE(miou3, b.miou3);
   EXPECT_LE(rms, b.ground_rms_m);
   EXPECT_GT(n, 10000);
+
+  // Stem tracking (segment.stem_tracking) finds bark in the crowns the
+  // segmenter's band and bark test miss, without making other points trunk.
+  config::SegmentOptions untracked;
+  untracked.stem_tracking = false;
+  const eval::SegmentationMetrics u = eval::EvaluateSegmentation(data.truth, SegmentGeometric(data.map, untracked));
+  const int kTrunk = static_cast<int>(SemanticClass::kTrunk);
+  std::printf("stem tracking: %zu stems, %zu points made trunk; trunk IoU %.3f without (precision %.3f, recall %.3f)\n",
+              stats.tracked_stems, stats.tracked_points, u.iou[kTrunk], u.precision[kTrunk], u.recall[kTrunk]);
+  EXPECT_GT(stats.tracked_points, 0u);
+  EXPECT_GT(m.recall[kTrunk], u.recall[kTrunk] + 0.005);
+  EXPECT_GT(m.iou[kTrunk], u.iou[kTrunk] + 0.005);
+  EXPECT_GE(m.precision[kTrunk], u.precision[kTrunk] - 0.005);
 }
 
 TEST(GeometricSegmenterSurveyTest, IdenticalForOneAndTwoThreads) {

@@ -72,6 +72,13 @@ bool SegmentOptions::Check(std::string* why) const {
   if (!(other_max_scatter >= 0 && other_max_scatter <= 1.0 / 3)) {
     return Reject(why, "other_max_scatter", "in [0, 1/3]");
   }
+  if (!(stem_tracking_slice_m > 0) || !std::isfinite(stem_tracking_slice_m)) {
+    return Reject(why, "stem_tracking_slice_m", "> 0");
+  }
+  if (!(stem_tracking_tolerance_m > 0) || !std::isfinite(stem_tracking_tolerance_m)) {
+    return Reject(why, "stem_tracking_tolerance_m", "> 0");
+  }
+  if (stem_tracking_max_gap < 1) return Reject(why, "stem_tracking_max_gap", ">= 1");
   return true;
 }
 

@@ -31,6 +31,9 @@ struct SegmentOptions {
   // Voting voxels of the label fusion (m) and the range at which a vote counts half (m).
   double fusion_voxel_m = 0.08;
   double fusion_range_scale_m = 15.0;
+  // The network's fused trunk stays trunk only where the geometric segmenter,
+  // run on the same map, agrees (segment/network_refinement.hpp).
+  bool network_trunk_confirm = true;
 
   // --- Ground ---
   // Side of the square cells whose lowest points seed the ground (m): small
@@ -100,6 +103,16 @@ struct SegmentOptions {
   double other_max_height_m = 1.0;
   double other_max_scatter = 0.03;
 
+  // --- Stem tracking (segment/stem_tracking.hpp) ---
+  // Each stem found is followed up into the crown, slab by slab of
+  // stem_tracking_slice_m: the points within stem_tracking_tolerance_m of
+  // the circle fitted there become trunk; stem_tracking_max_gap slabs in a
+  // row without a circle end it.
+  bool stem_tracking = true;
+  double stem_tracking_slice_m = 0.5;
+  double stem_tracking_tolerance_m = 0.03;
+  int stem_tracking_max_gap = 3;
+
   template <class V>
   void Visit(V& v) {
     v("method", method,
@@ -107,6 +120,8 @@ struct SegmentOptions {
     v("model", model, "range-image model file; empty = the shipped models/<sensor>.pt");
     v("sensor", sensor, "the log's sensor for the shipped model: auto | mid360 | vlp16 | os1-64 | ...");
     v("network_scan_stride", network_scan_stride, "label every n-th scan with the network (1 = all)");
+    v("network_trunk_confirm", network_trunk_confirm,
+      "keep the network's trunk only where the geometric segmenter agrees on the map");
     v("network_min_points", network_min_points, "scans with fewer points are labelled other without the network");
     v("fusion_voxel_m", fusion_voxel_m, "voxel size of the per-scan label vote (m)");
     v("fusion_range_scale_m", fusion_range_scale_m, "range at which a scan point's vote counts half (m)");
@@ -135,6 +150,10 @@ struct SegmentOptions {
     v("trunk_grow_above_m", trunk_grow_above_m, "trunk grows up to this far above trunk_max_height_m (m)");
     v("other_max_height_m", other_max_height_m, "highest point of logs and rocks above ground (m)");
     v("other_max_scatter", other_max_scatter, "largest scatter of a log or rock surface patch");
+    v("stem_tracking", stem_tracking, "follow each stem up into the crown and label its bark trunk");
+    v("stem_tracking_slice_m", stem_tracking_slice_m, "height of the slabs a stem is followed by (m)");
+    v("stem_tracking_tolerance_m", stem_tracking_tolerance_m, "bark points lie within this of a slab's circle (m)");
+    v("stem_tracking_max_gap", stem_tracking_max_gap, "slabs in a row without a circle that end a stem");
   }
   bool Check(std::string* why) const;
 };

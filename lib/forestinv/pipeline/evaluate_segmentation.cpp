@@ -9,6 +9,7 @@
 #include "forestinv/io/cloud_file.hpp"
 #include "forestinv/pipeline/labelled_scans.hpp"
 #include "forestinv/segment/label_fusion.hpp"
+#include "forestinv/segment/network_refinement.hpp"
 #include "forestinv/segment/geometric_segmenter.hpp"
 #include "forestinv/segment/range_segmenter.hpp"
 
@@ -87,6 +88,9 @@ SegmentationEvalResult EvaluateNetworkOnScans(const SegmentationEvalJob& job) {
     if (next_map_point != truth_map.size()) throw Error(job.sources[0] + ": truth_map.pcd has more points than the scans");
     r.fused = true;
     r.fused_labels = fusion->Labels(truth_map.xyz, nullptr);
+    r.refined_labels = r.fused_labels;
+    segment::RefineWithGeometry(truth_map, job.segment, &r.refined_labels);
+    r.refined_metrics = eval::EvaluateSegmentation(truth_map_labels, r.refined_labels);
     r.fused_metrics = eval::EvaluateSegmentation(truth_map_labels, r.fused_labels);
   }
   r.ms_per_scan_median = Quantile(ms, 0.5);

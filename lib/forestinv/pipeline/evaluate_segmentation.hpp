@@ -27,6 +27,8 @@ struct SegmentationEvalJob {
   // (needs every scan: stride 1, and no point dropped by range).
   bool fuse_on_truth_map = false;
   double fusion_voxel_m = 0.08, fusion_range_scale_m = 15.0;
+  // Of the refinement of the fused labels (network_trunk_confirm, stem_tracking).
+  config::SegmentOptions segment;
 };
 
 struct SegmentationEvalResult {
@@ -37,6 +39,10 @@ struct SegmentationEvalResult {
   bool fused = false;
   eval::SegmentationMetrics fused_metrics;
   std::vector<uint8_t> fused_labels;  // per truth-map point
+  // The fused labels refined with the map's geometry as the segment stage
+  // does (segment/network_refinement.hpp).
+  eval::SegmentationMetrics refined_metrics;
+  std::vector<uint8_t> refined_labels;
   size_t scans = 0;
   double ms_per_scan_median = 0, ms_per_scan_p95 = 0;
 };

@@ -11,6 +11,7 @@
 #include "forestinv/core/semantic_class.hpp"
 #include "forestinv/segment/bark_voxels.hpp"
 #include "forestinv/segment/ground_filter.hpp"
+#include "forestinv/segment/stem_tracking.hpp"
 #include "forestinv/segment/trunk_voxels.hpp"
 #include "forestinv/segment/voxel_features.hpp"
 #include "forestinv/segment/voxel_grid.hpp"
@@ -92,6 +93,12 @@ std::vector<uint8_t> SegmentGeometric(const PointCloud& map, const config::Segme
       }
     });
     local.labels_s = Lap(&lap);
+    if (options.stem_tracking) {
+      const StemTrackingStats t = TrackStems(map.xyz, h, StemTrackingOptionsOf(options), &labels);
+      local.tracked_stems = t.stems;
+      local.tracked_points = t.points_relabelled;
+      local.tracking_s = Lap(&lap);
+    }
     if (height_above_ground_m) *height_above_ground_m = std::move(ground.height_above_ground_m);
   } else if (height_above_ground_m) {
     height_above_ground_m->clear();

@@ -28,7 +28,8 @@ struct SegmentStats {
   size_t trunk_seed_voxels = 0, trunk_pieces = 0, trunk_pieces_kept = 0, trunk_grown_voxels = 0;
   double elapsed_s = 0;
   // Wall-clock time of each step (s).
-  double ground_s = 0, voxels_s = 0, features_s = 0, trunk_s = 0, labels_s = 0;
+  double ground_s = 0, voxels_s = 0, features_s = 0, trunk_s = 0, labels_s = 0, tracking_s = 0;
+  size_t tracked_stems = 0, tracked_points = 0;  // stem tracking: seeds followed, points made trunk
 };
 
 // One SemanticClass value per point of `map`. Throws Error when the options

@@ -9,6 +9,7 @@
 #include "forestinv/pipeline/network_labels.hpp"
 #include "forestinv/pipeline/stages/stage_maps.hpp"
 #include "forestinv/segment/map_labels.hpp"
+#include "forestinv/segment/network_refinement.hpp"
 
 namespace forestinv::pipeline {
 namespace {
@@ -59,7 +60,8 @@ class SegmentStage : public Stage {
     }
     return params;
   }
-  int Version() const override { return 2; }  // 2: the range-image network on survey logs
+  // 2: the range-image network on survey logs; 3: stems tracked into the crown
+  int Version() const override { return 3; }
 
   StageResult Run(const StageContext& context) const override {
     // A survey log's map is the odometry's, labelled by the geometric
@@ -89,8 +91,13 @@ class SegmentStage : public Stage {
       NetworkLabels n =
           LabelMapWithNetwork(map, context.log_path, trajectory, *context.config, model, context.threads);
       labels = std::move(n.labels);
+      const segment::NetworkRefinementStats refined = segment::RefineWithGeometry(map, options, &labels);
       result.metrics["labels_from"] = "range-image network";
       result.metrics["network"] = n.metrics;
+      result.metrics["network"]["trunk_not_confirmed"] = refined.trunk_not_confirmed;
+      result.metrics["stems_tracked"] = refined.tracking.stems;
+      result.metrics["stem_tracking_points"] = refined.tracking.points_relabelled;
+      result.metrics["refinement_s"] = refined.elapsed_s;
       for (auto& w : n.warnings) result.warnings.push_back(std::move(w));
     }
     if (labels.empty()) {
@@ -103,7 +110,11 @@ class SegmentStage : public Stage {
       labels = std::move(labelled.labels);
       result.metrics["labels_from"] = labelled.method == "geometric" ? std::string("geometric segmenter")
                                                                      : segment::LabelSourceName(labelled.source);
-      if (labelled.method == "geometric") result.metrics["geometric_s"] = labelled.stats.elapsed_s;
+      if (labelled.method == "geometric") {
+        result.metrics["geometric_s"] = labelled.stats.elapsed_s;
+        result.metrics["stems_tracked"] = labelled.stats.tracked_stems;
+        result.metrics["stem_tracking_points"] = labelled.stats.tracked_points;
+      }
     }
     map.RemoveField("classification");
     std::vector<double>& field = map.AddField(kLabelField, FieldType::kUInt8);
