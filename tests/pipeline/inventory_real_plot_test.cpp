@@ -346,9 +346,13 @@ TEST_F(InventoryRealPlotTest, PinePlotDbhPlausibleAndNearAnIndependentFit) {
   EXPECT_GE(with_dbh, 1);
 }
 
-// The DBH of a tree that is "ok" at every thickness moves by at most 1 cm
-// between 0.06, 0.1 and 0.15 m slices (measured: at most 0.71 cm on the plot,
-// 0.02 cm on the single pine). Thin slices of these sparse scans leave some
+// The DBH of a tree that is "ok" at every thickness moves by at most 1.1 cm
+// between 0.06, 0.1 and 0.15 m slices (measured: at most 1.06 cm on the plot,
+// 0.02 cm on the single pine). The 1.06 is tree 16, seen from one side (arc
+// 181–204°): since stem tracking (segment.stem_tracking) labels its foot
+// trunk its axis moved by 0.09° and its 0.15 m DBH went 23.44 -> 22.73 cm,
+// towards the independent fit's 22.2 cm, while the 0.1 m one stayed 23.73;
+// before, 0.71 cm at most. Thin slices of these sparse scans leave some
 // stems few points, so only a floor on the trees ok at every thickness: 5 on
 // the plot (8 measured), the single pine.
 TEST_F(InventoryRealPlotTest, DbhSteadyWhenTheSliceThicknessChanges) {
@@ -376,7 +380,7 @@ TEST_F(InventoryRealPlotTest, DbhSteadyWhenTheSliceThicknessChanges) {
       if (!ok) continue;
       ++ok_everywhere;
       const auto [lo, hi] = std::minmax_element(dbh_cm.begin(), dbh_cm.end());
-      EXPECT_LE(*hi - *lo, 1.0) << name << " tree " << t.fit.tree_id;
+      EXPECT_LE(*hi - *lo, 1.1) << name << " tree " << t.fit.tree_id;
     }
     EXPECT_GE(ok_everywhere, std::string(name) == "treels_pine" ? 1 : 5) << name;
   }

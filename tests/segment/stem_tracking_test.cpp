@@ -107,8 +107,39 @@ TEST(StemTrackingTest, ADenseBallOfLeavesOnAStumpIsNotAStem) {
   }
   const StemTrackingStats stats = TrackStems(s.points, s.height, StemTrackingOptions{}, &s.labels);
   EXPECT_EQ(stats.stems, 1u);
-  EXPECT_EQ(stats.slabs_accepted, 0u);
+  EXPECT_EQ(stats.highest_circle_m, 0.0);  // no circle above the stump (down to the ground there are)
   EXPECT_EQ(stats.points_relabelled, 0u);
+}
+
+TEST(StemTrackingTest, FollowsTheStemDownToTheGroundThroughItsFlare) {
+  // A stem whose foot (the last 30 cm, flaring out by a third) a segmenter
+  // called ground and leaves; litter around it is ground.
+  Scene s;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> noise(0, 0.004);
+  auto radius = [](double z) { return 0.15 * (1 + 0.33 * std::exp(-z / 0.1)); };
+  for (int i = 0; i < 6000; ++i) {
+    const double z = 4 * u(rng), a = 2 * kPi * u(rng), r = radius(z) + noise(rng);
+    s.Add({1 + r * std::cos(a), 2 + r * std::sin(a), z}, z < 0.12 ? kGround : z < 0.3 ? kFoliage : kTrunk, 1);
+  }
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3d p(1 + 4 * u(rng) - 2, 2 + 4 * u(rng) - 2, noise(rng));
+    if ((p.head<2>() - Eigen::Vector2d(1, 2)).norm() > 0.25) s.Add(p, kGround, 0);
+  }
+  const StemTrackingStats stats = TrackStems(s.points, s.height, StemTrackingOptions{}, &s.labels);
+  size_t foot = 0, found = 0, litter_made_trunk = 0;
+  for (size_t i = 0; i < s.points.size(); ++i) {
+    if (s.kind[i] == 1 && s.points[i].z() >= 0.03 && s.points[i].z() < 0.3) {
+      ++foot;
+      found += s.labels[i] == kTrunk;
+    }
+    litter_made_trunk += s.kind[i] == 0 && s.labels[i] == kTrunk;
+  }
+  std::printf("foot: %zu of %zu points made trunk, %zu litter points\n", found, foot, litter_made_trunk);
+  EXPECT_EQ(stats.stems, 1u);
+  EXPECT_GE(static_cast<double>(found) / foot, 0.8);
+  EXPECT_EQ(litter_made_trunk, 0u);
 }
 
 TEST(StemTrackingTest, NoTrunkNoStems) {

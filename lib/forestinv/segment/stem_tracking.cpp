@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -27,20 +28,30 @@ uint64_t CellKey(int64_t x, int64_t y) {
 // a slab of a cylinder is a few binary searches.
 class ColumnIndex {
  public:
-  ColumnIndex(const std::vector<Eigen::Vector3d>& points, double cell_m) : points_(points), cell_m_(cell_m) {
-    order_.resize(points.size());
-    std::iota(order_.begin(), order_.end(), 0u);
-    std::vector<uint64_t> key(points.size());
-    for (size_t i = 0; i < points.size(); ++i) key[i] = CellKey(Cell(points[i].x()), Cell(points[i].y()));
-    std::sort(order_.begin(), order_.end(), [&](uint32_t a, uint32_t b) {
-      if (key[a] != key[b]) return key[a] < key[b];
-      if (points[a].z() != points[b].z()) return points[a].z() < points[b].z();
-      return a < b;
+  // Only the points `use` says yes to.
+  ColumnIndex(const std::vector<Eigen::Vector3d>& points, const std::vector<bool>& use, double cell_m)
+      : points_(points), cell_m_(cell_m) {
+    struct Entry {
+      uint64_t key;
+      double z;
+      uint32_t index;
+    };
+    std::vector<Entry> entries;
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (!use[i]) continue;
+      entries.push_back({CellKey(Cell(points[i].x()), Cell(points[i].y())), points[i].z(), static_cast<uint32_t>(i)});
+    }
+    tbb::parallel_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+      if (a.key != b.key) return a.key < b.key;
+      if (a.z != b.z) return a.z < b.z;
+      return a.index < b.index;
     });
-    for (size_t i = 0; i < order_.size();) {
+    order_.resize(entries.size());
+    for (size_t i = 0; i < entries.size(); ++i) order_[i] = entries[i].index;
+    for (size_t i = 0; i < entries.size();) {
       size_t j = i;
-      while (j < order_.size() && key[order_[j]] == key[order_[i]]) ++j;
-      columns_[key[order_[i]]] = {static_cast<uint32_t>(i), static_cast<uint32_t>(j)};
+      while (j < entries.size() && entries[j].key == entries[i].key) ++j;
+      columns_[entries[i].key] = {static_cast<uint32_t>(i), static_cast<uint32_t>(j)};
       i = j;
     }
   }
@@ -120,15 +131,31 @@ struct SlabFit {
   std::vector<uint32_t> on_circle;  // candidate indices within tolerance of the circle
 };
 
+// How far a slab's circle may differ from the one predicted from its neighbour.
+struct SlabRule {
+  double sigma_radius;  // prior on the radius, a fraction of the predicted one
+  double min_radius_ratio, max_radius_ratio;
+  size_t min_points;  // on the circle
+};
+// Up the stem: half-metre slabs, tapering slowly. Down to the ground: thin
+// slabs (the root flare widens the stem by a fifth or more over its last
+// 30 cm), so each may widen more.
+constexpr SlabRule kUpRule{0.1, 0.6, 1.15, 12};
+constexpr SlabRule kDownRule{0.15, 0.85, 1.3, 8};
+constexpr double kDownSliceM = 0.1;
+// Below this height above the ground a point on a stem's circle is left as it
+// is: where bark meets litter the two are not told apart by a circle.
+constexpr double kMinBaseHeightM = 0.02;
+
 // Gauss–Newton on the distances of the points to the circle, with priors
-// that keep the centre within ~5 cm and the radius within ~10 % of the
-// prediction: a slab in a crown may show a stem from one side only, and an
-// arc of a few points alone leaves centre and radius trading off freely.
+// that keep the centre within ~5 cm and the radius near the prediction: a
+// slab in a crown may show a stem from one side only, and an arc of a few
+// points alone leaves centre and radius trading off freely.
 SlabFit FitSlab(const std::vector<Eigen::Vector3d>& points, const std::vector<uint32_t>& candidates,
-                const Circle& predicted, const StemTrackingOptions& o) {
+                const Circle& predicted, const SlabRule& rule, const StemTrackingOptions& o) {
   SlabFit fit;
   const double tol = o.tolerance_m;
-  const double sigma_point = 0.5 * tol, sigma_centre = 0.05, sigma_radius = 0.1 * predicted.radius;
+  const double sigma_point = 0.5 * tol, sigma_centre = 0.05, sigma_radius = rule.sigma_radius * predicted.radius;
   Circle c = predicted;
   std::vector<Eigen::Vector2d> in;
   for (int it = 0; it < 5; ++it) {
@@ -179,9 +206,10 @@ SlabFit FitSlab(const std::vector<Eigen::Vector3d>& points, const std::vector<ui
   }
   const size_t n = fit.on_circle.size();
   fit.circle = c;
-  fit.accepted = n >= 12 && std::sqrt(sum_sq / static_cast<double>(n)) <= 0.6 * tol &&
+  fit.accepted = n >= rule.min_points && std::sqrt(sum_sq / static_cast<double>(n)) <= 0.6 * tol &&
                  static_cast<double>(inside) <= 0.25 * static_cast<double>(n) && ArcDeg(in, c.centre) >= 60.0 &&
-                 c.radius <= 1.15 * predicted.radius && c.radius >= 0.6 * predicted.radius;
+                 c.radius <= rule.max_radius_ratio * predicted.radius &&
+                 c.radius >= rule.min_radius_ratio * predicted.radius;
   return fit;
 }
 
@@ -257,7 +285,7 @@ Track FollowStem(const std::vector<Eigen::Vector3d>& points, const std::vector<f
   // The stem's circle and lean from the seed's lower and upper halves.
   const double mid = 0.5 * (o.seed_min_height_m + o.seed_max_height_m);
   std::vector<Eigen::Vector2d> lower, upper;
-  double z_lower = 0, z_upper = 0, z_top = -1e300, ground_z = 0;
+  double z_lower = 0, z_upper = 0, z_top = -1e300, z_bottom = 1e300, ground_z = 0;
   for (uint32_t i : seed) {
     const Eigen::Vector3d& p = points[i];
     if (height_m[i] < mid) {
@@ -268,6 +296,7 @@ Track FollowStem(const std::vector<Eigen::Vector3d>& points, const std::vector<f
       z_upper += p.z();
     }
     z_top = std::max(z_top, p.z());
+    z_bottom = std::min(z_bottom, p.z());
     ground_z += p.z() - height_m[i];
   }
   ground_z /= static_cast<double>(seed.size());
@@ -275,29 +304,32 @@ Track FollowStem(const std::vector<Eigen::Vector3d>& points, const std::vector<f
   if (upper.size() < 10 || !FitCircleAlgebraic(upper, &up)) return track;
   z_upper /= static_cast<double>(upper.size());
   Eigen::Vector2d lean = Eigen::Vector2d::Zero();  // horizontal shift per metre of height
-  if (lower.size() >= 10 && FitCircleAlgebraic(lower, &low)) {
+  const bool have_low = lower.size() >= 10 && FitCircleAlgebraic(lower, &low);
+  if (have_low) {
     z_lower /= static_cast<double>(lower.size());
     if (z_upper - z_lower > 0.3) lean = (up.centre - low.centre) / (z_upper - z_lower);
   }
   const double kMaxLean = 0.5;
   if (lean.norm() > kMaxLean) lean *= kMaxLean / lean.norm();
   if (!(up.radius >= o.min_radius_m && up.radius < 1.5)) return track;
+  const Eigen::Vector2d seed_lean = lean;
 
+  std::vector<uint32_t> candidates, usable;
+  // Up from the seed's top into the crown, over anything but ground.
   Circle circle = up;
   double z_circle = z_upper;
   int misses = 0;
-  std::vector<uint32_t> candidates, kept;
   for (double z0 = z_top; misses < o.max_gap_slices; z0 += o.slice_m) {
     const double z_mid = z0 + 0.5 * o.slice_m;
     Circle predicted = circle;
     predicted.centre += lean * (z_mid - z_circle);
     index.Slab(predicted.centre, predicted.radius + 0.2, z0, z0 + o.slice_m, &candidates);
     if (candidates.empty() && misses + 1 >= o.max_gap_slices) break;
-    kept.clear();
+    usable.clear();
     for (uint32_t i : candidates) {
-      if (labels[i] != kGround) kept.push_back(i);
+      if (labels[i] != kGround) usable.push_back(i);
     }
-    const SlabFit fit = FitSlab(points, kept, predicted, o);
+    const SlabFit fit = FitSlab(points, usable, predicted, kUpRule, o);
     if (!fit.accepted) {
       ++misses;
       continue;
@@ -312,6 +344,29 @@ Track FollowStem(const std::vector<Eigen::Vector3d>& points, const std::vector<f
     ++track.slabs;
     track.highest_m = std::max(track.highest_m, z_mid - ground_z);
     if (circle.radius < o.min_radius_m) break;
+  }
+  // Down from the seed's bottom to the ground, where the segmenters call
+  // the stem's foot ground or leaves (any class, above kMinBaseHeightM).
+  if (have_low && low.radius >= o.min_radius_m && low.radius < 1.5) {
+    circle = low;
+    z_circle = z_lower;
+    lean = seed_lean;
+    for (double z1 = z_bottom; z1 > ground_z; z1 -= kDownSliceM) {
+      const double z_mid = z1 - 0.5 * kDownSliceM;
+      Circle predicted = circle;
+      predicted.centre += lean * (z_mid - z_circle);
+      index.Slab(predicted.centre, predicted.radius + 0.2, z1 - kDownSliceM, z1, &candidates);
+      usable.clear();
+      for (uint32_t i : candidates) {
+        if (height_m[i] >= kMinBaseHeightM) usable.push_back(i);
+      }
+      const SlabFit fit = FitSlab(points, usable, predicted, kDownRule, o);
+      if (!fit.accepted) break;
+      circle = fit.circle;
+      z_circle = z_mid;
+      track.on_stem.insert(track.on_stem.end(), fit.on_circle.begin(), fit.on_circle.end());
+      ++track.slabs;
+    }
   }
   return track;
 }
@@ -338,7 +393,10 @@ StemTrackingStats TrackStems(const std::vector<Eigen::Vector3d>& points, const s
   const std::vector<std::vector<uint32_t>> seeds = Seeds(points, height_m, *labels, o);
   stats.stems = seeds.size();
   if (seeds.empty()) return stats;
-  const ColumnIndex index(points, 0.2);
+  // Stems are followed over anything above the ground (or of unknown height).
+  std::vector<bool> above_ground(points.size());
+  for (size_t i = 0; i < points.size(); ++i) above_ground[i] = !(height_m[i] < kMinBaseHeightM);
+  const ColumnIndex index(points, above_ground, 0.2);
   std::vector<Track> tracks(seeds.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t s = r.begin(); s != r.end(); ++s) tracks[s] = FollowStem(points, height_m, *labels, seeds[s], index, o);
@@ -347,7 +405,7 @@ StemTrackingStats TrackStems(const std::vector<Eigen::Vector3d>& points, const s
     stats.slabs_accepted += t.slabs;
     stats.highest_circle_m = std::max(stats.highest_circle_m, t.highest_m);
     for (uint32_t i : t.on_stem) {
-      if ((*labels)[i] == kTrunk) continue;
+      if ((*labels)[i] == kTrunk) continue;  // (two stems may share a point)
       (*labels)[i] = kTrunk;
       ++stats.points_relabelled;
     }

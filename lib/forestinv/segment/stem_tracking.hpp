@@ -18,7 +18,9 @@
 // mean it is not one. The points within tolerance_m of an accepted circle
 // become trunk. A slab without one is skipped (the prediction carried on);
 // max_gap_slices such slabs in a row, or a radius below the trunk class's,
-// end the stem.
+// end the stem. Then down from the seed to the ground in 10 cm slabs, each
+// allowed to widen more (the root flare): the stem's foot, which the
+// segmenters call ground or leaves, is trunk down to 2 cm above the ground.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -48,7 +50,7 @@ struct StemTrackingStats {
 };
 
 // Relabels `labels` (SemanticClass values, one per point) in place: points on
-// a tracked stem's circle become trunk, unless they are ground. `height_m` is
+// a tracked stem's circle become trunk (ground only at the stem's foot). `height_m` is
 // each point's height above ground (NaN where unknown). Parallel over stems;
 // the result does not depend on the thread count.
 StemTrackingStats TrackStems(const std::vector<Eigen::Vector3d>& points, const std::vector<float>& height_m,

@@ -114,6 +114,7 @@ class SegmentStage : public Stage {
         result.metrics["geometric_s"] = labelled.stats.elapsed_s;
         result.metrics["stems_tracked"] = labelled.stats.tracked_stems;
         result.metrics["stem_tracking_points"] = labelled.stats.tracked_points;
+        result.metrics["stem_tracking_s"] = labelled.stats.tracking_s;
       }
     }
     map.RemoveField("classification");
