@@ -27,6 +27,8 @@ struct SegmentationArgs {
   std::string kitti_classes;
   bool geometric = false;
   std::string labelled_map_out;
+  std::string work_dir;
+  double match_distance_m = 0.1;
   bool json = false;
   int threads = 1;
 };
@@ -52,6 +54,36 @@ nlohmann::json MetricsJson(const eval::SegmentationMetrics& m) {
           {"ignored_points", m.ignored_points}};
 }
 
+// --work: the segment stage's map of a run on the one simulated source.
+int RunStageMap(const SegmentationArgs& a) {
+  if (a.sources.size() != 1) throw Error("evaluate segmentation: --work takes one simulated source");
+  if (a.geometric || !a.model.empty()) {
+    throw Error("evaluate segmentation: --work scores a run's labelled map; it takes no --map or --model");
+  }
+  const pipeline::StageMapEvalResult r =
+      pipeline::EvaluateStageMapOnTruth(a.sources.front(), a.work_dir, a.match_distance_m, a.labelled_map_out);
+  if (a.json) {
+    nlohmann::json j = {{"work", a.work_dir},
+                        {"map_points", r.map_points},
+                        {"matched_points", r.matched},
+                        {"unmatched_points", r.unmatched},
+                        {"match_distance_m", a.match_distance_m},
+                        {"trajectory_aligned", r.aligned},
+                        {"segment_map", MetricsJson(r.metrics)}};
+    if (r.aligned) j["alignment_ate_rmse_m"] = r.ate_rmse_m;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << fmt::format(
+      "{}/segment/map.pcd: {} points, {} scored by the class of the nearest truth point within {:.2f} m ({} farther "
+      "not scored){}\n",
+      a.work_dir, r.map_points, r.matched, a.match_distance_m, r.unmatched,
+      r.aligned ? fmt::format("; trajectory aligned to the truth, ATE {:.2f} cm", 100 * r.ate_rmse_m)
+                : std::string("; no trajectory: the map taken in the truth's frame"));
+  std::cout << r.metrics.Format();
+  return 0;
+}
+
 int RunSegmentation(const SegmentationArgs& a) {
   if (!a.labelled_map_out.empty()) {
     // Checked before the evaluation's minutes are spent.
@@ -63,6 +95,7 @@ int RunSegmentation(const SegmentationArgs& a) {
     if (!std::filesystem::is_directory(dir)) throw Error(a.labelled_map_out + ": folder " + dir.string() + " does not exist");
     if (a.sources.size() != 1) throw Error("evaluate segmentation: --write-map takes one simulated source");
   }
+  if (!a.work_dir.empty()) return RunStageMap(a);
   pipeline::SegmentationEvalJob job;
   job.sources = a.sources;
   job.model_path = a.model;
@@ -145,7 +178,16 @@ void AddEvaluateSegmentationCommand(CLI::App* evaluate, int* exit_code) {
               "on the same map");
   s->add_option("--write-map", a->labelled_map_out,
                 "With one simulated source: write its truth map (.pcd/.las/.ply) with the fused network class in a "
-                "`network` field, refined with the map's geometry in `refined` (and with --map the geometric segmenter's in `geometric`) beside the true `label`");
+                "`network` field, refined with the map's geometry in `refined` (and with --map the geometric segmenter's in `geometric`) beside the true `label`; with --work the run's map "
+                "with the matched truth in `truth` and `truth_tree_id`");
+  s->add_option("--work", a->work_dir,
+                "Score instead the segment stage's labelled map of a run (WORK/segment/map.pcd) on the one simulated "
+                "source: each point gets the true class of the nearest truth_map.pcd point, after aligning the run's "
+                "trajectory to the survey's");
+  s->add_option("--match-distance", a->match_distance_m,
+                "With --work: map points farther than this from every truth point are not scored (m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   s->add_option("-j,--threads", a->threads, "Network threads")->capture_default_str()->check(CLI::PositiveNumber);
   s->add_flag("--json", a->json, "Print JSON instead of text");
   s->callback([a, exit_code] { *exit_code = RunSegmentation(*a); });

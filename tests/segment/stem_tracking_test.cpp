@@ -142,6 +142,30 @@ TEST(StemTrackingTest, FollowsTheStemDownToTheGroundThroughItsFlare) {
   EXPECT_EQ(litter_made_trunk, 0u);
 }
 
+TEST(StemTrackingTest, AFootInsideAShrubIsLeftAlone) {
+  // The stem stands in a shrub up to 1.3 m whose leaves press against the
+  // bark: followed down, the leaves would become trunk with it (and fatten
+  // the breast-height slices), so the foot keeps its labels.
+  Scene s;
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 1500; ++i) {
+    const double z = 4 * u(rng), a = 2 * kPi * u(rng);
+    s.Add({0.15 * std::cos(a), 0.15 * std::sin(a), z}, z < 1.3 ? kFoliage : kTrunk, 1);
+  }
+  for (int i = 0; i < 8000; ++i) {
+    const double z = 1.3 * u(rng), a = 2 * kPi * u(rng), d = 0.16 + 0.8 * u(rng);
+    s.Add({d * std::cos(a), d * std::sin(a), z}, kFoliage, 2);
+  }
+  const std::vector<uint8_t> before = s.labels;
+  const StemTrackingStats stats = TrackStems(s.points, s.height, StemTrackingOptions{}, &s.labels);
+  size_t changed_below = 0;
+  for (size_t i = 0; i < s.points.size(); ++i) changed_below += s.points[i].z() < 1.2 && s.labels[i] != before[i];
+  std::printf("%zu slabs, %zu points below 1.2 m relabelled\n", stats.slabs_accepted, changed_below);
+  EXPECT_EQ(stats.stems, 1u);
+  EXPECT_EQ(changed_below, 0u);
+}
+
 TEST(StemTrackingTest, NoTrunkNoStems) {
   Scene s = LeaningStemInACrown();
   for (auto& l : s.labels) {

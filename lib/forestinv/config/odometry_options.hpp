@@ -41,8 +41,14 @@ struct OdometryOptions {
   // costs about as much as a sparse one. Simulated MID360 at 550k points/s
   // (20.6k points per scan, ~10k centroids; 2026-12-24, 2 threads): all
   // 20.7 ms per scan median, ATE 0.42 cm; 6000 14.3 ms, 0.45 cm; 4000 10.5 ms,
-  // 0.49 cm. Off by default: on the datasheet-rate survey (~5k centroids)
-  // 4000 made DBH RMSE 0.33 -> 0.42 cm for 12.3 -> 9.1 ms per scan.
+  // 0.49 cm. Off by default: the sparser registration map costs DBH over
+  // long surveys. 4000 against all, with the output-map filter (2026-12-24
+  // evening): paper-birch-25m 3 min 12.3 -> 8.9 ms per scan, ATE 0.77 ->
+  // 0.82 cm, DBH RMSE 0.33 -> 0.35 cm; its 10 min run 96 -> 77 s, ATE 0.87
+  // -> 0.91 cm, DBH 0.24 -> 0.39 cm (98.99 % against 99.24 %); VLP-16
+  // transect 11.3 -> 8.1 ms, ATE 3.73 -> 3.75 cm, DBH 0.40 -> 0.42 cm.
+  // Inserting every centroid but registering 4000 kept the 3-min ATE (0.77)
+  // but not its DBH (0.42 cm) and cost 9.9 ms per scan.
   int max_registration_points = 0;
 
   // --- Scan-to-map registration (iterated error-state Kalman filter) ---

@@ -1,16 +1,23 @@
 #include "forestinv/pipeline/evaluate_segmentation.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <unordered_map>
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/progress.hpp"
+#include "forestinv/eval/trajectory_metrics.hpp"
 #include "forestinv/io/cloud_file.hpp"
+#include "forestinv/io/tum.hpp"
 #include "forestinv/pipeline/labelled_scans.hpp"
+#include "forestinv/segment/geometric_segmenter.hpp"
 #include "forestinv/segment/label_fusion.hpp"
 #include "forestinv/segment/network_refinement.hpp"
-#include "forestinv/segment/geometric_segmenter.hpp"
 #include "forestinv/segment/range_segmenter.hpp"
 
 namespace forestinv::pipeline {
@@ -98,6 +105,25 @@ SegmentationEvalResult EvaluateNetworkOnScans(const SegmentationEvalJob& job) {
   return r;
 }
 
+namespace {
+
+// Through a temporary file of the same extension (it picks the format): a
+// failed write never leaves half a map under the name asked for.
+void WriteCloudAtomically(const std::string& path, const PointCloud& map) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path tmp = target.parent_path() / (target.stem().string() + ".partial" + target.extension().string());
+  try {
+    io::WritePointCloud(tmp.string(), map);
+    std::filesystem::rename(tmp, target);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw;
+  }
+}
+
+}  // namespace
+
 void WriteTruthMapWithClasses(const std::string& sim_folder, const std::string& path,
                               const std::vector<std::pair<std::string, std::vector<uint8_t>>>& classes) {
   const std::string map_path = (std::filesystem::path(sim_folder) / "truth_map.pcd").string();
@@ -111,18 +137,7 @@ void WriteTruthMapWithClasses(const std::string& sim_folder, const std::string& 
     std::vector<double>& field = map.AddField(name, FieldType::kUInt8);
     field.assign(labels.begin(), labels.end());
   }
-  // Through a temporary file of the same extension (it picks the format): a
-  // failed write never leaves half a map under the name asked for.
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = target.parent_path() / (target.stem().string() + ".partial" + target.extension().string());
-  try {
-    io::WritePointCloud(tmp.string(), map);
-    std::filesystem::rename(tmp, target);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
-  }
+  WriteCloudAtomically(path, map);
 }
 
 eval::SegmentationMetrics EvaluateGeometricOnTruthMap(const std::string& sim_folder,
@@ -143,6 +158,120 @@ eval::SegmentationMetrics EvaluateGeometricOnTruthMap(const std::string& sim_fol
   eval::SegmentationMetrics metrics = eval::EvaluateSegmentation(truth, labels);
   if (labels_out) *labels_out = std::move(labels);
   return metrics;
+}
+
+namespace {
+
+std::vector<eval::TimedPose> ReadTimedPoses(const std::string& path) {
+  std::vector<eval::TimedPose> poses;
+  for (const io::StampedPose& p : io::ReadTum(path)) poses.push_back({p.stamp_ns, p.world_from_body});
+  if (poses.empty()) throw Error(path + ": no poses");
+  return poses;
+}
+
+// Truth points hashed by cells of the match distance: a point's nearest
+// truth point within that distance is in its cell or the 26 around it.
+class TruthCells {
+ public:
+  TruthCells(const std::vector<Eigen::Vector3d>& points, double cell_m) : points_(points), cell_m_(cell_m) {
+    for (size_t i = 0; i < points.size(); ++i) cells_[Key(Cell(points[i]))].push_back(static_cast<uint32_t>(i));
+  }
+  // Index of the nearest truth point within max_m of p, or -1.
+  int64_t Nearest(const Eigen::Vector3d& p, double max_m) const {
+    const Eigen::Vector3i c = Cell(p);
+    double best = max_m * max_m;
+    int64_t found = -1;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(Key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells_.end()) continue;
+          for (uint32_t i : it->second) {
+            const double d2 = (points_[i] - p).squaredNorm();
+            if (d2 <= best && (d2 < best || static_cast<int64_t>(i) < found)) {
+              best = d2;
+              found = i;
+            }
+          }
+        }
+      }
+    }
+    return found;
+  }
+
+ private:
+  Eigen::Vector3i Cell(const Eigen::Vector3d& p) const { return (p / cell_m_).array().floor().cast<int>(); }
+  static uint64_t Key(const Eigen::Vector3i& c) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(c.x()) & 0x1fffff) << 42) |
+           (static_cast<uint64_t>(static_cast<uint32_t>(c.y()) & 0x1fffff) << 21) |
+           (static_cast<uint64_t>(static_cast<uint32_t>(c.z()) & 0x1fffff));
+  }
+  const std::vector<Eigen::Vector3d>& points_;
+  double cell_m_;
+  std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
+};
+
+}  // namespace
+
+StageMapEvalResult EvaluateStageMapOnTruth(const std::string& sim_folder, const std::string& work_dir,
+                                           double max_distance_m, const std::string& labelled_map_out) {
+  if (!(max_distance_m > 0) || !std::isfinite(max_distance_m)) {
+    throw Error("evaluate segmentation: the match distance must be > 0");
+  }
+  namespace fs = std::filesystem;
+  const std::string map_path = (fs::path(work_dir) / "segment" / "map.pcd").string();
+  const std::string truth_path = (fs::path(sim_folder) / "truth_map.pcd").string();
+  if (!fs::exists(map_path)) throw Error(map_path + ": not found (run the segment stage on the survey first)");
+  if (!fs::exists(truth_path)) throw Error(sim_folder + ": no truth_map.pcd (simulate with run.write_truth_map=true)");
+  PointCloud map = io::ReadPointCloud(map_path);
+  const PointField* label = map.FindField("label");
+  if (label == nullptr) throw Error(map_path + ": no label field");
+  const PointCloud truth = io::ReadPointCloud(truth_path);
+  const PointField* truth_label = truth.FindField("label");
+  if (truth_label == nullptr) throw Error(truth_path + ": no label field");
+
+  StageMapEvalResult r;
+  r.map_points = map.size();
+  const std::string estimate_path = (fs::path(work_dir) / "odometry" / "trajectory.tum").string();
+  const std::string truth_trajectory_path = (fs::path(sim_folder) / "trajectory.tum").string();
+  if (fs::exists(estimate_path)) {
+    if (!fs::exists(truth_trajectory_path)) throw Error(truth_trajectory_path + ": not found");
+    const eval::TrajectoryMetrics m =
+        eval::EvaluateTrajectory(ReadTimedPoses(estimate_path), ReadTimedPoses(truth_trajectory_path));
+    for (auto& p : map.xyz) p = m.alignment.Apply(p);
+    r.aligned = true;
+    r.ate_rmse_m = m.ate_translation_m.rmse;
+  }
+  const TruthCells cells(truth.xyz, max_distance_m);
+  std::vector<int64_t> nearest(map.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, map.size(), 4096), [&](const tbb::blocked_range<size_t>& b) {
+    for (size_t i = b.begin(); i != b.end(); ++i) nearest[i] = cells.Nearest(map.xyz[i], max_distance_m);
+  });
+  std::vector<uint8_t> t, e;
+  t.reserve(map.size());
+  e.reserve(map.size());
+  for (size_t i = 0; i < map.size(); ++i) {
+    if (nearest[i] < 0) {
+      ++r.unmatched;
+      continue;
+    }
+    t.push_back(static_cast<uint8_t>(truth_label->values[static_cast<size_t>(nearest[i])]));
+    e.push_back(static_cast<uint8_t>(label->values[i]));
+  }
+  r.matched = t.size();
+  r.metrics = eval::EvaluateSegmentation(t, e);
+  if (!labelled_map_out.empty()) {
+    const PointField* tree = truth.FindField("tree_id");
+    std::vector<double>& truth_class = map.AddField("truth", FieldType::kUInt8);
+    std::vector<double>& truth_tree = map.AddField("truth_tree_id", FieldType::kInt32);
+    for (size_t i = 0; i < map.size(); ++i) {
+      const int64_t n = nearest[i];
+      truth_class[i] = n < 0 ? 0 : truth_label->values[static_cast<size_t>(n)];
+      truth_tree[i] = n < 0 || tree == nullptr ? -1 : tree->values[static_cast<size_t>(n)];
+    }
+    WriteCloudAtomically(labelled_map_out, map);
+  }
+  return r;
 }
 
 }  // namespace forestinv::pipeline

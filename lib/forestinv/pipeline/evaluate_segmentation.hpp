@@ -62,4 +62,27 @@ eval::SegmentationMetrics EvaluateGeometricOnTruthMap(const std::string& sim_fol
                                                       const config::SegmentOptions& options,
                                                       std::vector<uint8_t>* labels = nullptr);
 
+// The segment stage's labelled map of a run on a simulated survey
+// (work_dir/segment/map.pcd) against the simulator's truth: each map point
+// takes the class of the nearest truth-map point within max_distance_m,
+// after the run's trajectory (work_dir/odometry/trajectory.tum, when there
+// is one) is aligned to the survey's (Umeyama, SE(3)); points with none that
+// near are not scored (counted). What the stage really wrote, odometry
+// errors and voxelisation included, where the fused evaluation above has
+// the true poses and every raw point.
+struct StageMapEvalResult {
+  eval::SegmentationMetrics metrics;
+  size_t map_points = 0, matched = 0, unmatched = 0;
+  bool aligned = false;  // the trajectories were aligned
+  double ate_rmse_m = 0;  // of that alignment
+};
+// With `labelled_map_out`, also the stage's map written there (PCD, LAS or
+// PLY by extension), moved into the truth's frame, with the matched truth
+// point's class and tree in `truth` and `truth_tree_id` fields (0 and −1
+// where none was near).
+// Throws Error naming the file when the map, its labels, the truth map or a
+// trajectory is missing or unreadable, or max_distance_m is not > 0.
+StageMapEvalResult EvaluateStageMapOnTruth(const std::string& sim_folder, const std::string& work_dir,
+                                           double max_distance_m, const std::string& labelled_map_out = "");
+
 }  // namespace forestinv::pipeline

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <random>
 #include <unordered_map>
 
 #include "forestinv/core/error.hpp"
@@ -114,6 +115,57 @@ bool FitCircleAlgebraic(const std::vector<Eigen::Vector2d>& p, Circle* out) {
   return true;
 }
 
+// The circle through three points, when they are not (nearly) collinear.
+bool CircleThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, Circle* out) {
+  const Eigen::Vector2d ab = b - a, ac = c - a;
+  const double d = 2 * (ab.x() * ac.y() - ab.y() * ac.x());
+  if (std::abs(d) < 1e-12) return false;
+  const double ab2 = ab.squaredNorm(), ac2 = ac.squaredNorm();
+  const Eigen::Vector2d centre(a.x() + (ac.y() * ab2 - ab.y() * ac2) / d, a.y() + (ab.x() * ac2 - ac.x() * ab2) / d);
+  out->centre = centre;
+  out->radius = (a - centre).norm();
+  return true;
+}
+
+// A seed's circle despite what else its columns caught (a shrub's or a
+// neighbour's points called trunk): the three-point circle that most points
+// lie within tol of, over `tries` deterministic draws, then refitted on those
+// points. False when no circle of a stem's radius holds at least 10 points
+// and 40 % of them.
+bool FitSeedCircle(const std::vector<Eigen::Vector2d>& p, double tol, double min_radius, uint64_t seed, Circle* out) {
+  constexpr int kTries = 200;
+  constexpr double kMaxRadiusM = 1.5;
+  if (p.size() < 10) return false;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, p.size() - 1);
+  size_t best_count = 0;
+  Circle best;
+  for (int t = 0; t < kTries; ++t) {
+    Circle c;
+    if (!CircleThrough(p[pick(rng)], p[pick(rng)], p[pick(rng)], &c)) continue;
+    if (!(c.radius >= min_radius && c.radius <= kMaxRadiusM)) continue;
+    size_t count = 0;
+    for (const auto& q : p) count += std::abs((q - c.centre).norm() - c.radius) <= tol;
+    if (count > best_count) {
+      best_count = count;
+      best = c;
+    }
+  }
+  if (best_count < 10 || static_cast<double>(best_count) < 0.4 * static_cast<double>(p.size())) return false;
+  for (int it = 0; it < 2; ++it) {
+    std::vector<Eigen::Vector2d> in;
+    for (const auto& q : p) {
+      if (std::abs((q - best.centre).norm() - best.radius) <= tol) in.push_back(q);
+    }
+    Circle refit;
+    if (in.size() < 10 || !FitCircleAlgebraic(in, &refit)) break;
+    best = refit;
+  }
+  if (!(best.radius >= min_radius && best.radius <= kMaxRadiusM)) return false;
+  *out = best;
+  return true;
+}
+
 // Angle spanned by the points around c: 360° minus the largest empty gap.
 double ArcDeg(const std::vector<Eigen::Vector2d>& p, const Eigen::Vector2d& c) {
   if (p.size() < 2) return 0;
@@ -136,12 +188,20 @@ struct SlabRule {
   double sigma_radius;  // prior on the radius, a fraction of the predicted one
   double min_radius_ratio, max_radius_ratio;
   size_t min_points;  // on the circle
+  // Points just outside the bark (tolerance_m to 3 × that beyond the circle),
+  // at most this many per point on it: a stem's foot inside a shrub is not
+  // followed, the leaves pressed against it would go with it.
+  double max_around_ratio;
 };
-// Up the stem: half-metre slabs, tapering slowly. Down to the ground: thin
-// slabs (the root flare widens the stem by a fifth or more over its last
-// 30 cm), so each may widen more.
-constexpr SlabRule kUpRule{0.1, 0.6, 1.15, 12};
-constexpr SlabRule kDownRule{0.15, 0.85, 1.3, 8};
+// Up the stem: half-metre slabs, tapering slowly, leaves around it or not (in
+// a crown they always are). Down to the ground: thin slabs (the root flare
+// widens the stem by a fifth or more over its last 30 cm), so each may widen
+// more, but only while the bark stands clear: on simulated paper-birch-25m a
+// stem whose lowest 1.4 m stand in a shrub, followed down through it, took
+// the shrub's leaves into its breast-height slices and read 1.9 cm too
+// thick (0.25: 0.1 cm too thin, as without tracking).
+constexpr SlabRule kUpRule{0.1, 0.6, 1.15, 12, 1e9};
+constexpr SlabRule kDownRule{0.15, 0.85, 1.3, 8, 0.25};
 constexpr double kDownSliceM = 0.1;
 // Below this height above the ground a point on a stem's circle is left as it
 // is: where bark meets litter the two are not told apart by a circle.
@@ -192,7 +252,7 @@ SlabFit FitSlab(const std::vector<Eigen::Vector3d>& points, const std::vector<ui
   // Accept: enough bark on the circle, over enough of its arc, fitting tight,
   // nothing inside, and a radius the stem below can taper to.
   double sum_sq = 0;
-  size_t inside = 0;
+  size_t inside = 0, around = 0;
   for (uint32_t i : candidates) {
     const double dist = (points[i].head<2>() - c.centre).norm();
     const double e = dist - c.radius;
@@ -202,6 +262,8 @@ SlabFit FitSlab(const std::vector<Eigen::Vector3d>& points, const std::vector<ui
       sum_sq += e * e;
     } else if (dist < c.radius - 2 * tol) {
       ++inside;
+    } else if (e > tol && e <= 3 * tol) {
+      ++around;
     }
   }
   const size_t n = fit.on_circle.size();
@@ -209,7 +271,8 @@ SlabFit FitSlab(const std::vector<Eigen::Vector3d>& points, const std::vector<ui
   fit.accepted = n >= rule.min_points && std::sqrt(sum_sq / static_cast<double>(n)) <= 0.6 * tol &&
                  static_cast<double>(inside) <= 0.25 * static_cast<double>(n) && ArcDeg(in, c.centre) >= 60.0 &&
                  c.radius <= rule.max_radius_ratio * predicted.radius &&
-                 c.radius >= rule.min_radius_ratio * predicted.radius;
+                 c.radius >= rule.min_radius_ratio * predicted.radius &&
+                 static_cast<double>(around) <= rule.max_around_ratio * static_cast<double>(n);
   return fit;
 }
 
@@ -301,17 +364,17 @@ Track FollowStem(const std::vector<Eigen::Vector3d>& points, const std::vector<f
   }
   ground_z /= static_cast<double>(seed.size());
   Circle low, up;
-  if (upper.size() < 10 || !FitCircleAlgebraic(upper, &up)) return track;
+  const double tol = o.tolerance_m;
+  if (!FitSeedCircle(upper, tol, o.min_radius_m, seed.front(), &up)) return track;
   z_upper /= static_cast<double>(upper.size());
   Eigen::Vector2d lean = Eigen::Vector2d::Zero();  // horizontal shift per metre of height
-  const bool have_low = lower.size() >= 10 && FitCircleAlgebraic(lower, &low);
+  const bool have_low = FitSeedCircle(lower, tol, o.min_radius_m, seed.back(), &low);
   if (have_low) {
     z_lower /= static_cast<double>(lower.size());
     if (z_upper - z_lower > 0.3) lean = (up.centre - low.centre) / (z_upper - z_lower);
   }
   const double kMaxLean = 0.5;
   if (lean.norm() > kMaxLean) lean *= kMaxLean / lean.norm();
-  if (!(up.radius >= o.min_radius_m && up.radius < 1.5)) return track;
   const Eigen::Vector2d seed_lean = lean;
 
   std::vector<uint32_t> candidates, usable;
@@ -347,7 +410,7 @@ Track FollowStem(const std::vector<Eigen::Vector3d>& points, const std::vector<f
   }
   // Down from the seed's bottom to the ground, where the segmenters call
   // the stem's foot ground or leaves (any class, above kMinBaseHeightM).
-  if (have_low && low.radius >= o.min_radius_m && low.radius < 1.5) {
+  if (have_low) {
     circle = low;
     z_circle = z_lower;
     lean = seed_lean;

@@ -8,7 +8,10 @@
 // its bark.
 //
 // Seeds: the trunk points between seed_min_height_m and seed_max_height_m
-// above ground, joined into one seed per stem by 10 cm columns that touch.
+// above ground, joined into one seed per stem by 10 cm columns that touch;
+// a seed's circle is the one most of its points lie on (three-point draws,
+// then refitted), so a shrub's or a neighbour's points in its columns do not
+// throw it off.
 // From the top of a seed, slab after slab of slice_m: the circle predicted
 // from the one below (centre moved along the stem's lean, same radius) is
 // refined on the points near it (Gauss–Newton on the distances to the
@@ -19,8 +22,9 @@
 // become trunk. A slab without one is skipped (the prediction carried on);
 // max_gap_slices such slabs in a row, or a radius below the trunk class's,
 // end the stem. Then down from the seed to the ground in 10 cm slabs, each
-// allowed to widen more (the root flare): the stem's foot, which the
-// segmenters call ground or leaves, is trunk down to 2 cm above the ground.
+// allowed to widen more (the root flare), while the bark stands clear of
+// leaves: the stem's foot, which the segmenters call ground or leaves, is
+// trunk down to 2 cm above the ground.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
