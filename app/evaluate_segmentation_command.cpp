@@ -60,6 +60,9 @@ int RunStageMap(const SegmentationArgs& a) {
   if (a.geometric || !a.model.empty()) {
     throw Error("evaluate segmentation: --work scores a run's labelled map; it takes no --map or --model");
   }
+  if (!(a.match_distance_m > 0) || !std::isfinite(a.match_distance_m)) {
+    throw Error("evaluate segmentation: --match-distance must be > 0 (m)");
+  }
   const pipeline::StageMapEvalResult r =
       pipeline::EvaluateStageMapOnTruth(a.sources.front(), a.work_dir, a.match_distance_m, a.labelled_map_out);
   if (a.json) {
@@ -186,8 +189,7 @@ void AddEvaluateSegmentationCommand(CLI::App* evaluate, int* exit_code) {
                 "trajectory to the survey's");
   s->add_option("--match-distance", a->match_distance_m,
                 "With --work: map points farther than this from every truth point are not scored (m)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->capture_default_str();
   s->add_option("-j,--threads", a->threads, "Network threads")->capture_default_str()->check(CLI::PositiveNumber);
   s->add_flag("--json", a->json, "Print JSON instead of text");
   s->callback([a, exit_code] { *exit_code = RunSegmentation(*a); });
