@@ -88,16 +88,24 @@ TEST(StemTrackingTest, FollowsALeaningStemUpThroughTheCrown) {
   EXPECT_EQ(stats.points_relabelled, found_above + crown_made_trunk);
 }
 
+// `count` points on a vertical stem of 0.15 m round the z axis from 0 to
+// `height`, labelled label_at(z).
+template <class LabelAt>
+void AddUprightStem(Scene* s, std::mt19937_64* rng, int count, double height, LabelAt label_at) {
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < count; ++i) {
+    const double z = height * u(*rng), a = 2 * kPi * u(*rng);
+    s->Add({0.15 * std::cos(a), 0.15 * std::sin(a), z}, label_at(z), 1);
+  }
+}
+
 TEST(StemTrackingTest, ADenseBallOfLeavesOnAStumpIsNotAStem) {
   // A 3 m stem that ends in a ball of leaves filling the space where it
   // would go on: circles there have leaves inside, so nothing is tracked.
   Scene s;
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> u(0, 1);
-  for (int i = 0; i < 1500; ++i) {
-    const double z = 3 * u(rng), a = 2 * kPi * u(rng);
-    s.Add({0.15 * std::cos(a), 0.15 * std::sin(a), z}, kTrunk, 1);
-  }
+  AddUprightStem(&s, &rng, 1500, 3.0, [](double) { return kTrunk; });
   size_t ball = 0;
   while (ball < 30000) {
     const Eigen::Vector3d p(2 * u(rng) - 1, 2 * u(rng) - 1, 3.05 + 2 * u(rng));
@@ -149,10 +157,7 @@ TEST(StemTrackingTest, AFootInsideAShrubIsLeftAlone) {
   Scene s;
   std::mt19937_64 rng(6);
   std::uniform_real_distribution<double> u(0, 1);
-  for (int i = 0; i < 1500; ++i) {
-    const double z = 4 * u(rng), a = 2 * kPi * u(rng);
-    s.Add({0.15 * std::cos(a), 0.15 * std::sin(a), z}, z < 1.3 ? kFoliage : kTrunk, 1);
-  }
+  AddUprightStem(&s, &rng, 1500, 4.0, [](double z) { return z < 1.3 ? kFoliage : kTrunk; });
   for (int i = 0; i < 8000; ++i) {
     const double z = 1.3 * u(rng), a = 2 * kPi * u(rng), d = 0.16 + 0.8 * u(rng);
     s.Add({d * std::cos(a), d * std::sin(a), z}, kFoliage, 2);
