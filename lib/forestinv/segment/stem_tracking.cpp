@@ -340,7 +340,7 @@ struct Track {
   double highest_m = 0;
 };
 
-// One stem, from the seed up.
+// One stem, from its seed up into the crown and down to the ground.
 Track FollowStem(const std::vector<Eigen::Vector3d>& points, const std::vector<float>& height_m,
                  const std::vector<uint8_t>& labels, const std::vector<uint32_t>& seed, const ColumnIndex& index,
                  const StemTrackingOptions& o) {
