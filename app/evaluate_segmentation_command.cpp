@@ -188,7 +188,9 @@ void AddEvaluateSegmentationCommand(CLI::App* evaluate, int* exit_code) {
                 "source: each point gets the true class of the nearest truth_map.pcd point, after aligning the run's "
                 "trajectory to the survey's");
   s->add_option("--match-distance", a->match_distance_m,
-                "With --work: map points farther than this from every truth point are not scored (m)")
+                "With --work: map points farther than this from every truth point are not scored (m); far points "
+                "carry the run's attitude error times their range (a VLP-16 backpack transect: half its points "
+                "beyond 0.1 m)")
       ->capture_default_str();
   s->add_option("-j,--threads", a->threads, "Network threads")->capture_default_str()->check(CLI::PositiveNumber);
   s->add_flag("--json", a->json, "Print JSON instead of text");

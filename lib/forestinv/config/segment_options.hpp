@@ -105,9 +105,9 @@ struct SegmentOptions {
 
   // --- Stem tracking (segment/stem_tracking.hpp) ---
   // Each stem found is followed up into the crown, slab by slab of
-  // stem_tracking_slice_m: the points within stem_tracking_tolerance_m of
-  // the circle fitted there become trunk; stem_tracking_max_gap slabs in a
-  // row without a circle end it.
+  // stem_tracking_slice_m, and down to the ground in 10 cm slabs: the points
+  // within stem_tracking_tolerance_m of the circle fitted there become
+  // trunk; stem_tracking_max_gap slabs in a row without a circle end it.
   bool stem_tracking = true;
   double stem_tracking_slice_m = 0.5;
   double stem_tracking_tolerance_m = 0.03;
@@ -150,7 +150,7 @@ struct SegmentOptions {
     v("trunk_grow_above_m", trunk_grow_above_m, "trunk grows up to this far above trunk_max_height_m (m)");
     v("other_max_height_m", other_max_height_m, "highest point of logs and rocks above ground (m)");
     v("other_max_scatter", other_max_scatter, "largest scatter of a log or rock surface patch");
-    v("stem_tracking", stem_tracking, "follow each stem up into the crown and label its bark trunk");
+    v("stem_tracking", stem_tracking, "follow each stem up into the crown and down to the ground and label its bark trunk");
     v("stem_tracking_slice_m", stem_tracking_slice_m, "height of the slabs a stem is followed by (m)");
     v("stem_tracking_tolerance_m", stem_tracking_tolerance_m, "bark points lie within this of a slab's circle (m)");
     v("stem_tracking_max_gap", stem_tracking_max_gap, "slabs in a row without a circle that end a stem");
