@@ -7,7 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <unordered_map>
+#include <limits>
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/progress.hpp"
@@ -19,6 +19,7 @@
 #include "forestinv/segment/label_fusion.hpp"
 #include "forestinv/segment/network_refinement.hpp"
 #include "forestinv/segment/range_segmenter.hpp"
+#include "forestinv/trees/spatial_grid.hpp"
 
 namespace forestinv::pipeline {
 namespace {
@@ -169,48 +170,6 @@ std::vector<eval::TimedPose> ReadTimedPoses(const std::string& path) {
   return poses;
 }
 
-// Truth points hashed by cells of the match distance: a point's nearest
-// truth point within that distance is in its cell or the 26 around it.
-class TruthCells {
- public:
-  TruthCells(const std::vector<Eigen::Vector3d>& points, double cell_m) : points_(points), cell_m_(cell_m) {
-    for (size_t i = 0; i < points.size(); ++i) cells_[Key(Cell(points[i]))].push_back(static_cast<uint32_t>(i));
-  }
-  // Index of the nearest truth point within max_m of p, or -1.
-  int64_t Nearest(const Eigen::Vector3d& p, double max_m) const {
-    const Eigen::Vector3i c = Cell(p);
-    double best = max_m * max_m;
-    int64_t found = -1;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find(Key(c + Eigen::Vector3i(dx, dy, dz)));
-          if (it == cells_.end()) continue;
-          for (uint32_t i : it->second) {
-            const double d2 = (points_[i] - p).squaredNorm();
-            if (d2 <= best && (d2 < best || static_cast<int64_t>(i) < found)) {
-              best = d2;
-              found = i;
-            }
-          }
-        }
-      }
-    }
-    return found;
-  }
-
- private:
-  Eigen::Vector3i Cell(const Eigen::Vector3d& p) const { return (p / cell_m_).array().floor().cast<int>(); }
-  static uint64_t Key(const Eigen::Vector3i& c) {
-    return (static_cast<uint64_t>(static_cast<uint32_t>(c.x()) & 0x1fffff) << 42) |
-           (static_cast<uint64_t>(static_cast<uint32_t>(c.y()) & 0x1fffff) << 21) |
-           (static_cast<uint64_t>(static_cast<uint32_t>(c.z()) & 0x1fffff));
-  }
-  const std::vector<Eigen::Vector3d>& points_;
-  double cell_m_;
-  std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
-};
-
 }  // namespace
 
 StageMapEvalResult EvaluateStageMapOnTruth(const std::string& sim_folder, const std::string& work_dir,
@@ -242,10 +201,19 @@ StageMapEvalResult EvaluateStageMapOnTruth(const std::string& sim_folder, const 
     r.aligned = true;
     r.ate_rmse_m = m.ate_translation_m.rmse;
   }
-  const TruthCells cells(truth.xyz, max_distance_m);
-  std::vector<int64_t> nearest(map.size());
+  // Each map point's nearest truth point within the distance (ties: the lower index).
+  const trees::SpatialGrid grid(truth.xyz, max_distance_m);
+  std::vector<int64_t> nearest(map.size(), -1);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, map.size(), 4096), [&](const tbb::blocked_range<size_t>& b) {
-    for (size_t i = b.begin(); i != b.end(); ++i) nearest[i] = cells.Nearest(map.xyz[i], max_distance_m);
+    for (size_t i = b.begin(); i != b.end(); ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      grid.ForEachWithin(map.xyz[i], max_distance_m, [&](uint32_t k, double d2) {
+        if (d2 < best || (d2 == best && static_cast<int64_t>(k) < nearest[i])) {
+          best = d2;
+          nearest[i] = k;
+        }
+      });
+    }
   });
   std::vector<uint8_t> t, e;
   t.reserve(map.size());
