@@ -150,7 +150,7 @@ int RunSegmentation(const SegmentationArgs& a) {
     std::cout << "\nnetwork labels of every scan fused on " << a.sources.front() << "/truth_map.pcd:\n"
               << r.fused_metrics.Format();
     std::cout << "\nthe fused labels refined with the map's geometry (trunk confirmed by the geometric segmenter, "
-                 "stems tracked into the crown), as the segment stage does:\n"
+                 "stems tracked into the crown, logs and rocks found as bumps over the ground),\nas the segment stage does:\n"
               << r.refined_metrics.Format();
   }
   if (a.geometric) std::cout << "\ngeometric segmenter on the same map:\n" << geometric.Format();

@@ -72,6 +72,12 @@ bool SegmentOptions::Check(std::string* why) const {
   if (!(other_max_scatter >= 0 && other_max_scatter <= 1.0 / 3)) {
     return Reject(why, "other_max_scatter", "in [0, 1/3]");
   }
+  if (!(debris_min_height_m > 0) || !(debris_min_height_m < other_max_height_m)) {
+    return Reject(why, "debris_min_height_m", "> 0 and < other_max_height_m");
+  }
+  if (!(debris_min_area_m2 >= 0) || !std::isfinite(debris_min_area_m2)) {
+    return Reject(why, "debris_min_area_m2", ">= 0");
+  }
   if (!(stem_tracking_slice_m > 0) || !std::isfinite(stem_tracking_slice_m)) {
     return Reject(why, "stem_tracking_slice_m", "> 0");
   }

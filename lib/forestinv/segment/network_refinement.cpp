@@ -14,7 +14,7 @@ NetworkRefinementStats RefineWithGeometry(const PointCloud& map, const config::S
   const auto start = std::chrono::steady_clock::now();
   if (labels->size() != map.size()) throw Error("segment: the map and its labels differ in number");
   NetworkRefinementStats stats;
-  if ((!options.network_trunk_confirm && !options.stem_tracking) || map.empty()) return stats;
+  if ((!options.network_trunk_confirm && !options.stem_tracking && !options.debris) || map.empty()) return stats;
   std::vector<float> height_m;
   if (options.network_trunk_confirm) {
     // The geometric segmenter's own trunk, before any tracking: the check is
@@ -35,6 +35,7 @@ NetworkRefinementStats RefineWithGeometry(const PointCloud& map, const config::S
     height_m = FilterGround(map.xyz, options).height_above_ground_m;
   }
   if (options.stem_tracking) stats.tracking = TrackStems(map.xyz, height_m, StemTrackingOptionsOf(options), labels);
+  if (options.debris) stats.debris = MarkDebris(map.xyz, height_m, DebrisOptionsOf(options), labels);
   stats.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;
 }

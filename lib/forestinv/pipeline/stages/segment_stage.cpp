@@ -60,8 +60,9 @@ class SegmentStage : public Stage {
     }
     return params;
   }
-  // 2: the range-image network on survey logs; 3: stems tracked into the crown
-  int Version() const override { return 3; }
+  // 2: the range-image network on survey logs; 3: stems tracked into the crown;
+  // 4: logs and rocks found as bumps over the ground in the network's labels
+  int Version() const override { return 4; }
 
   StageResult Run(const StageContext& context) const override {
     // A survey log's map is the odometry's, labelled by the geometric
@@ -97,6 +98,9 @@ class SegmentStage : public Stage {
       result.metrics["network"]["trunk_not_confirmed"] = refined.trunk_not_confirmed;
       result.metrics["stems_tracked"] = refined.tracking.stems;
       result.metrics["stem_tracking_points"] = refined.tracking.points_relabelled;
+      result.metrics["debris_pieces"] = refined.debris.pieces_kept;
+      result.metrics["debris_points"] = refined.debris.points_relabelled;
+      result.metrics["debris_s"] = refined.debris.elapsed_s;
       result.metrics["refinement_s"] = refined.elapsed_s;
       for (auto& w : n.warnings) result.warnings.push_back(std::move(w));
     }
