@@ -156,7 +156,7 @@ TEST(DebrisTest, GrassCalledGroundIsNotDebrisWhereTheGroundShowsThrough) {
 
 TEST(DebrisTest, SmallestAreaIsAnOption) {
   DebrisOptions options;
-  options.min_area_m2 = 0.5;  // larger than the rock (0.38 m²) seen from above; the log is 0.6 m²
+  options.min_area_m2 = 0.35;  // between the rock's raised columns (0.25-0.3 m²) and the log's (over 0.4 m²)
   const Outcome o = MarkPlot(Plot(0, true), options);
   EXPECT_EQ(o.stats.pieces_kept, 1u);
 }

@@ -103,7 +103,7 @@ struct SegmentOptions {
   double other_max_height_m = 1.0;
   double other_max_scatter = 0.03;
   // Logs and rocks found as solid bumps over a fine ground surface
-  // (segment/debris.hpp) in the network's labels: 10 cm columns whose lowest
+  // (segment/debris.hpp): 10 cm columns whose lowest
   // ground or other point lies more than debris_min_height_m above that
   // surface, in pieces of at least debris_min_area_m2, become other.
   bool debris = true;
@@ -157,7 +157,7 @@ struct SegmentOptions {
     v("trunk_grow_above_m", trunk_grow_above_m, "trunk grows up to this far above trunk_max_height_m (m)");
     v("other_max_height_m", other_max_height_m, "highest point of logs and rocks above ground (m)");
     v("other_max_scatter", other_max_scatter, "largest scatter of a log or rock surface patch");
-    v("debris", debris, "find logs and rocks as solid bumps over the ground in the network's labels (other)");
+    v("debris", debris, "find logs and rocks (other) as solid bumps over the ground");
     v("debris_min_height_m", debris_min_height_m, "a column of debris has no point lower than this above the ground (m)");
     v("debris_min_area_m2", debris_min_area_m2, "smallest area of a log or rock seen from above (m2)");
     v("stem_tracking", stem_tracking, "follow each stem up into the crown and down to the ground and label its bark trunk");

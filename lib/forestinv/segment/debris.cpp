@@ -21,6 +21,7 @@ namespace forestinv::segment {
 namespace {
 
 constexpr uint8_t kGround = static_cast<uint8_t>(SemanticClass::kGround);
+constexpr uint8_t kFoliage = static_cast<uint8_t>(SemanticClass::kFoliage);
 constexpr uint8_t kOther = static_cast<uint8_t>(SemanticClass::kOther);
 
 // The fine surface: points this close to the provisional ground feed it, in
@@ -34,11 +35,17 @@ constexpr double kWindowM = 1.0;
 constexpr double kTrimM = 0.03;
 constexpr int kTrimRounds = 3;
 constexpr int kMinPlaneCells = 4;
-// Columns of the raised test, and how far above the fine surface a point of a
-// debris column has to be to become other (the foot of a rock or log that
-// shares a column with the ground it stands on).
+// Columns of the raised test, the fewest candidates a raised column holds,
+// and how far above the fine surface a point of a debris column has to be to
+// become other (the foot of a rock or log that shares a column with the
+// ground it stands on). On rough ground — real litter and micro-relief, the
+// TreeLS pine plot: 2.8 cm against 1.5 cm on the simulator's — a column is
+// raised only above kRaisedRoughness × the roughness, and points of debris
+// columns are other above one roughness.
 constexpr double kColumnM = 0.1;
+constexpr size_t kMinColumnPoints = 2;
 constexpr double kKeepAboveM = 0.015;
+constexpr double kRaisedRoughness = 2;
 
 int64_t ColumnKey(int64_t ix, int64_t iy) {
   return static_cast<int64_t>(static_cast<uint64_t>(ix) << 32) | static_cast<int64_t>(static_cast<uint32_t>(iy));
@@ -201,6 +208,21 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
   tbb::parallel_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
     return a.column != b.column ? a.column < b.column : a.rise < b.rise;
   });
+  // How rough the ground is: the spread of the candidates' rises below their
+  // median (debris only adds to the top).
+  double roughness = 0;
+  if (!entries.empty()) {
+    std::vector<float> rises(entries.size());
+    for (size_t k = 0; k < entries.size(); ++k) rises[k] = entries[k].rise;
+    const size_t mid = rises.size() / 2, low = rises.size() * 16 / 100;
+    std::nth_element(rises.begin(), rises.begin() + mid, rises.end());
+    const float median = rises[mid];
+    std::nth_element(rises.begin(), rises.begin() + low, rises.begin() + mid);
+    roughness = median - rises[low];
+  }
+  const double raised_above = std::max(options.min_height_m, kRaisedRoughness * roughness);
+  const double keep_above = std::max(kKeepAboveM, roughness);
+  stats.roughness_m = roughness;
   std::vector<int64_t> columns;      // sorted, unique
   std::vector<size_t> column_begin;  // into entries
   for (size_t k = 0; k < entries.size(); ++k) {
@@ -214,10 +236,13 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
     const auto it = std::lower_bound(columns.begin(), columns.end(), key);
     return it != columns.end() && *it == key ? it - columns.begin() : -1;
   };
+  // 1: the column's lowest candidate is raised; 2: and it is not alone there.
+  // A lone point is weak evidence: it links a piece but does not add to its area.
   std::vector<char> raised(columns.size());
   for (size_t c = 0; c < columns.size(); ++c) {
-    raised[c] = entries[column_begin[c]].rise > options.min_height_m;  // the column's lowest candidate
-    stats.raised_columns += raised[c];
+    if (entries[column_begin[c]].rise <= raised_above) continue;
+    raised[c] = column_begin[c + 1] - column_begin[c] >= kMinColumnPoints ? 2 : 1;
+    stats.raised_columns += raised[c] == 2;
   }
 
   // Pieces of touching raised columns; kept pieces and the ring around them are debris.
@@ -226,6 +251,7 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
   std::vector<size_t> piece, stack;
   for (size_t c0 = 0; c0 < columns.size(); ++c0) {
     if (!raised[c0] || seen[c0]) continue;
+    size_t strong = 0;
     piece.clear();
     stack.assign(1, c0);
     seen[c0] = 1;
@@ -233,6 +259,7 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
       const size_t c = stack.back();
       stack.pop_back();
       piece.push_back(c);
+      strong += raised[c] == 2;
       for (int dx = -1; dx <= 1; ++dx) {
         for (int dy = -1; dy <= 1; ++dy) {
           const int64_t n = find_column(ColumnKey(ColumnX(columns[c]) + dx, ColumnY(columns[c]) + dy));
@@ -244,7 +271,7 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
       }
     }
     ++stats.pieces;
-    if (piece.size() < std::max<size_t>(1, min_columns)) continue;
+    if (strong < std::max<size_t>(1, min_columns)) continue;
     ++stats.pieces_kept;
     for (size_t c : piece) {
       for (int dx = -1; dx <= 1; ++dx) {
@@ -256,12 +283,22 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
     }
   }
   for (size_t c = 0; c < columns.size(); ++c) {
-    if (!debris[c]) continue;
     for (size_t k = column_begin[c]; k < column_begin[c + 1]; ++k) {
       uint8_t& l = (*labels)[entries[k].point];
-      if (entries[k].rise > kKeepAboveM && l != kOther) {
-        l = kOther;
-        ++stats.points_relabelled;
+      if (debris[c]) {
+        if (entries[k].rise > keep_above && l != kOther) {
+          l = kOther;
+          ++stats.points_relabelled;
+        }
+      } else if (l == kOther) {
+        const bool low = entries[k].rise <= raised_above;
+        if (low && options.low_other_elsewhere_is_ground) {
+          l = kGround;
+          ++stats.other_dropped;
+        } else if (!low && options.other_elsewhere_is_foliage) {
+          l = kFoliage;
+          ++stats.other_dropped;
+        }
       }
     }
   }

@@ -20,9 +20,12 @@
 // kKeepAboveM over the surface become other.
 //
 // Candidates are the points labelled ground or other up to max_height_m above
-// the provisional ground: trunk and foliage are left alone, so this is for
-// labels whose foliage is trustworthy near the ground (the network's; the
-// geometric segmenter calls low leaves ground as readily as a log).
+// the provisional ground; trunk and foliage are left alone. Measured on the
+// fused map of simulated surveys (truth maps, 2026-12-24): the network's
+// "other" IoU 0.05 → 0.55 on the held-out survey (one small log), 0.07–0.74
+// → 0.31–0.77 on six others with many logs and rocks; the geometric
+// segmenter's (which calls low leaves ground as readily as a log, so gains
+// less) 0.00 → 0.38 and 0.08–0.24 → 0.19–0.41.
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
@@ -36,6 +39,14 @@ struct DebrisOptions {
   double min_height_m = 0.03;  // a raised column's lowest point is this far above the fine surface
   double min_area_m2 = 0.02;   // smallest piece of raised columns that is debris
   double max_height_m = 1.0;   // candidates above the provisional ground by more are not looked at
+  // Points labelled other outside every piece and its ring: those not raised
+  // (min_height_m) become ground — a network's "other" on the bare ground
+  // beside a log; with other_elsewhere_is_foliage the raised ones become
+  // foliage — the geometric segmenter's smooth-patch rule, whose "other" the
+  // pieces replace. The network's raised "other" is kept: the sides of big
+  // rocks that no raised column covers.
+  bool low_other_elsewhere_is_ground = true;
+  bool other_elsewhere_is_foliage = false;
 };
 
 // The debris_* options of the segment section (max_height_m: other_max_height_m).
@@ -43,15 +54,18 @@ DebrisOptions DebrisOptionsOf(const config::SegmentOptions& options);
 
 struct DebrisStats {
   size_t candidates = 0;         // points looked at
-  size_t raised_columns = 0;     // 10 cm columns whose lowest candidate is raised
+  double roughness_m = 0;        // the ground's: median minus 16th percentile of the candidates' rises
+  size_t raised_columns = 0;     // 10 cm columns of two or more candidates, the lowest raised
   size_t pieces = 0;             // connected sets of raised columns
   size_t pieces_kept = 0;        // ...large enough to be debris
   size_t points_relabelled = 0;  // candidates made other (not counting those already other)
+  size_t other_dropped = 0;      // points labelled other outside every piece, relabelled
   double elapsed_s = 0;
 };
 
 // Relabels candidate points of `labels` (SemanticClass values, one per point)
-// as other where they belong to debris. height_above_ground_m is the
+// as other where they belong to debris, and other ones elsewhere as the
+// options say. height_above_ground_m is the
 // provisional ground's height of each point (NaN where it has none; such
 // points are not candidates). Throws Error when the sizes differ or an option
 // is out of range (min_height_m ≤ 0, min_area_m2 < 0, max_height_m ≤ min_height_m).

@@ -10,6 +10,7 @@
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
 #include "forestinv/segment/bark_voxels.hpp"
+#include "forestinv/segment/debris.hpp"
 #include "forestinv/segment/ground_filter.hpp"
 #include "forestinv/segment/stem_tracking.hpp"
 #include "forestinv/segment/trunk_voxels.hpp"
@@ -98,6 +99,14 @@ std::vector<uint8_t> SegmentGeometric(const PointCloud& map, const config::Segme
       local.tracked_stems = t.stems;
       local.tracked_points = t.points_relabelled;
       local.tracking_s = Lap(&lap);
+    }
+    if (options.debris) {
+      DebrisOptions debris = DebrisOptionsOf(options);
+      debris.other_elsewhere_is_foliage = true;
+      const DebrisStats d = MarkDebris(map.xyz, h, debris, &labels);
+      local.debris_pieces = d.pieces_kept;
+      local.debris_points = d.points_relabelled;
+      local.debris_s = Lap(&lap);
     }
     if (height_above_ground_m) *height_above_ground_m = std::move(ground.height_above_ground_m);
   } else if (height_above_ground_m) {

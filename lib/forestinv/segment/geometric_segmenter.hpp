@@ -9,7 +9,11 @@
 //   3. trunk (trunk_voxels.hpp): vertical bark-like voxels in the height band,
 //      kept when they form tall columns, grown a few voxels;
 //   4. the rest: near-ground smooth surfaces (logs, rocks) other, noise under
-//      the ground other, everything else above the ground foliage.
+//      the ground other, everything else above the ground foliage;
+//   5. with stem_tracking, every stem followed into the crown and down to its
+//      foot (stem_tracking.hpp);
+//   6. with debris, logs and rocks found as solid bumps over a fine ground
+//      surface among the ground and other points (debris.hpp).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -30,6 +34,8 @@ struct SegmentStats {
   // Wall-clock time of each step (s).
   double ground_s = 0, voxels_s = 0, features_s = 0, trunk_s = 0, labels_s = 0, tracking_s = 0;
   size_t tracked_stems = 0, tracked_points = 0;  // stem tracking: seeds followed, points made trunk
+  size_t debris_pieces = 0, debris_points = 0;    // logs and rocks found, points made other
+  double debris_s = 0;
 };
 
 // One SemanticClass value per point of `map`. Throws Error when the options

@@ -21,6 +21,7 @@ NetworkRefinementStats RefineWithGeometry(const PointCloud& map, const config::S
     // of the network's stems against the columns the map shows.
     config::SegmentOptions untracked = options;
     untracked.stem_tracking = false;
+    untracked.debris = false;
     const std::vector<uint8_t> geometric = SegmentGeometric(map, untracked, nullptr, &height_m);
     constexpr uint8_t kTrunk = static_cast<uint8_t>(SemanticClass::kTrunk);
     for (size_t i = 0; i < map.size(); ++i) {

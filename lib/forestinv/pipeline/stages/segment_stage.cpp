@@ -61,7 +61,7 @@ class SegmentStage : public Stage {
     return params;
   }
   // 2: the range-image network on survey logs; 3: stems tracked into the crown;
-  // 4: logs and rocks found as bumps over the ground in the network's labels
+  // 4: logs and rocks found as bumps over the ground
   int Version() const override { return 4; }
 
   StageResult Run(const StageContext& context) const override {
@@ -119,6 +119,9 @@ class SegmentStage : public Stage {
         result.metrics["stems_tracked"] = labelled.stats.tracked_stems;
         result.metrics["stem_tracking_points"] = labelled.stats.tracked_points;
         result.metrics["stem_tracking_s"] = labelled.stats.tracking_s;
+        result.metrics["debris_pieces"] = labelled.stats.debris_pieces;
+        result.metrics["debris_points"] = labelled.stats.debris_points;
+        result.metrics["debris_s"] = labelled.stats.debris_s;
       }
     }
     map.RemoveField("classification");
