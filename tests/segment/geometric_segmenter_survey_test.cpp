@@ -148,6 +148,41 @@ TEST_P(GeometricSegmenterSurveyTest, IoUAgainstTruth) {
   EXPECT_GE(m.precision[kTrunk], u.precision[kTrunk] - 0.005);
 }
 
+// Logs and rocks (segment.debris, segment/debris.hpp) on a plot strewn with
+// them: the presets above have too few for an IoU of "other" to mean much.
+TEST(GeometricSegmenterSurveyTest, FindsLogsAndRocks) {
+  const ScratchDir dir;
+  const std::string sim = (dir.path() / "sim").string();
+  pipeline::Simulate(config::ResolveSections<config::SimConfig>(
+                         pipeline::FindSimPreset("demo-small"),
+                         {"run.seed=41", "scene.logs_per_ha=150", "scene.rocks_per_ha=200", "platform.duration_s=12",
+                          "platform.still_start_s=1", "sensor.points_per_second=60000", "run.threads=2"}),
+                     sim, false);
+  PointCloud map = io::ReadPointCloud(sim + "/truth_map.pcd");
+  std::vector<uint8_t> truth(map.size());
+  for (size_t i = 0; i < map.size(); ++i) truth[i] = static_cast<uint8_t>(map.Field("label")[i]);
+  map.RemoveField("label");
+  map.RemoveField("tree_id");
+  SegmentStats stats;
+  const eval::SegmentationMetrics m =
+      eval::EvaluateSegmentation(truth, SegmentGeometric(map, config::SegmentOptions(), &stats));
+  config::SegmentOptions without;
+  without.debris = false;
+  const eval::SegmentationMetrics u = eval::EvaluateSegmentation(truth, SegmentGeometric(map, without));
+  constexpr int kGround = 1, kTrunk = 2, kOther = 4;
+  std::printf("debris: %zu pieces, %zu points made other in %.3f s\nwith:\n%swithout:\n%s", stats.debris_pieces,
+              stats.debris_points, stats.debris_s, m.Format().c_str(), u.Format().c_str());
+  int64_t debris_points = 0;
+  for (int p = 0; p < kNumSemanticClasses; ++p) debris_points += m.confusion[kOther][p];
+  ASSERT_GT(debris_points, 3000);  // the plot has its debris (4394 points)
+  // Measured 2026-12-24: other IoU 0.249 -> 0.434, mIoU 0.777 -> 0.828.
+  EXPECT_GE(m.iou[kOther], 0.35);
+  EXPECT_GT(m.iou[kOther], u.iou[kOther] + 0.1);
+  EXPECT_GT(m.miou, u.miou + 0.02);
+  EXPECT_GE(m.iou[kGround], u.iou[kGround] - 0.005);  // the ground beside them stays ground
+  EXPECT_EQ(m.confusion[kTrunk][kOther], u.confusion[kTrunk][kOther]);  // trunk is not a candidate
+}
+
 TEST(GeometricSegmenterSurveyTest, IdenticalForOneAndTwoThreads) {
   const SurveyData& data = Data(2);  // the densest clutter
   std::vector<uint8_t> one, two;

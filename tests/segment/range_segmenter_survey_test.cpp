@@ -7,9 +7,8 @@
 // survey's points placed with the true poses (the truth map), which is what
 // the segment stage gets when the odometry is exact; and those fused labels
 // refined with the map's geometry as the stage does (trunk confirmed by the
-// geometric segmenter, stems tracked into the crown). The refined labels meet
-// the trunk bars; mIoU does not (the "other" class, logs and rocks, is mostly
-// called ground: models/README.md), so it is held to what it reaches.
+// geometric segmenter, stems tracked into the crown, logs and rocks found as
+// solid bumps over the ground). The refined labels meet the bars.
 
 #include <gtest/gtest.h>
 
@@ -43,14 +42,14 @@ TEST(RangeSegmenterSurveyTest, ShippedModelOnAHeldOutSurvey) {
               net.refined_metrics.Format().c_str(), geometric.Format().c_str());
   ASSERT_GE(net.scans, 100u);
   ASSERT_TRUE(net.fused);
-  constexpr int kGround = 1, kTrunk = 2, kFoliage = 3;
+  constexpr int kGround = 1, kTrunk = 2, kFoliage = 3, kOther = 4;
   // Votes from many scans beat one scan's view.
   EXPECT_GT(net.fused_metrics.iou[kTrunk], net.metrics.iou[kTrunk]);
   EXPECT_GT(net.fused_metrics.overall_accuracy, net.metrics.overall_accuracy);
   // Floors of the shipped model (measured 2026-12-24: single scans ground
-  // 0.924, trunk 0.724, accuracy 0.944; fused ground 0.937, trunk 0.776,
-  // foliage 0.938, accuracy 0.955; refined trunk 0.903 (precision 0.997),
-  // mIoU 0.713; geometric trunk 0.891).
+  // 0.923, trunk 0.729, accuracy 0.943; fused ground 0.938, trunk 0.783,
+  // foliage 0.940, accuracy 0.956; refined trunk 0.919 (precision 0.997),
+  // other 0.681, mIoU 0.880; geometric trunk 0.907, other 0.558, mIoU 0.847).
   EXPECT_GE(net.metrics.iou[kGround], 0.90);
   EXPECT_GE(net.metrics.iou[kTrunk], 0.69);
   EXPECT_GE(net.metrics.overall_accuracy, 0.93);
@@ -58,11 +57,13 @@ TEST(RangeSegmenterSurveyTest, ShippedModelOnAHeldOutSurvey) {
   EXPECT_GE(net.fused_metrics.iou[kTrunk], 0.74);
   EXPECT_GE(net.fused_metrics.iou[kFoliage], 0.91);
   EXPECT_GE(net.fused_metrics.overall_accuracy, 0.94);
-  // The trunk bars, on the labels the segment stage writes.
+  // The bars, on the labels the segment stage writes.
   EXPECT_GE(net.refined_metrics.iou[kTrunk], 0.85);
   EXPECT_GT(net.refined_metrics.iou[kTrunk], geometric.iou[kTrunk]);
   EXPECT_GE(net.refined_metrics.precision[kTrunk], 0.98);
-  EXPECT_GE(net.refined_metrics.miou, 0.70);
+  EXPECT_GE(net.refined_metrics.miou, 0.85);
+  EXPECT_GE(net.refined_metrics.iou[kOther], 0.60);
+  EXPECT_GT(net.refined_metrics.miou, geometric.miou);
   EXPECT_GE(net.refined_metrics.overall_accuracy, net.fused_metrics.overall_accuracy);
 }
 
