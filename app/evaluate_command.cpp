@@ -16,7 +16,7 @@
 #include "forestinv/eval/trajectory_metrics.hpp"
 #include "forestinv/io/csv_reader.hpp"
 #include "forestinv/io/csv_writer.hpp"
-#include "forestinv/io/tum.hpp"
+#include "forestinv/pipeline/evaluate_segmentation.hpp"
 
 namespace forestinv::app {
 namespace {
@@ -110,13 +110,12 @@ void WriteMatches(const std::string& path, const std::vector<eval::EstimatedTree
   csv.Close();
 }
 
-std::vector<eval::TimedPose> ReadPoses(const std::string& path);
-
 // Moves the estimated trees (x, y at breast height over z_base_m) into the
 // truth frame by the SE(3) alignment of the estimated trajectory to the true one.
 void AlignTrees(const InventoryArgs& a, std::vector<eval::EstimatedTree>* trees) {
   const eval::TrajectoryMetrics m =
-      eval::EvaluateTrajectory(ReadPoses(a.estimate_trajectory_path), ReadPoses(a.truth_trajectory_path));
+      eval::EvaluateTrajectory(pipeline::ReadTimedPoses(a.estimate_trajectory_path),
+                               pipeline::ReadTimedPoses(a.truth_trajectory_path));
   const auto z_base = io::CsvTable::Read(a.trees_path).DoublesOr("z_base_m", 0.0);
   for (size_t i = 0; i < trees->size(); ++i) {
     eval::EstimatedTree& t = (*trees)[i];
@@ -274,13 +273,6 @@ int RunInventory(const InventoryArgs& a) {
   return 0;
 }
 
-std::vector<eval::TimedPose> ReadPoses(const std::string& path) {
-  std::vector<eval::TimedPose> poses;
-  for (const io::StampedPose& p : io::ReadTum(path)) poses.push_back({p.stamp_ns, p.world_from_body});
-  if (poses.empty()) throw Error(path + ": no poses");
-  return poses;
-}
-
 nlohmann::json StatsJson(const eval::ErrorStats& s) {
   return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
           {"std", s.stddev},  {"min", s.min},   {"max", s.max}};
@@ -295,8 +287,8 @@ std::string StatsRow(const std::string& name, const eval::ErrorStats& s, int dec
 int RunTrajectory(TrajectoryArgs a) {
   a.options.max_time_gap_ns = static_cast<int64_t>(std::llround(a.max_time_gap_s * 1e9));
   a.options.align = !a.no_align;
-  const auto est = ReadPoses(a.estimate_path);
-  const auto truth = ReadPoses(a.truth_path);
+  const auto est = pipeline::ReadTimedPoses(a.estimate_path);
+  const auto truth = pipeline::ReadTimedPoses(a.truth_path);
   const eval::TrajectoryMetrics m = eval::EvaluateTrajectory(est, truth, a.options);
   const Eigen::Vector3d t = m.alignment.truth_from_estimate.translation();
   const double rot_deg = Eigen::AngleAxisd(m.alignment.truth_from_estimate.linear()).angle() * 180 / M_PI;

@@ -67,11 +67,13 @@ void BM_SegmentGeometric(benchmark::State& state) {
   state.counters["ground_iou"] = m.iou[1];
   state.counters["trunk_iou"] = m.iou[2];
   state.counters["foliage_iou"] = m.iou[3];
+  state.counters["other_iou"] = m.iou[4];
   std::printf(
       "%d threads, %zu points: ground %.3f s, voxels %.3f s, features %.3f s, trunk %.3f s, labels %.3f s, "
-      "stem tracking %.3f s (%zu stems, %zu points made trunk)\n",
+      "stem tracking %.3f s (%zu stems, %zu points made trunk), debris %.3f s (%zu pieces, %zu points made other)\n",
       static_cast<int>(state.range(0)), map.cloud.size(), stats.ground_s, stats.voxels_s, stats.features_s,
-      stats.trunk_s, stats.labels_s, stats.tracking_s, stats.tracked_stems, stats.tracked_points);
+      stats.trunk_s, stats.labels_s, stats.tracking_s, stats.tracked_stems, stats.tracked_points, stats.debris_s,
+      stats.debris_pieces, stats.debris_points);
 }
 BENCHMARK(BM_SegmentGeometric)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 

@@ -26,14 +26,15 @@ forestinv_module(trees PUBLIC forestinv_config TBB::tbb PRIVATE Ceres::ceres)
 
 # LiDAR-inertial odometry and mapping; range-image and geometric segmentation.
 forestinv_module(odometry PUBLIC forestinv_config TBB::tbb PRIVATE Ceres::ceres)
-forestinv_module(segment PUBLIC forestinv_config TBB::tbb PRIVATE forestinv_io ${CMAKE_DL_LIBS})
+forestinv_module(segment PUBLIC forestinv_config TBB::tbb PRIVATE forestinv_io forestinv_dem ${CMAKE_DL_LIBS})
 target_compile_definitions(forestinv_segment PRIVATE FORESTINV_PLUGIN_BUILD_DIR="${PROJECT_BINARY_DIR}")
 # The network's libtorch half (lib/forestinv/segment_torch/) is a plugin,
 # libforestinv_torch.so beside the executable, loaded the first time a network
 # runs (segment/network_backend.hpp): linking libtorch costs every process
 # ~1.3 s of CPU at start-up. It carries its own copy of the torch-free code it
 # uses (hidden: --exclude-libs), so those static libraries are built as PIC.
-set_target_properties(forestinv_core forestinv_config forestinv_segment PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(forestinv_core forestinv_config forestinv_dem forestinv_segment PROPERTIES
+  POSITION_INDEPENDENT_CODE ON)
 file(GLOB _torch_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/forestinv/segment_torch/*.cpp)
 add_library(forestinv_torch MODULE ${_torch_srcs})
 target_compile_options(forestinv_torch PRIVATE ${FORESTINV_WARNINGS})

@@ -12,9 +12,11 @@ struct SegmentOptions {
   // classification with real classes in it, else geometric. "network": the
   // range-image network on the scans of a survey log (an error for a map
   // input or without a model). "geometric"; "labels" (an error when the cloud
-  // has none). auto does not pick the network yet: on held-out simulated
-  // surveys the shipped model's fused trunk IoU is below the geometric
-  // segmenter's (models/README.md), and auto takes the better of the two.
+  // has none). auto does not pick the network: its labelled map is the better
+  // (held-out simulated survey, refined: mIoU 0.880 against the geometric
+  // segmenter's 0.847, models/README.md), but the inventory built on it is the
+  // same (paper-birch-25m: DBH RMSE 0.33 cm, F1 1.00 either way) and it costs
+  // about a minute per 3-minute survey on 2 cores.
   std::string method = "auto";
 
   // --- Range-image network (survey logs) ---

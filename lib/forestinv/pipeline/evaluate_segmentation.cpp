@@ -161,16 +161,12 @@ eval::SegmentationMetrics EvaluateGeometricOnTruthMap(const std::string& sim_fol
   return metrics;
 }
 
-namespace {
-
 std::vector<eval::TimedPose> ReadTimedPoses(const std::string& path) {
   std::vector<eval::TimedPose> poses;
   for (const io::StampedPose& p : io::ReadTum(path)) poses.push_back({p.stamp_ns, p.world_from_body});
   if (poses.empty()) throw Error(path + ": no poses");
   return poses;
 }
-
-}  // namespace
 
 StageMapEvalResult EvaluateStageMapOnTruth(const std::string& sim_folder, const std::string& work_dir,
                                            double max_distance_m, const std::string& labelled_map_out) {

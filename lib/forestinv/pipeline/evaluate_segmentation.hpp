@@ -13,6 +13,7 @@
 #include "forestinv/config/input_options.hpp"
 #include "forestinv/config/segment_options.hpp"
 #include "forestinv/eval/segmentation_metrics.hpp"
+#include "forestinv/eval/trajectory_metrics.hpp"
 
 namespace forestinv::pipeline {
 
@@ -84,5 +85,10 @@ struct StageMapEvalResult {
 // trajectory is missing or unreadable, or max_distance_m is not > 0.
 StageMapEvalResult EvaluateStageMapOnTruth(const std::string& sim_folder, const std::string& work_dir,
                                            double max_distance_m, const std::string& labelled_map_out = "");
+
+// The poses of a TUM trajectory file, for eval::EvaluateTrajectory (also
+// `evaluate trajectory` and `evaluate inventory`). Throws Error naming the
+// file when it cannot be read or holds no pose.
+std::vector<eval::TimedPose> ReadTimedPoses(const std::string& path);
 
 }  // namespace forestinv::pipeline

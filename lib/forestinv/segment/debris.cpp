@@ -4,7 +4,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +13,7 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
+#include "forestinv/dem/ground_plane.hpp"
 #include "forestinv/segment/ground_filter.hpp"
 
 namespace forestinv::segment {
@@ -27,14 +27,13 @@ constexpr uint8_t kOther = static_cast<uint8_t>(SemanticClass::kOther);
 // The fine surface: points this close to the provisional ground feed it, in
 // cells of kCellM (coarser only when the plot would need more than kMaxCells),
 // a plane through the cell medians within kWindowM of each cell, refitted
-// without the cells more than kTrimM above it, kTrimRounds times.
+// without the cells more than kTrimM above it (dem::FitTrimmedPlane).
 constexpr double kSurfaceBandM = 0.06;
 constexpr double kCellM = 0.25;
 constexpr double kMaxCells = 64e6;
 constexpr double kWindowM = 1.0;
 constexpr double kTrimM = 0.03;
-constexpr int kTrimRounds = 3;
-constexpr int kMinPlaneCells = 4;
+constexpr size_t kMinPlaneCells = 4;
 // Columns of the raised test, the fewest candidates a raised column holds,
 // and how far above the fine surface a point of a debris column has to be to
 // become other (the foot of a rock or log that shares a column with the
@@ -105,7 +104,6 @@ GroundSurface FineSurface(const std::vector<Eigen::Vector3d>& points, const std:
   const double reach_sq = (kWindowM / s.cell_size_m) * (kWindowM / s.cell_size_m);
   tbb::parallel_for(tbb::blocked_range<int>(0, s.ny, 16), [&](const tbb::blocked_range<int>& rows) {
     std::vector<Eigen::Vector3d> window;
-    std::vector<char> inlier;
     for (int y = rows.begin(); y != rows.end(); ++y) {
       for (int x = 0; x < s.nx; ++x) {
         const size_t c = static_cast<size_t>(y) * s.nx + x;
@@ -123,31 +121,11 @@ GroundSurface FineSurface(const std::vector<Eigen::Vector3d>& points, const std:
         }
         // A cell without a median (under a rock or a log, whose tops are not
         // near the provisional ground) takes the plane of the cells around it.
-        if (window.size() < static_cast<size_t>(kMinPlaneCells) && std::isnan(median[c])) continue;
-        double height = median[c];
-        inlier.assign(window.size(), 1);
-        for (int round = 0; round < kTrimRounds; ++round) {
-          Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-          Eigen::Vector3d b = Eigen::Vector3d::Zero();
-          int used = 0;
-          for (size_t k = 0; k < window.size(); ++k) {
-            if (!inlier[k]) continue;
-            const Eigen::Vector3d row(1, window[k].x(), window[k].y());
-            a += row * row.transpose();
-            b += row * window[k].z();
-            ++used;
-          }
-          if (used < kMinPlaneCells) break;
-          // A small ridge on the slopes keeps a fit through collinear cells finite.
-          a(1, 1) += 1e-3 * used;
-          a(2, 2) += 1e-3 * used;
-          const Eigen::Vector3d abc = a.ldlt().solve(b);
-          if (!abc.allFinite()) break;
-          height = abc[0];
-          for (size_t k = 0; k < window.size(); ++k) {
-            inlier[k] = window[k].z() - (abc[0] + abc[1] * window[k].x() + abc[2] * window[k].y()) <= kTrimM;
-          }
-        }
+        const dem::PlaneFit fit = window.size() >= kMinPlaneCells
+                                      ? dem::FitTrimmedPlane(window, kTrimM, std::numeric_limits<double>::infinity())
+                                      : dem::PlaneFit();
+        const double height = fit.ok && fit.inliers >= kMinPlaneCells ? fit.height_m : median[c];
+        if (std::isnan(height)) continue;
         s.height_m[c] = static_cast<float>(height);
       }
     }
