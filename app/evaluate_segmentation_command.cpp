@@ -169,7 +169,8 @@ void AddEvaluateSegmentationCommand(CLI::App* evaluate, int* exit_code) {
       "segmentation",
       "Per-class IoU, mIoU and overall accuracy (SemanticKITTI definitions) of the range-image network on labelled "
       "scans");
-  s->add_option("DATA", a->sources, "Labelled sources: `forestinv simulate` folders or SemanticKITTI sequences")
+  s->add_option("DATA", a->sources, "Labelled sources: `forestinv simulate` folders, SemanticKITTI sequences, or folders of labelled "
+                 ".pcd/.las/.ply scans (as train-seg)")
       ->required();
   s->add_option("--model", a->model, "Model file (default: the shipped mid360.pt)");
   s->add_option("--stride", a->stride, "Every n-th scan")->capture_default_str()->check(CLI::PositiveNumber);

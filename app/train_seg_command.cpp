@@ -64,10 +64,13 @@ void AddTrainSegCommand(CLI::App* app, int* exit_code, const std::string& comman
   auto a = std::make_shared<TrainSegArgs>();
   a->command = command_line;
   CLI::App* cmd = app->add_subcommand(
-      "train-seg", "Train the range-image segmentation network on labelled scans (simulated surveys, SemanticKITTI)");
+      "train-seg",
+      "Train the range-image segmentation network on labelled scans (simulated surveys, SemanticKITTI, PCD/LAS/PLY)");
   cmd->add_option("DATA", a->sources,
-                  "Labelled sources: `forestinv simulate` folders (survey log + truth_labels.bag) or SemanticKITTI "
-                  "sequences (velodyne/ + labels/)");
+                  "Labelled sources: `forestinv simulate` folders (survey log + truth_labels.bag), SemanticKITTI "
+                  "sequences (velodyne/ + labels/), or folders of scans as .pcd/.las/.ply files (sensor frame, "
+                  "name order) labelled by a `label` field (1 ground, 2 trunk, 3 foliage, 4 other) or a LAS "
+                  "classification (2 ground, 3-5 vegetation, 64 trunk)");
   cmd->add_option("-o,--out", a->model, "Model file to write (e.g. models/mid360.pt)");
   cmd->add_flag("--resume", a->resume, "Continue an interrupted training from MODEL.ckpt");
   cmd->add_option("-c,--config", a->config_file, "JSON file with \"train\" and \"input\" sections")

@@ -53,7 +53,7 @@ TEST(TrainSegTest, TrainsResumesAndEvaluatesATinyNetwork) {
   r = RunForestinv("--quiet odometry " + Quote(dir / "sim/survey.bag") + " --work " + Quote(work) + extrinsic);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = RunForestinv("--quiet segment --work " + Quote(work) + extrinsic + " --set segment.method=network --set " +
-                   Quote("segment.model=" + model));
+                   Quote("segment.model=" + model) + " --set segment.write_scan_labels=true");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto manifest = nlohmann::json::parse(testing::ReadFile(work + "/manifest.json"));
   const auto& metrics = manifest["stages"]["segment"]["metrics"];
@@ -61,6 +61,18 @@ TEST(TrainSegTest, TrainsResumesAndEvaluatesATinyNetwork) {
   EXPECT_GT(metrics["network"]["scans_labelled"].get<int>(), 10);
   EXPECT_EQ(metrics["network"]["model"], model);
   EXPECT_LT(metrics["network"]["map_points_unvoted"].get<int64_t>(), metrics["points"].get<int64_t>() / 100);
+  // Every labelled scan written for debugging, as a folder of labelled scans
+  // that evaluate segmentation (and train-seg) read.
+  size_t scan_files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(work + "/segment/scans")) {
+    scan_files += e.path().extension() == ".pcd";
+  }
+  EXPECT_EQ(scan_files, metrics["network"]["scans_labelled"].get<size_t>());
+  r = RunForestinv("evaluate segmentation " + Quote(work + "/segment/scans") + " --model " + Quote(model) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The network scored against its own labels: the same every time.
+  EXPECT_GT(nlohmann::json::parse(r.output.substr(r.output.find('{')))["network"]["overall_accuracy"].get<double>(),
+            0.99);
   // A model for another sensor is refused, naming both.
   r = RunForestinv("--quiet segment --work " + Quote(work) + extrinsic +
                    " --set segment.method=network --set segment.sensor=vlp16 --set " + Quote("segment.model=" + model));

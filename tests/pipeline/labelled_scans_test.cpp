@@ -6,7 +6,9 @@
 #include <fstream>
 
 #include "forestinv/config/sectioned_config.hpp"
+#include "forestinv/core/log_messages.hpp"
 #include "forestinv/core/semantic_class.hpp"
+#include "forestinv/io/cloud_file.hpp"
 #include "forestinv/pipeline/simulate.hpp"
 #include "support/test_support.hpp"
 
@@ -82,6 +84,49 @@ TEST(LabelledScansTest, SemanticKittiScansMapTheirClasses) {
   EXPECT_NE(ErrorOf([&] { ReadLabelledScans(dir / "seq", {}, 1, {}, [](const LabelledScan&) {}); })
                 .find("2 labels for 3 points"),
             std::string::npos);
+}
+
+TEST(LabelledScansTest, FoldersOfLabelledCloudsAreScansInNameOrder) {
+  ScratchDir dir;
+  fs::create_directories(dir.path() / "scans");
+  auto cloud = [](std::initializer_list<Eigen::Vector3d> xyz) {
+    PointCloud c;
+    c.xyz = xyz;
+    auto& intensity = c.AddField(fields::kIntensity, FieldType::kFloat32);
+    for (size_t i = 0; i < c.size(); ++i) intensity[i] = 0.1 * static_cast<double>(i + 1);
+    return c;
+  };
+  PointCloud a = cloud({{1, 0, -1}, {2, 0, 1}});
+  a.AddField("label", FieldType::kUInt8) = {1, 2};
+  io::WritePointCloud((dir.path() / "scans/000.pcd").string(), a);
+  PointCloud b = cloud({{3, 0, -1}, {4, 0, 0}, {5, 0, 2}});
+  b.AddField("classification", FieldType::kUInt8) = {2, 64, 5};  // LAS: ground, trunk, high vegetation
+  io::WritePointCloud((dir.path() / "scans/001.las").string(), b);
+  std::ofstream(dir / "scans/notes.txt") << "not a scan";
+  EXPECT_EQ(LabelledSourceKind(dir / "scans"), "clouds");
+  EXPECT_EQ(CountLabelledScans(dir / "scans", {}), 2u);
+  std::vector<LabelledScan> scans;
+  ReadLabelledScans(dir / "scans", {}, 1, {}, [&](const LabelledScan& s) { scans.push_back(s); });
+  ASSERT_EQ(scans.size(), 2u);
+  EXPECT_EQ(scans[0].label, (std::vector<uint8_t>{1, 2}));
+  EXPECT_EQ(scans[1].label, (std::vector<uint8_t>{1, 2, 3}));
+  EXPECT_NEAR(scans[1].scan.xyz[2].x(), 5, 1e-3);
+  EXPECT_TRUE(scans[1].scan.HasField("intensity"));
+  EXPECT_FALSE(scans[0].scan.HasField("label"));  // the answer is not an input channel
+  scans.clear();
+  ReadLabelledScans(dir / "scans", {}, 2, {}, [&](const LabelledScan& s) { scans.push_back(s); });
+  EXPECT_EQ(scans.size(), 1u);
+
+  // A scan without labels, or with a label outside our classes, names its file.
+  io::WritePointCloud((dir.path() / "scans/002.pcd").string(), cloud({{1, 1, 1}}));
+  std::string e = ErrorOf([&] { ReadLabelledScans(dir / "scans", {}, 1, {}, [](const LabelledScan&) {}); });
+  EXPECT_NE(e.find("002.pcd: no labels"), std::string::npos) << e;
+  PointCloud bad = cloud({{1, 1, 1}});
+  bad.AddField("label", FieldType::kUInt8) = {9};
+  io::WritePointCloud((dir.path() / "scans/002.pcd").string(), bad);
+  e = ErrorOf([&] { ReadLabelledScans(dir / "scans", {}, 1, {}, [](const LabelledScan&) {}); });
+  EXPECT_NE(e.find("002.pcd"), std::string::npos) << e;
+  EXPECT_NE(e.find("not a class"), std::string::npos) << e;
 }
 
 TEST(LabelledScansTest, BadSourcesAndClassMapsAreClearErrors) {

@@ -33,6 +33,11 @@ struct SegmentOptions {
   // Voting voxels of the label fusion (m) and the range at which a vote counts half (m).
   double fusion_voxel_m = 0.08;
   double fusion_range_scale_m = 15.0;
+  // Also write every scan the network labelled to segment/scans/NNNNNN.pcd
+  // (NNNNNN its index in the log; the sensor's frame, every field of the scan
+  // plus `label` and `confidence`): to see what the network made of one scan,
+  // or as a folder of labelled scans for train-seg and evaluate segmentation.
+  bool write_scan_labels = false;
   // The network's fused trunk stays trunk only where the geometric segmenter,
   // run on the same map, agrees (segment/network_refinement.hpp).
   bool network_trunk_confirm = true;
@@ -101,7 +106,8 @@ struct SegmentOptions {
 
   // --- Other ---
   // Points above the ground and below this height (m) in smooth, non-vertical
-  // surfaces (scatter below other_max_scatter) are other: logs and rocks.
+  // surfaces (scatter below other_max_scatter) are other: logs and rocks; with
+  // debris on, only where it finds a log or rock (the rest become foliage).
   double other_max_height_m = 1.0;
   double other_max_scatter = 0.03;
   // Logs and rocks found as solid bumps over a fine ground surface
@@ -129,6 +135,8 @@ struct SegmentOptions {
     v("model", model, "range-image model file; empty = the shipped models/<sensor>.pt");
     v("sensor", sensor, "the log's sensor for the shipped model: auto | mid360 | vlp16 | os1-64 | ...");
     v("network_scan_stride", network_scan_stride, "label every n-th scan with the network (1 = all)");
+    v("write_scan_labels", write_scan_labels,
+      "network: also write each labelled scan to segment/scans/NNNNNN.pcd (sensor frame, label, confidence)");
     v("network_trunk_confirm", network_trunk_confirm,
       "keep the network's trunk only where the geometric segmenter agrees on the map");
     v("network_min_points", network_min_points, "scans with fewer points are labelled other without the network");

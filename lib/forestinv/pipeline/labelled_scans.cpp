@@ -7,7 +7,9 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
+#include "forestinv/io/cloud_file.hpp"
 #include "forestinv/io/survey_reader.hpp"
+#include "forestinv/segment/map_labels.hpp"
 
 namespace forestinv::pipeline {
 namespace fs = std::filesystem;
@@ -92,6 +94,45 @@ std::vector<fs::path> KittiScans(const fs::path& dir) {
   std::sort(bins.begin(), bins.end());
   if (bins.empty()) throw Error((dir / "velodyne").string() + ": no .bin scans");
   return bins;
+}
+
+// The point-cloud files of a folder of labelled scans, by name.
+std::vector<fs::path> CloudScans(const fs::path& dir) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_regular_file() && io::IsPointCloudFile(e.path().string())) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Each file one scan in the sensor's frame; its labels from a `label` field of
+// SemanticClass values or a LAS classification (2 ground; 3, 4, 5 foliage;
+// 64 trunk; 0, 1 unlabelled; other codes other).
+void ReadClouds(const fs::path& dir, int stride, const std::function<void(const LabelledScan&)>& on_scan) {
+  const std::vector<fs::path> files = CloudScans(dir);
+  for (size_t k = 0; k < files.size(); k += static_cast<size_t>(stride)) {
+    LabelledScan out;
+    out.stamp_ns = static_cast<int64_t>(k);
+    out.scan = io::ReadPointCloud(files[k].string());
+    segment::LabelSource source = segment::LabelSource::kNone;
+    if (out.scan.HasField("label")) {
+      source = segment::LabelSource::kLabelField;
+    } else if (out.scan.HasField("classification")) {
+      source = segment::LabelSource::kClassification;
+    } else {
+      throw Error(files[k].string() + ": no labels (a `label` field or a LAS classification)");
+    }
+    try {
+      out.label = segment::LabelsFromCloud(out.scan, source);
+    } catch (const Error& e) {
+      throw Error(files[k].string() + ": " + e.what());
+    }
+    out.scan.RemoveField("label");
+    out.scan.RemoveField("classification");
+    on_scan(out);
+  }
 }
 
 template <class T>
@@ -185,23 +226,29 @@ std::string LabelledSourceKind(const std::string& path) {
   if (!fs::exists(dir, ec)) throw Error(path + ": not found");
   if (fs::is_directory(dir / "velodyne", ec) && fs::is_directory(dir / "labels", ec)) return "semantickitti";
   if (fs::exists(dir / kTruthLabels, ec)) return "simulated";
+  if (fs::is_directory(dir, ec) && !CloudScans(dir).empty()) return "clouds";
   throw Error(path + ": not a labelled source (expected a `forestinv simulate` folder with " + kTruthLabels +
-              ", or a SemanticKITTI sequence with velodyne/ and labels/)");
+              ", a SemanticKITTI sequence with velodyne/ and labels/, or a folder of labelled PCD/LAS/PLY scans)");
 }
 
 void ReadLabelledScans(const std::string& path, const config::InputOptions& input, int stride,
                        const std::map<uint32_t, uint8_t>& kitti_classes,
                        const std::function<void(const LabelledScan&)>& on_scan) {
   if (stride < 1) throw Error("labelled scans: stride must be >= 1");
-  if (LabelledSourceKind(path) == "semantickitti") {
+  const std::string kind = LabelledSourceKind(path);
+  if (kind == "semantickitti") {
     ReadKitti(path, stride, kitti_classes, on_scan);
+  } else if (kind == "clouds") {
+    ReadClouds(path, stride, on_scan);
   } else {
     ReadSimulated(path, input, stride, on_scan);
   }
 }
 
 size_t CountLabelledScans(const std::string& path, const config::InputOptions& input) {
-  if (LabelledSourceKind(path) == "semantickitti") return KittiScans(path).size();
+  const std::string kind = LabelledSourceKind(path);
+  if (kind == "semantickitti") return KittiScans(path).size();
+  if (kind == "clouds") return CloudScans(path).size();
   auto reader = io::OpenSurvey(SimulatedLog(path), ScanInput(input));
   for (const auto& t : reader->Summary().topics) {
     if (t.name == reader->Summary().lidar_topic) return t.message_count;

@@ -1,8 +1,11 @@
 #pragma once
 // Labelled scans for training and evaluating the range-image network: a
 // simulated survey folder (its survey log and the truth_labels.bag beside it,
-// scan for scan) or a SemanticKITTI sequence folder (velodyne/*.bin with
-// labels/*.label, classes mapped to ours by a table).
+// scan for scan), a SemanticKITTI sequence folder (velodyne/*.bin with
+// labels/*.label, classes mapped to ours by a table), or a folder of labelled
+// point-cloud scans (*.pcd, *.las, *.ply, one scan per file in the
+// sensor's frame, taken in name order, labelled by a `label` field of our
+// classes or a LAS classification: segment/map_labels.hpp).
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -27,7 +30,7 @@ std::map<uint32_t, uint8_t> DefaultKittiClassMap();
 // "40:ground,71:trunk,..." → overrides of DefaultKittiClassMap(); Error on a bad entry.
 std::map<uint32_t, uint8_t> ParseKittiClassMap(const std::string& text);
 
-// What kind of labelled source `path` is: "simulated" or "semantickitti";
+// What kind of labelled source `path` is: "simulated", "semantickitti" or "clouds";
 // throws Error naming the path when it is neither.
 std::string LabelledSourceKind(const std::string& path);
 

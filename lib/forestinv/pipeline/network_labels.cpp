@@ -10,6 +10,7 @@
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/progress.hpp"
 #include "forestinv/core/xyz_qxyzw.hpp"
+#include "forestinv/io/cloud_file.hpp"
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/odometry/deskew.hpp"
 #include "forestinv/pipeline/sensor_presets.hpp"
@@ -97,7 +98,7 @@ ModelChoice FindSegmentationModel(const config::Config& config, const std::strin
 
 NetworkLabels LabelMapWithNetwork(const PointCloud& map, const std::string& log_path,
                                   const std::vector<io::StampedPose>& trajectory, const config::Config& config,
-                                  const ModelChoice& model, int threads) {
+                                  const ModelChoice& model, int threads, const std::string& scan_labels_dir) {
   if (trajectory.size() < 2) throw Error("segment: the odometry trajectory has fewer than two poses");
   const config::SegmentOptions& o = config.segment;
   segment::RangeSegmenterOptions seg_options;
@@ -156,6 +157,16 @@ NetworkLabels LabelMapWithNetwork(const PointCloud& map, const std::string& log_
       range[i] = static_cast<float>(scan.cloud.xyz[i].norm());
     }
     fusion.AddScan(in_map, labels.label, labels.confidence, range);
+    if (!scan_labels_dir.empty()) {
+      PointCloud labelled_scan = scan.cloud;
+      std::vector<double>& label = labelled_scan.AddField("label", FieldType::kUInt8);
+      std::vector<double>& confidence = labelled_scan.AddField("confidence", FieldType::kFloat32);
+      for (size_t i = 0; i < n; ++i) {
+        label[i] = labels.label[i];
+        confidence[i] = labels.confidence[i];
+      }
+      io::WritePointCloud(fmt::format("{}/{:06d}.pcd", scan_labels_dir, index), labelled_scan);
+    }
     ++labelled;
     points += n;
   }

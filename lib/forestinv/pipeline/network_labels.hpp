@@ -41,8 +41,11 @@ struct NetworkLabels {
 // Labels `map` (the odometry map, in the trajectory's frame). imu_from_lidar
 // from input.imu_from_lidar_xyz_qxyzw. Throws Error naming the model or log,
 // also when the model was trained for another sensor than the log's.
+// With a non-empty scan_labels_dir (an existing folder) every labelled scan
+// is also written there as NNNNNN.pcd: the scan in the sensor's frame with
+// `label` and `confidence` fields (segment.write_scan_labels).
 NetworkLabels LabelMapWithNetwork(const PointCloud& map, const std::string& log_path,
                                   const std::vector<io::StampedPose>& trajectory, const config::Config& config,
-                                  const ModelChoice& model, int threads);
+                                  const ModelChoice& model, int threads, const std::string& scan_labels_dir = "");
 
 }  // namespace forestinv::pipeline

@@ -10,22 +10,24 @@
 // the mean position of its points, a plane through the cells within a metre
 // with the ones above it trimmed; cells under a rock or log, with no points
 // near the ground, take the plane of those around them), and the map is cut
-// into 10 cm columns. A column is raised when its lowest
-// candidate point lies more than min_height_m above the fine surface: a rock
-// or a log hides the ground under it, while a patch of grass or litter, or
-// the ground itself, has points at the surface. Raised columns that touch
-// make a piece; a piece covering at least min_area_m2 is debris, and the
-// candidate points of its columns and of the ring of columns around it (a
-// rock's foot stands in columns with ground in them) higher than
-// kKeepAboveM over the surface become other.
+// into 10 cm columns. A column is raised when its lowest candidate point lies
+// more than min_height_m (or, on rough ground, twice the roughness: the
+// median minus the 16th percentile of the candidates' heights over the fine
+// surface) above that surface: a rock or a log hides the ground under it,
+// while a patch of grass or litter, or the ground itself, has points at the
+// surface. Raised columns that touch make a piece (a column holding a single
+// point links but does not count); a piece covering at least min_area_m2 is
+// debris, and the candidate points of its columns and of the ring of columns
+// around it (a rock's foot stands in columns with ground in them) higher than
+// 1.5 cm (or one roughness) over the surface become other.
 //
 // Candidates are the points labelled ground or other up to max_height_m above
 // the provisional ground; trunk and foliage are left alone. Measured on the
-// fused map of simulated surveys (truth maps, 2026-12-24): the network's
-// "other" IoU 0.05 → 0.55 on the held-out survey (one small log), 0.07–0.74
-// → 0.31–0.77 on six others with many logs and rocks; the geometric
-// segmenter's (which calls low leaves ground as readily as a log, so gains
-// less) 0.00 → 0.38 and 0.08–0.24 → 0.19–0.41.
+// fused maps of simulated surveys (truth maps, 2026-12-24), with the network's
+// labels: "other" IoU 0.16 → 0.68 and mIoU 0.75 → 0.88 on the held-out survey
+// (one small log), mIoU +0.04 to +0.08 on six others strewn with logs and
+// rocks (models/README.md); with the geometric segmenter's, whose old
+// smooth-patch "other" it overrules, held-out "other" 0.00 → 0.56.
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>

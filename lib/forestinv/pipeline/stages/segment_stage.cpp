@@ -89,8 +89,13 @@ class SegmentStage : public Stage {
       const ModelChoice model = FindSegmentationModel(*context.config, context.log_path);
       if (model.path.empty()) throw Error("segment.method = network: " + model.why);
       const auto trajectory = io::ReadTum(context.InputPath(kTrajectory));
-      NetworkLabels n =
-          LabelMapWithNetwork(map, context.log_path, trajectory, *context.config, model, context.threads);
+      std::string scans_dir;
+      if (options.write_scan_labels) {
+        scans_dir = context.OutputPath("scans");
+        std::filesystem::create_directories(scans_dir);
+      }
+      NetworkLabels n = LabelMapWithNetwork(map, context.log_path, trajectory, *context.config, model,
+                                            context.threads, scans_dir);
       labels = std::move(n.labels);
       const segment::NetworkRefinementStats refined = segment::RefineWithGeometry(map, options, &labels);
       result.metrics["labels_from"] = "range-image network";
