@@ -130,7 +130,6 @@ GroundSurface FineSurface(const std::vector<Eigen::Vector3d>& points, const std:
       }
     }
   });
-  // GroundSurface interpolates between cell centres from its origin corner.
   return s;
 }
 
@@ -167,7 +166,7 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
   // Height over the fine surface and column of every candidate, sorted by column.
   struct Entry {
     int64_t column;
-    float rise;
+    float rise_m;  // over the fine surface
     uint32_t point;
   };
   std::vector<Entry> entries(candidates.size());
@@ -184,23 +183,23 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
   });
   stats.candidates = entries.size();
   tbb::parallel_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-    return a.column != b.column ? a.column < b.column : a.rise < b.rise;
+    return a.column != b.column ? a.column < b.column : a.rise_m < b.rise_m;
   });
   // How rough the ground is: the spread of the candidates' rises below their
   // median (debris only adds to the top).
-  double roughness = 0;
+  double roughness_m = 0;
   if (!entries.empty()) {
     std::vector<float> rises(entries.size());
-    for (size_t k = 0; k < entries.size(); ++k) rises[k] = entries[k].rise;
+    for (size_t k = 0; k < entries.size(); ++k) rises[k] = entries[k].rise_m;
     const size_t mid = rises.size() / 2, low = rises.size() * 16 / 100;
     std::nth_element(rises.begin(), rises.begin() + mid, rises.end());
     const float median = rises[mid];
     std::nth_element(rises.begin(), rises.begin() + low, rises.begin() + mid);
-    roughness = median - rises[low];
+    roughness_m = median - rises[low];
   }
-  const double raised_above = std::max(options.min_height_m, kRaisedRoughness * roughness);
-  const double keep_above = std::max(kKeepAboveM, roughness);
-  stats.roughness_m = roughness;
+  const double raised_above_m = std::max(options.min_height_m, kRaisedRoughness * roughness_m);
+  const double keep_above_m = std::max(kKeepAboveM, roughness_m);
+  stats.roughness_m = roughness_m;
   std::vector<int64_t> columns;      // sorted, unique
   std::vector<size_t> column_begin;  // into entries
   for (size_t k = 0; k < entries.size(); ++k) {
@@ -218,7 +217,7 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
   // A lone point is weak evidence: it links a piece but does not add to its area.
   std::vector<char> raised(columns.size());
   for (size_t c = 0; c < columns.size(); ++c) {
-    if (entries[column_begin[c]].rise <= raised_above) continue;
+    if (entries[column_begin[c]].rise_m <= raised_above_m) continue;
     raised[c] = column_begin[c + 1] - column_begin[c] >= kMinColumnPoints ? 2 : 1;
     stats.raised_columns += raised[c] == 2;
   }
@@ -264,12 +263,12 @@ DebrisStats MarkDebris(const std::vector<Eigen::Vector3d>& points, const std::ve
     for (size_t k = column_begin[c]; k < column_begin[c + 1]; ++k) {
       uint8_t& l = (*labels)[entries[k].point];
       if (debris[c]) {
-        if (entries[k].rise > keep_above && l != kOther) {
+        if (entries[k].rise_m > keep_above_m && l != kOther) {
           l = kOther;
           ++stats.points_relabelled;
         }
       } else if (l == kOther) {
-        const bool low = entries[k].rise <= raised_above;
+        const bool low = entries[k].rise_m <= raised_above_m;
         if (low && options.low_other_elsewhere_is_ground) {
           l = kGround;
           ++stats.other_dropped;
