@@ -48,6 +48,13 @@
 // ~10k voxel centroids), quiet machine: all centroids 33.6 / 20.7 ms per scan median on 1 / 2
 // threads, ATE 0.42 cm, 2.0× / 2.9× real time; FORESTINV_BENCH_MAX_REGISTRATION_POINTS=4000
 // 18.0 / 9.7 ms, ATE 0.49 cm, 3.4× / 4.9×, and with the read-ahead thread 9.9 ms, 6.2×, peak 0.59 GB.
+// 2026-12-24 (session 13), the ikd-tree's insert walking one node per level
+// (the sibling's counts derived, the box grown by the point), replaced points
+// deleted by walking the splits instead of a box search, and compaction in
+// place: 30 s datasheet survey, 2 threads, median 11.2 -> 10.9 ms, p95 33.4 ->
+// 24.6 ms, 6.2x -> 7.0x real time; the 20.6k-point survey 20.4 -> 18.8 ms
+// median (map insertion 14.5 -> 10.6 ms mean per scan), 3.4x -> 3.9x; ATE
+// unchanged to the last digit on both.
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag;
 // FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s

@@ -323,6 +323,53 @@ TEST(IkdTree, DownsampledInsertionAgreesWithBruteForceThroughMixedChanges) {
   expect_same(tree, "a second box delete and a fourth batch");
 }
 
+// Points on a lattice share coordinates, so the points a downsampled insert
+// replaces often lie exactly on a split plane, where a build may have put them
+// on either side: the replaced points are found and deleted all the same, and
+// the tree's searches still agree with brute force.
+TEST(IkdTree, ReplacingPointsOnSplitPlanesDeletesThem) {
+  const float voxel = 0.5f;
+  std::vector<Eigen::Vector3f> lattice;
+  for (int x = 0; x < 12; ++x) {
+    for (int y = 0; y < 12; ++y) {
+      for (int z = 0; z < 4; ++z) lattice.emplace_back(0.5f * x + 0.05f, 0.5f * y + 0.05f, 0.5f * z + 0.05f);
+    }
+  }
+  IkdTree tree;
+  std::vector<uint32_t> tags(lattice.size());
+  for (size_t i = 0; i < tags.size(); ++i) tags[i] = static_cast<uint32_t>(i);
+  tree.InsertDownsampled(lattice, tags, voxel);  // one per cube, each 0.2 m off-centre
+  ASSERT_EQ(tree.size(), lattice.size());
+  // Every other cube gets a point nearer its centre: its lattice point goes.
+  std::vector<Eigen::Vector3f> better;
+  std::vector<uint32_t> better_tags;
+  Reference ref;
+  for (size_t i = 0; i < lattice.size(); ++i) {
+    const bool replaced = i % 2 == 0;
+    const Eigen::Vector3f p = replaced ? Eigen::Vector3f(lattice[i] + Eigen::Vector3f::Constant(0.19f)) : lattice[i];
+    if (replaced) {
+      better.push_back(p);
+      better_tags.push_back(1000 + static_cast<uint32_t>(i));
+    }
+    ref.points.push_back(p);
+    ref.tags.push_back(replaced ? 1000 + static_cast<uint32_t>(i) : static_cast<uint32_t>(i));
+    ref.alive.push_back(true);
+  }
+  EXPECT_EQ(tree.InsertDownsampled(better, better_tags, voxel), better.size());
+  EXPECT_EQ(tree.size(), lattice.size());
+  std::multiset<uint32_t> got, want(ref.tags.begin(), ref.tags.end());
+  for (const auto& n : tree.Points()) got.insert(n.tag);
+  EXPECT_EQ(got, want);
+  std::vector<IkdNeighbour> found;
+  for (const auto& q : RandomPoints(200, 6.0f, 81)) {
+    const Eigen::Vector3f query = q + Eigen::Vector3f(3, 3, 1);
+    tree.KNearest(query, 5, &found);
+    const std::vector<float> expected = BruteKnn(ref, query, 5);
+    ASSERT_EQ(found.size(), expected.size());
+    for (size_t j = 0; j < found.size(); ++j) EXPECT_FLOAT_EQ(found[j].squared_distance_m2, expected[j]);
+  }
+}
+
 // Compacting (renumbering the nodes depth-first as the tree grows, for
 // memory locality) changes where nodes live, never what the tree holds or answers.
 TEST(IkdTree, CompactionKeepsContentAndAnswers) {

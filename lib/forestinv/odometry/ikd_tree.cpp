@@ -178,21 +178,29 @@ int32_t IkdTree::InsertAt(int32_t n, const Eigen::Vector3f& point, uint32_t tag)
   const Node& nd = nodes_[n];
   const bool go_left = point[nd.axis] < nd.point[nd.axis];
   const int32_t child = go_left ? nd.left : nd.right;
+  // The sibling's counts follow from this node's and the child's, so the walk
+  // reads one node per level, not the sibling as well (a cache miss each).
+  const uint32_t child_size = SizeOf(child), child_invalid = InvalidOf(child);
+  const uint32_t other = nd.size - 1 - child_size;
+  const uint32_t other_invalid = nd.invalid - (nd.deleted ? 1 : 0) - child_invalid;
   // The balance check is made on the way down, with the sizes the insert will
   // give, so the top-most subtree that goes out of balance is the one rebuilt
   // (rebuilding below it first would be wasted work).
-  const uint32_t size_after = nd.size + 1;
-  const uint32_t child_after = SizeOf(child) + 1;
-  const uint32_t other = go_left ? SizeOf(nd.right) : SizeOf(nd.left);
-  if (NeedsRebuild(size_after, std::max(child_after, other), nd.invalid)) return Rebuild(n, &point, tag);
+  if (NeedsRebuild(nd.size + 1, std::max(child_size + 1, other), nd.invalid)) return Rebuild(n, &point, tag);
   const int32_t c = InsertAt(child, point, tag);
+  Node& m = nodes_[n];
   if (go_left) {
-    nodes_[n].left = c;
+    m.left = c;
   } else {
-    nodes_[n].right = c;
+    m.right = c;
   }
-  // From the children, not size + 1: a rebuild below may have dropped deleted nodes.
-  Update(n);
+  // From the child, not size + 1: a rebuild below may have dropped deleted
+  // nodes. The box grows by the point; after such a rebuild it may be larger
+  // than the subtree's points need, which only makes it a looser bound.
+  m.size = 1 + other + SizeOf(c);
+  m.invalid = (m.deleted ? 1 : 0) + other_invalid + InvalidOf(c);
+  m.box_min = m.box_min.cwiseMin(point);
+  m.box_max = m.box_max.cwiseMax(point);
   return n;
 }
 
@@ -353,22 +361,41 @@ size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, co
   return inserted;
 }
 
-int32_t IkdTree::CopyTo(int32_t n, std::vector<Node>* out) const {
-  if (n < 0) return -1;
-  const int32_t at = static_cast<int32_t>(out->size());
-  out->push_back(nodes_[n]);
-  const int32_t left = CopyTo(nodes_[n].left, out);
-  const int32_t right = CopyTo(nodes_[n].right, out);
-  (*out)[at].left = left;
-  (*out)[at].right = right;
-  return at;
-}
-
 void IkdTree::Compact() {
-  std::vector<Node> out;
-  out.reserve(SizeOf(root_));
-  root_ = CopyTo(root_, &out);
-  nodes_.swap(out);
+  // New numbers in depth-first order (an explicit stack: no recursion on
+  // deep trees), then the nodes are moved there in place, cycle by cycle: no
+  // second node array, so no fresh pages to fault in and no reallocation on
+  // the next insert (a copy sized to the tree was reallocated at once).
+  constexpr int32_t kUnused = -1;
+  std::vector<int32_t> number(nodes_.size(), kUnused);
+  int32_t next = 0;
+  std::vector<int32_t> stack;
+  if (root_ >= 0) stack.push_back(root_);
+  while (!stack.empty()) {
+    const int32_t n = stack.back();
+    stack.pop_back();
+    number[n] = next++;
+    if (nodes_[n].right >= 0) stack.push_back(nodes_[n].right);
+    if (nodes_[n].left >= 0) stack.push_back(nodes_[n].left);
+  }
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    if (number[i] == kUnused) {
+      number[i] = next++;  // free slots go after the tree, to be cut off
+      continue;
+    }
+    Node& nd = nodes_[i];
+    if (nd.left >= 0) nd.left = number[nd.left];
+    if (nd.right >= 0) nd.right = number[nd.right];
+  }
+  if (root_ >= 0) root_ = number[root_];
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    while (number[i] != static_cast<int32_t>(i)) {
+      const int32_t to = number[i];
+      std::swap(nodes_[i], nodes_[to]);
+      std::swap(number[i], number[to]);
+    }
+  }
+  nodes_.resize(SizeOf(root_));
   free_.clear();
   ++stats_.compactions;
 }
@@ -408,10 +435,68 @@ size_t IkdTree::DeleteInTree(const IkdBox& box) {
   return count;
 }
 
+int32_t IkdTree::DeletePointAt(int32_t n, const Eigen::Vector3f& p, size_t* count) {
+  if (n < 0 || AllDeleted(n)) return n;
+  if ((p.array() < nodes_[n].box_min.array()).any() || (p.array() > nodes_[n].box_max.array()).any()) return n;
+  PushDown(n);
+  // Coordinates below the split are on the left, above it on the right, equal
+  // ones on either side (InsertAt sends them right, BuildRange either way).
+  const uint8_t axis = nodes_[n].axis;
+  const float split = nodes_[n].point[axis], v = p[axis];
+  const bool walk_left = v <= split, walk_right = v >= split;
+  // A child not walked keeps its counts, which follow from this node's and
+  // the walked child's: the sibling is not read.
+  const int32_t left = nodes_[n].left, right = nodes_[n].right;
+  const uint32_t size = nodes_[n].size, invalid = nodes_[n].invalid;
+  uint32_t own = nodes_[n].deleted ? 1 : 0;
+  uint32_t left_size = 0, left_invalid = 0, right_size = 0, right_invalid = 0;
+  if (walk_left) {
+    left_size = SizeOf(left);
+    left_invalid = InvalidOf(left);
+  }
+  if (walk_right) {
+    right_size = SizeOf(right);
+    right_invalid = InvalidOf(right);
+  }
+  if (!walk_left) {
+    left_size = size - 1 - right_size;
+    left_invalid = invalid - own - right_invalid;
+  }
+  if (!walk_right) {
+    right_size = size - 1 - left_size;
+    right_invalid = invalid - own - left_invalid;
+  }
+  if (own == 0 && nodes_[n].point == p) {
+    nodes_[n].deleted = true;
+    own = 1;
+    ++*count;
+  }
+  if (walk_left) {
+    const int32_t l = DeletePointAt(left, p, count);
+    nodes_[n].left = l;
+    left_size = SizeOf(l);
+    left_invalid = InvalidOf(l);
+  }
+  if (walk_right) {
+    const int32_t r = DeletePointAt(right, p, count);
+    nodes_[n].right = r;
+    right_size = SizeOf(r);
+    right_invalid = InvalidOf(r);
+  }
+  // The box still holds every node of the subtree (deleted ones included)
+  // unless a rebuild below dropped some: then it is a looser bound, no less right.
+  Node& nd = nodes_[n];
+  nd.size = 1 + left_size + right_size;
+  nd.invalid = own + left_invalid + right_invalid;
+  if (NeedsRebuild(nd.size, std::max(left_size, right_size), nd.invalid)) return Rebuild(n, nullptr, 0);
+  return n;
+}
+
 void IkdTree::DeletePoint(const Eigen::Vector3f& p) {
-  IkdBox box{p, p};
-  for (int a = 0; a < 3; ++a) box.max[a] = std::nextafter(p[a], std::numeric_limits<float>::infinity());
-  DeleteInTree(box);
+  size_t count = 0;
+  root_ = DeletePointAt(root_, p, &count);
+  // A root that is entirely deleted (possible below min_rebuild_size) is dropped.
+  if (root_ >= 0 && AllDeleted(root_)) root_ = Rebuild(root_, nullptr, 0);
 }
 
 size_t IkdTree::DeleteBox(const IkdBox& box) {

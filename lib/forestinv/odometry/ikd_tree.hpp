@@ -38,8 +38,10 @@ struct IkdTreeOptions {
   // (0 never). Inserted nodes land wherever the free list or the end of the
   // node array has room, so a grown tree's searches walk memory at random;
   // compacting made the odometry's kNN ~1.3× faster. The tree's shape stays
-  // as it is: one copy. (Until 2026-12-22 it rebuilt the whole tree, and those
-  // median splits of millions of points took ~10 % of the odometry's CPU.)
+  // as it is: the nodes are moved in place. (Until 2026-12-22 it rebuilt the
+  // whole tree, and those median splits of millions of points took ~10 % of
+  // the odometry's CPU; until 2026-12-24 it copied the nodes to a new array,
+  // whose fresh pages and the reallocation on the next insert cost ~6 %.)
   double compact_growth = 0.25;
   // ...and only once it has at least this many points.
   int min_compact_size = 20000;
@@ -140,8 +142,9 @@ class IkdTree {
   int32_t DeleteAt(int32_t n, const IkdBox& box, size_t* count);
   size_t DeleteInTree(const IkdBox& box);  // DeleteBox without the cube index
   void DeletePoint(const Eigen::Vector3f& p);  // every point at exactly p
-  // Copies subtree n to the end of *out in depth-first order; returns its new index.
-  int32_t CopyTo(int32_t n, std::vector<Node>* out) const;
+  // DeletePoint in subtree n, walking down by the splits; returns the subtree's
+  // (maybe rebuilt) root and adds the points deleted to *count.
+  int32_t DeletePointAt(int32_t n, const Eigen::Vector3f& p, size_t* count);
   // Renumbers the nodes in depth-first order (the tree's shape unchanged).
   void Compact();
 
