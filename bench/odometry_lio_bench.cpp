@@ -61,6 +61,9 @@
 // (the datasheet's 200 000 returns ~7.3k points per scan in this forest, the
 // rest is sky; 550 000 returns ~20.6k, the 20k-point scan).
 // FORESTINV_BENCH_MAX_REGISTRATION_POINTS=N sets odometry.max_registration_points.
+// FORESTINV_BENCH_WIND_SWAY_M=A simulates foliage swaying A metres (scene.wind_sway_m);
+// FORESTINV_BENCH_SCAN_LABELS=1 gives the odometry the survey's truth labels
+// (odometry.scan_labels = truth_labels.bag): foliage is then not registered.
 // peak_rss_mb is the process's peak so far (the 2-thread run follows the 1-thread one).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -81,6 +84,7 @@
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/io/tum.hpp"
 #include "forestinv/odometry/lidar_inertial_odometry.hpp"
+#include "forestinv/pipeline/labelled_scans.hpp"
 #include "forestinv/pipeline/simulate.hpp"
 
 namespace {
@@ -100,6 +104,9 @@ const std::string& Survey() {
     std::vector<std::string> sets = {"run.seed=3", "platform.duration_s=" + seconds};
     if (const char* rate = std::getenv("FORESTINV_BENCH_POINTS_PER_SECOND")) {
       sets.push_back(std::string("sensor.points_per_second=") + rate);
+    }
+    if (const char* sway = std::getenv("FORESTINV_BENCH_WIND_SWAY_M")) {
+      sets.push_back(std::string("scene.wind_sway_m=") + sway);
     }
     pipeline::Simulate(config::ResolveSections<config::SimConfig>(pipeline::FindSimPreset("paper-birch-25m"), sets),
                        out, true);
@@ -178,7 +185,14 @@ void BM_OdometryPaperBirch(benchmark::State& state) {
     if (const char* cap = std::getenv("FORESTINV_BENCH_MAX_REGISTRATION_POINTS")) {
       options.max_registration_points = std::atoi(cap);
     }
-    result = odometry::RunOdometry(*reader, options, imu_from_lidar);
+    std::unique_ptr<io::SurveyReader> labels;
+    odometry::ScanLabeller labeller;
+    if (std::getenv("FORESTINV_BENCH_SCAN_LABELS") != nullptr) {
+      options.scan_labels = survey + "/truth_labels.bag";
+      labels = io::OpenSurvey(options.scan_labels, pipeline::ScanLabelLogInput(input));
+      labeller = odometry::LabelsFromLog(*labels);
+    }
+    result = odometry::RunOdometry(*reader, options, imu_from_lidar, {}, labeller);
     wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   std::vector<double> ms;

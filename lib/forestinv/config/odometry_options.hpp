@@ -50,6 +50,16 @@ struct OdometryOptions {
   // Inserting every centroid but registering 4000 kept the 3-min ATE (0.77)
   // but not its DBH (0.42 cm) and cost 9.9 ms per scan.
   int max_registration_points = 0;
+  // Semantic feedback: per-scan labels, from a log (one PointCloud2 topic
+  // with a `label` field of our classes, a message per scan with its stamp and
+  // point count, as the simulator's truth_labels.bag) or "network": each scan
+  // labelled by the segmentation model as it is read (segment.model, else the
+  // shipped model for the log's sensor). Foliage points of a labelled scan are
+  // left out of registration, the registration map and the loop-closure
+  // clouds (they stay in the output map): leaves move in the wind, stems and
+  // ground do not. "" (default): every point is registered.
+  // WIND_RESULT
+  std::string scan_labels = "";
 
   // --- Scan-to-map registration (iterated error-state Kalman filter) ---
   // Map neighbours per point for the local plane (FAST-LIO2 uses 5; four
@@ -247,6 +257,8 @@ struct OdometryOptions {
     v("scan_voxel_m", scan_voxel_m, "voxel size of the scan downsampling for registration (m)");
     v("max_registration_points", max_registration_points,
       "register and map at most this many of a scan's voxel centroids, spread evenly (0 = all)");
+    v("scan_labels", scan_labels,
+      "per-scan labels: a label log, or network; foliage is then not registered (\"\" = off)");
     v("plane_neighbours", plane_neighbours, "map neighbours per point for its local plane");
     v("plane_max_neighbour_distance_m", plane_max_neighbour_distance_m,
       "use a plane only when its farthest neighbour is within this (m)");

@@ -76,6 +76,8 @@ bool SceneOptions::Check(std::string* why) const {
             "species: must be birch or conifer (got \"" + species + "\")");
   r.Positive("dbh_weibull_shape", dbh_weibull_shape, 50.0);
   r.Positive("dbh_weibull_scale_cm", dbh_weibull_scale_cm, 500.0);
+  r.InRange("wind_sway_m", wind_sway_m, 0.0, 5.0);
+  r.InRange("wind_period_s", wind_period_s, 0.2, 600.0);
   r.InRange("dbh_min_cm", dbh_min_cm, 1.0, 200.0);
   r.InRange("dbh_max_cm", dbh_max_cm, 1.0, 200.0);
   r.Require(!(dbh_min_cm >= dbh_max_cm), "dbh_min_cm: must be < dbh_max_cm");

@@ -45,6 +45,9 @@ struct SceneOptions {
   double grass_blades_per_m2 = 20.0;
   double logs_per_ha = 20.0;
   double rocks_per_ha = 30.0;
+  // Wind in the foliage (sim::Wind): sway amplitude (m, 0: still air) and period (s).
+  double wind_sway_m = 0.0;
+  double wind_period_s = 4.0;
 
   template <class V>
   void Visit(V& v) {
@@ -79,6 +82,8 @@ struct SceneOptions {
     v("grass_blades_per_m2", grass_blades_per_m2, "grass tufts per m2");
     v("logs_per_ha", logs_per_ha, "fallen logs per ha");
     v("rocks_per_ha", rocks_per_ha, "rocks per ha");
+    v("wind_sway_m", wind_sway_m, "how far wind moves the foliage (m, 0: still air)");
+    v("wind_period_s", wind_period_s, "period of the crowns' sway (s)");
   }
   bool Check(std::string* why) const;
 };

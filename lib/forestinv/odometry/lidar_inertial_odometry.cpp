@@ -6,12 +6,15 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <memory>
 #include <thread>
 
 #include <fmt/format.h>
 #include <tbb/parallel_invoke.h>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/core/semantic_class.hpp"
+#include "forestinv/io/tum.hpp"
 #include "forestinv/odometry/back_end.hpp"
 #include "forestinv/odometry/cube_budget.hpp"
 #include "forestinv/odometry/deskew.hpp"
@@ -78,8 +81,10 @@ constexpr int64_t kCoastAfterNs = 50'000'000;
 
 class Odometry {
  public:
-  Odometry(const config::OdometryOptions& options, const Eigen::Isometry3d& imu_from_lidar, bool lidar_only)
-      : o_(options), imu_from_lidar_(imu_from_lidar), lidar_only_(lidar_only), noise_(ImuNoise::FromOptions(options)),
+  Odometry(const config::OdometryOptions& options, const Eigen::Isometry3d& imu_from_lidar, bool lidar_only,
+           bool use_labels)
+      : o_(options), imu_from_lidar_(imu_from_lidar), lidar_only_(lidar_only), use_labels_(use_labels),
+        noise_(ImuNoise::FromOptions(options)),
         init_(options),
         map_budget_(options.map_cube_m, static_cast<uint32_t>(options.map_cube_points)),
         output_map_(options.output_voxel_m),
@@ -304,6 +309,9 @@ class Odometry {
     std::vector<double> kept_intensity;
     std::vector<float> kept_range;
     const PointField* intensity = scan.cloud.FindField(fields::kIntensity);
+    // Semantic feedback: a labelled scan's foliage goes to the output map only.
+    const PointField* label = use_labels_ ? scan.cloud.FindField(fields::kLabel) : nullptr;
+    std::vector<Eigen::Vector3d> not_foliage;
     kept.reserve(body.size());
     for (size_t i = 0; i < body.size(); ++i) {
       const double range = scan.cloud.xyz[i].norm();
@@ -311,8 +319,14 @@ class Odometry {
       kept.push_back(body[i]);
       kept_range.push_back(static_cast<float>(range));
       if (intensity != nullptr) kept_intensity.push_back(intensity->values[i]);
+      if (label == nullptr) continue;
+      if (label->values[i] == static_cast<double>(SemanticClass::kFoliage)) {
+        ++result_.foliage_points_not_registered;
+      } else {
+        not_foliage.push_back(body[i]);
+      }
     }
-    const std::vector<Eigen::Vector3d> sparse = VoxelCentroids(kept, o_.scan_voxel_m);
+    const std::vector<Eigen::Vector3d> sparse = VoxelCentroids(label != nullptr ? not_foliage : kept, o_.scan_voxel_m);
     // With max_registration_points, only this subset is registered and goes
     // into the map: inserting the rest cost as much as registering them, and
     // a dense scanner's subset alone maps as densely as a sparser scanner.
@@ -462,6 +476,7 @@ class Odometry {
   config::OdometryOptions o_;
   Eigen::Isometry3d imu_from_lidar_;
   bool lidar_only_ = false;
+  bool use_labels_ = false;  // scans may carry a label field from odometry.scan_labels
   Eigen::Vector3d lidar_only_omega_rad_s_ = Eigen::Vector3d::Zero();
   ImuNoise noise_;
   ImuInitializer init_;
@@ -558,13 +573,62 @@ class MessagePrefetch {
 
 }  // namespace
 
+namespace {
+
+// Gives each scan its labels from the label log, read in step (both logs are
+// in stamp order): a `label` field on the scan's cloud when the log has a
+// message with the scan's stamp.
+class ScanLabelJoin {
+ public:
+  explicit ScanLabelJoin(io::SurveyReader& labels) : labels_(labels) { Advance(); }
+
+  void Attach(Scan* scan) {
+    while (have_ && next_.scan.stamp_ns < scan->stamp_ns) Advance();
+    if (!have_ || next_.scan.stamp_ns != scan->stamp_ns) return;
+    const std::string& path = labels_.Summary().path;
+    const PointField* field = next_.scan.cloud.FindField(fields::kLabel);
+    if (field == nullptr) throw Error("odometry.scan_labels: " + path + ": its scans have no \"label\" field");
+    if (next_.scan.cloud.size() != scan->cloud.size()) {
+      throw Error("odometry.scan_labels: " + path + ": the labels of the scan at " +
+                  io::FormatStampSeconds(scan->stamp_ns) + " s have " + std::to_string(next_.scan.cloud.size()) +
+                  " points, the scan " + std::to_string(scan->cloud.size()));
+    }
+    scan->cloud.AddField(fields::kLabel, FieldType::kUInt8) = field->values;
+    Advance();
+  }
+
+ private:
+  void Advance() {
+    have_ = false;
+    while (labels_.Next(&next_)) {
+      if (next_.kind == io::LogMessage::Kind::kScan) {
+        have_ = true;
+        return;
+      }
+    }
+  }
+
+  io::SurveyReader& labels_;
+  io::LogMessage next_;
+  bool have_ = false;
+};
+
+}  // namespace
+
+ScanLabeller LabelsFromLog(io::SurveyReader& labels) {
+  auto join = std::make_shared<ScanLabelJoin>(labels);
+  return [join](Scan* scan) { join->Attach(scan); };
+}
+
 OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptions& options,
-                           const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress) {
+                           const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress,
+                           const ScanLabeller& labeller) {
   std::string why;
   if (!options.Check(&why)) throw Error("odometry." + why);
   const bool lidar_only = reader.Summary().imu_topic.empty();
-  Odometry odometry(options, imu_from_lidar, lidar_only);
+  Odometry odometry(options, imu_from_lidar, lidar_only, static_cast<bool>(labeller));
   odometry.progress = progress;
+  size_t labelled = 0, unlabelled = 0;
   bool any_imu = false;
   const auto started = std::chrono::steady_clock::now();
   {
@@ -575,6 +639,10 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
     io::LogMessage message;
     while (prefetch.Next(&message)) {
       any_imu = any_imu || message.kind == io::LogMessage::Kind::kImu;
+      if (labeller && message.kind == io::LogMessage::Kind::kScan) {
+        labeller(&message.scan);
+        ++(message.scan.cloud.HasField(fields::kLabel) ? labelled : unlabelled);
+      }
       odometry.Add(message);
     }
   }
@@ -583,6 +651,12 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
                 " but holds no IMU samples");
   }
   OdometryResult result = odometry.Finish(started);
+  result.scans_labelled = labelled;
+  result.scans_unlabelled = unlabelled;
+  if (unlabelled > 0) {
+    result.warnings.push_back(std::to_string(unlabelled) + " of " + std::to_string(labelled + unlabelled) +
+                              " scans had no labels (odometry.scan_labels): those were registered with all their points");
+  }
   if (lidar_only) {
     result.warnings.insert(result.warnings.begin(),
                            "the log has no IMU: LiDAR-only odometry with a constant-velocity prediction; the map "

@@ -60,6 +60,10 @@ struct OdometryResult {
   size_t scans_before_init = 0;  // scans skipped while the IMU initialised
   uint64_t map_budget_refused = 0;  // points kept out of a full cube of the registration map (map_cube_points)
   size_t map_rarely_hit_dropped = 0;  // output-map voxels left out (output_min_hit_fraction)
+  // With scan labels (odometry.scan_labels): scans that had labels and those
+  // that had none (registered whole), and the foliage points left out.
+  size_t scans_labelled = 0, scans_unlabelled = 0;
+  uint64_t foliage_points_not_registered = 0;
   double distance_m = 0;         // path length of the trajectory
   bool lidar_only = false;       // the log had no IMU: constant-velocity prediction
 
@@ -97,7 +101,20 @@ using OdometryProgress = std::function<void(size_t scans_done)>;
 // (input.imu_from_lidar_xyz_qxyzw); LiDAR-only, the map frame is the body
 // frame of the first scan (not levelled). Throws Error when the log starts
 // moving, or when no scan follows the initialisation.
+// Semantic feedback (odometry.scan_labels): called on each scan as it is
+// read, it may give the scan's cloud a `label` field (SemanticClass per
+// point); the foliage of a labelled scan is then not registered.
+using ScanLabeller = std::function<void(Scan* scan)>;
+
+// A ScanLabeller taking the labels from a log of per-scan labels read in step
+// with the survey (both in stamp order), matched by stamp. A matched message
+// without a `label` field or with another point count than its scan is an
+// Error naming the log. The reader must outlive the labeller.
+ScanLabeller LabelsFromLog(io::SurveyReader& labels);
+
+// `labeller`, when given, is called on every scan before it is used.
 OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptions& options,
-                           const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress = {});
+                           const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress = {},
+                           const ScanLabeller& labeller = {});
 
 }  // namespace forestinv::odometry

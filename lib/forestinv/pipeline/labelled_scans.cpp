@@ -27,15 +27,6 @@ std::string SimulatedLog(const fs::path& dir) {
   throw Error(dir.string() + ": simulated survey folder without survey.bag or survey/");
 }
 
-config::InputOptions LabelInput(const config::InputOptions& input) {
-  config::InputOptions o = input;
-  o.lidar_topic = "";  // the label bag holds one PointCloud2 topic
-  o.imu_topic = "none";
-  o.gnss_topic = "none";
-  o.point_time = "none";
-  return o;
-}
-
 config::InputOptions ScanInput(const config::InputOptions& input) {
   config::InputOptions o = input;
   o.imu_topic = "none";  // training needs the scans only
@@ -55,7 +46,7 @@ void ReadSimulated(const fs::path& dir, const config::InputOptions& input, int s
   const std::string log = SimulatedLog(dir);
   const std::string labels_path = (dir / kTruthLabels).string();
   auto scans = io::OpenSurvey(log, ScanInput(input));
-  auto labels = io::OpenSurvey(labels_path, LabelInput(input));
+  auto labels = io::OpenSurvey(labels_path, ScanLabelLogInput(input));
   io::LogMessage s, l;
   size_t index = 0;
   while (NextScan(*scans, &s)) {
@@ -188,6 +179,15 @@ uint8_t ClassByName(const std::string& name, const std::string& entry) {
 }
 
 }  // namespace
+
+config::InputOptions ScanLabelLogInput(const config::InputOptions& input) {
+  config::InputOptions o = input;
+  o.lidar_topic = "";  // the label bag holds one PointCloud2 topic
+  o.imu_topic = "none";
+  o.gnss_topic = "none";
+  o.point_time = "none";
+  return o;
+}
 
 std::map<uint32_t, uint8_t> DefaultKittiClassMap() {
   std::map<uint32_t, uint8_t> m;

@@ -30,6 +30,10 @@ std::map<uint32_t, uint8_t> DefaultKittiClassMap();
 // "40:ground,71:trunk,..." → overrides of DefaultKittiClassMap(); Error on a bad entry.
 std::map<uint32_t, uint8_t> ParseKittiClassMap(const std::string& text);
 
+// How to read a log of per-scan labels (truth_labels.bag): its one
+// PointCloud2 topic, no IMU, GNSS or point times; the rest from `input`.
+config::InputOptions ScanLabelLogInput(const config::InputOptions& input);
+
 // What kind of labelled source `path` is: "simulated", "semantickitti" or "clouds";
 // throws Error naming the path when it is neither.
 std::string LabelledSourceKind(const std::string& path);

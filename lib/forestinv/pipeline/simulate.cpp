@@ -249,7 +249,8 @@ SimulateResult Simulate(const config::SimConfig& config, const std::string& out_
                                "lidar");
           if (config.run.write_truth_map) AppendToTruthMap(frame, *trajectory, imu_from_lidar, &truth_map);
           progress.Advance();
-        });
+        },
+        sim::Wind{config.scene.wind_sway_m, config.scene.wind_period_s});
     for (; next_imu < imu.size(); ++next_imu) {
       bag.WriteImu(topics.imu, imu[next_imu].stamp_ns, imu[next_imu], accel_scale);
     }

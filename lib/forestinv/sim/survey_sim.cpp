@@ -46,11 +46,20 @@ void CheckSensor(const config::SensorOptions& sensor) {
   if (!sensor.Check(&why)) throw Error("sensor." + why);
 }
 
+// A phase in [0, 2π) from a hash of n and which (splitmix64's finaliser).
+double PhaseOf(uint64_t n, uint64_t which) {
+  uint64_t z = n * 0x9E3779B97F4A7C15ull + which * 0xBF58476D1CE4E5B9ull + 0x94D049BB133111EBull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return 2.0 * kPi * static_cast<double>(z >> 11) / static_cast<double>(uint64_t{1} << 53);
+}
+
 // Traces every beam of one frame into `slots` (resized to the beam count).
 void TraceFrame(const RayCaster& caster, const SceneGeometry& geometry,
                 const Trajectory& trajectory, const LidarModel& model,
                 const config::SensorOptions& sensor, uint64_t seed, int64_t frame_index,
-                std::vector<Slot>* slots) {
+                const Wind& wind, std::vector<Slot>* slots) {
   const std::vector<Beam> beams = model.FrameBeams(frame_index);
   const double frame_period_s = 1.0 / model.FrameRateHz();
   const double start_s = static_cast<double>(frame_index) * frame_period_s;
@@ -98,6 +107,10 @@ void TraceFrame(const RayCaster& caster, const SceneGeometry& geometry,
           slot.point.tree_id = surface.tree_id;
           slot.xyz_world_m =
               (world_from_lidar * slot.point.xyz_lidar_m.cast<double>()).cast<float>();
+          if (wind.sway_m > 0 && surface.semantic_class == SemanticClass::kFoliage) {
+            slot.xyz_world_m += WindOffset(wind, slot.xyz_world_m, surface.tree_id, t_s);
+            slot.point.xyz_lidar_m = (world_from_lidar.inverse() * slot.xyz_world_m.cast<double>()).cast<float>();
+          }
         }
       });
 }
@@ -151,6 +164,20 @@ class VisibilityTally {
 
 }  // namespace
 
+Eigen::Vector3f WindOffset(const Wind& wind, const Eigen::Vector3f& p, int32_t tree_id, double t_s) {
+  // Understory foliage (no tree) sways in 2 m patches.
+  const uint64_t who = tree_id >= 0 ? static_cast<uint64_t>(tree_id)
+                                    : (uint64_t{1} << 40) ^ (static_cast<uint64_t>(static_cast<int64_t>(std::floor(p.x() / 2.0))) << 20) ^
+                                          static_cast<uint64_t>(static_cast<int64_t>(std::floor(p.y() / 2.0)) & 0xFFFFF);
+  const double w = 2.0 * kPi / wind.period_s;
+  const double k = 2.0 * kPi;  // per metre: patches about a metre across
+  const Eigen::Vector3d sway(std::sin(w * t_s + PhaseOf(who, 1)), std::sin(1.17 * w * t_s + PhaseOf(who, 2)), 0.0);
+  const Eigen::Vector3d flutter(std::sin(3.1 * w * t_s + k * (p.x() + p.z()) + PhaseOf(who, 3)),
+                                std::sin(2.7 * w * t_s + k * (p.y() - p.z()) + PhaseOf(who, 4)),
+                                0.5 * std::sin(3.7 * w * t_s + k * (p.x() + p.y()) + PhaseOf(who, 5)));
+  return (wind.sway_m * (0.75 * sway + 0.35 * flutter)).cast<float>();
+}
+
 int64_t NumSurveyFrames(const Trajectory& trajectory, const LidarModel& model) {
   const double period_s = 1.0 / model.FrameRateHz();
   const double duration_s = trajectory.DurationS();
@@ -164,10 +191,11 @@ int64_t NumSurveyFrames(const Trajectory& trajectory, const LidarModel& model) {
 
 SimFrame SimulateFrame(const RayCaster& caster, const SceneGeometry& geometry,
                        const Trajectory& trajectory, const LidarModel& model,
-                       const config::SensorOptions& sensor, uint64_t seed, int64_t frame_index) {
+                       const config::SensorOptions& sensor, uint64_t seed, int64_t frame_index,
+                       const Wind& wind) {
   CheckSensor(sensor);
   std::vector<Slot> slots;
-  TraceFrame(caster, geometry, trajectory, model, sensor, seed, frame_index, &slots);
+  TraceFrame(caster, geometry, trajectory, model, sensor, seed, frame_index, wind, &slots);
   return Compact(slots, frame_index, 1.0 / model.FrameRateHz());
 }
 
@@ -175,7 +203,7 @@ SurveyStats SimulateScans(const RayCaster& caster, const SceneGeometry& geometry
                           const Trajectory& trajectory, const LidarModel& model,
                           const config::SensorOptions& sensor, uint64_t seed,
                           std::vector<TreeTruth>* trees,
-                          const std::function<void(const SimFrame&)>& on_frame) {
+                          const std::function<void(const SimFrame&)>& on_frame, const Wind& wind) {
   CheckSensor(sensor);
   SurveyStats stats;
   const std::vector<TreeTruth> no_trees;
@@ -183,7 +211,7 @@ SurveyStats SimulateScans(const RayCaster& caster, const SceneGeometry& geometry
   const int64_t num_frames = NumSurveyFrames(trajectory, model);
   std::vector<Slot> slots;
   for (int64_t k = 0; k < num_frames; ++k) {
-    TraceFrame(caster, geometry, trajectory, model, sensor, seed, k, &slots);
+    TraceFrame(caster, geometry, trajectory, model, sensor, seed, k, wind, &slots);
     for (const Slot& s : slots) {
       tally.Add(s);
       stats.num_dropouts += s.dropped ? 1 : 0;

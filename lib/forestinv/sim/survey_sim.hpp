@@ -54,11 +54,29 @@ struct SurveyStats {
 // Frames whose whole span [k, k + 1) / frame_rate lies within the trajectory.
 int64_t NumSurveyFrames(const Trajectory& trajectory, const LidarModel& model);
 
+// Wind in the foliage: each return from a foliage surface is moved by where
+// the wind has blown that part of the crown at the beam's time. Crowns sway
+// as a whole (each tree with its own phase, period_s), leaves and twigs
+// flutter about three times faster in patches about a metre across; sway_m is
+// the amplitude of the whole motion (0: still air). Stems, ground and
+// understory other than foliage stay put. The geometry itself does not move
+// (occlusion is the still forest's): enough to give registration a moving
+// part of the scene, which is what the odometry's semantic feedback is for.
+struct Wind {
+  double sway_m = 0;
+  double period_s = 4.0;
+};
+
+// The displacement Wind gives a foliage return at world point p of tree
+// tree_id (-1: understory) at time t_s.
+Eigen::Vector3f WindOffset(const Wind& wind, const Eigen::Vector3f& p, int32_t tree_id, double t_s);
+
 // One frame. Trajectory::StateAt must be safe to call from several threads
 // (it is const). Throws Error naming sensor.* for options that fail Check().
 SimFrame SimulateFrame(const RayCaster& caster, const SceneGeometry& geometry,
                        const Trajectory& trajectory, const LidarModel& model,
-                       const config::SensorOptions& sensor, uint64_t seed, int64_t frame_index);
+                       const config::SensorOptions& sensor, uint64_t seed, int64_t frame_index,
+                       const Wind& wind = {});
 
 // Every frame of the survey, handed to on_frame in order. When `trees` is not
 // null, fills each tree's visible_fraction: the share of the 36 10° sectors
@@ -69,6 +87,6 @@ SurveyStats SimulateScans(const RayCaster& caster, const SceneGeometry& geometry
                           const Trajectory& trajectory, const LidarModel& model,
                           const config::SensorOptions& sensor, uint64_t seed,
                           std::vector<TreeTruth>* trees,
-                          const std::function<void(const SimFrame&)>& on_frame);
+                          const std::function<void(const SimFrame&)>& on_frame, const Wind& wind = {});
 
 }  // namespace forestinv::sim

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <memory>
 
 #include "forestinv/config/odometry_options.hpp"
 #include "forestinv/core/error.hpp"
@@ -15,10 +17,16 @@
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/io/tum.hpp"
 #include "forestinv/odometry/lidar_inertial_odometry.hpp"
+#include "forestinv/pipeline/labelled_scans.hpp"
+#include "forestinv/pipeline/network_labels.hpp"
+#include "forestinv/segment/range_segmenter.hpp"
 #include "forestinv/pipeline/work_dir.hpp"
 
 namespace forestinv::pipeline {
 namespace {
+
+// odometry.scan_labels naming the segmentation network rather than a log.
+constexpr const char* kNetworkLabels = "network";
 
 void WriteDiagnostics(const std::string& path, const std::vector<odometry::ScanDiagnostics>& diagnostics) {
   io::CsvWriter csv(path, {"scan_index", "stamp_s", "raw_points", "registered_points", "inliers",
@@ -131,10 +139,41 @@ class OdometryStage : public Stage {
     for (const auto& t : reader->Summary().topics) {
       if (t.name == reader->Summary().lidar_topic) expected_scans = t.message_count;
     }
+    // Semantic feedback: labels from a log, or from the segmentation network scan by scan.
+    std::unique_ptr<io::SurveyReader> label_log;
+    std::unique_ptr<segment::RangeSegmenter> network;
+    odometry::ScanLabeller labeller;
+    std::vector<double> network_ms;
+    if (options.scan_labels == kNetworkLabels) {
+      const ModelChoice model = FindSegmentationModel(*context.config, context.log_path);
+      if (model.path.empty()) throw Error("odometry.scan_labels = network: " + model.why);
+      segment::RangeSegmenterOptions seg_options;
+      seg_options.min_points = static_cast<size_t>(context.config->segment.network_min_points);
+      seg_options.threads = std::max(1, context.threads);
+      network = std::make_unique<segment::RangeSegmenter>(model.path, seg_options);
+      if (!model.sensor.empty() && network->meta().sensor != model.sensor) {
+        throw Error(fmt::format("odometry.scan_labels = network: {}: model is for sensor {}, but the log's sensor is {}",
+                                model.path, network->meta().sensor, model.sensor));
+      }
+      labeller = [&](Scan* scan) {
+        const auto start = std::chrono::steady_clock::now();
+        const segment::ScanLabels labels = network->Label(scan->cloud);
+        network_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        if (labels.too_few_points) return;
+        std::vector<double>& field = scan->cloud.AddField(fields::kLabel, FieldType::kUInt8);
+        for (size_t i = 0; i < field.size(); ++i) field[i] = labels.label[i];
+      };
+    } else if (!options.scan_labels.empty()) {
+      if (!std::filesystem::exists(options.scan_labels)) {
+        throw Error("odometry.scan_labels: " + options.scan_labels + ": no such file");
+      }
+      label_log = io::OpenSurvey(options.scan_labels, ScanLabelLogInput(context.config->input));
+      labeller = odometry::LabelsFromLog(*label_log);
+    }
     Progress progress("odometry", expected_scans, "scans");
     const odometry::OdometryResult r =
         odometry::RunOdometry(*reader, options, IsometryFromXyzQxyzw(context.config->input.imu_from_lidar_xyz_qxyzw),
-                              [&](size_t /*done*/) { progress.Advance(); });
+                              [&](size_t /*done*/) { progress.Advance(); }, labeller);
     progress.Finish();
     const auto write_start = std::chrono::steady_clock::now();
 
@@ -169,6 +208,9 @@ class OdometryStage : public Stage {
                       {"registration_map_points", r.diagnostics.empty() ? size_t{0} : r.diagnostics.back().map_points},
                       {"registration_map_refused_points", r.map_budget_refused},
                       {"map_rarely_hit_voxels_dropped", r.map_rarely_hit_dropped},
+                      {"scans_labelled", r.scans_labelled},
+                      {"scans_unlabelled", r.scans_unlabelled},
+                      {"foliage_points_not_registered", r.foliage_points_not_registered},
                       {"ms_per_scan_median", Percentile(ms, 0.5)},
                       {"ms_per_scan_p95", Percentile(ms, 0.95)},
                       {"ms_per_scan_max", ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end())},
@@ -191,6 +233,7 @@ class OdometryStage : public Stage {
       result.metrics["gnss_outliers"] = r.georeference.outliers;
     }
     if (r.time_offset.valid) result.metrics["time_offset_estimate_s"] = r.time_offset.offset_s;
+    if (!network_ms.empty()) result.metrics["network_ms_per_scan_median"] = Percentile(network_ms, 0.5);
     for (const auto& w : r.warnings) result.warnings.push_back(w);
     if (r.scans_before_init > 0) {
       result.warnings.push_back(fmt::format("{} scans before the first IMU sample were skipped", r.scans_before_init));
