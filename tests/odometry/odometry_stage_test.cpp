@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "forestinv/config/sectioned_config.hpp"
+#include "forestinv/core/error.hpp"
 #include "forestinv/io/cloud_file.hpp"
 #include "forestinv/io/tum.hpp"
 #include "forestinv/pipeline/simulate.hpp"
@@ -87,6 +88,49 @@ TEST(OdometryStage, WritesItsOutputsFromASurveyLog) {
   bool warned = false;
   for (const auto& w : result.warnings) warned = warned || w.find("GNSS") != std::string::npos;
   EXPECT_TRUE(warned);
+}
+
+// odometry.scan_labels = network: the stage labels every scan with the
+// segmentation model as it reads it and leaves the foliage out of
+// registration; a label log that does not exist is a one-line error.
+TEST(OdometryStage, LabelsEachScanWithTheNetworkForSemanticFeedback) {
+  ::forestinv::testing::ScratchDir dir;
+  const std::string survey = dir / "sim";
+  Simulate(config::ResolveSections<config::SimConfig>(
+               FindSimPreset("paper-birch-25m"),
+               {"run.seed=5", "run.threads=2", "platform.duration_s=8", "sensor.points_per_second=60000",
+                "scene.wind_sway_m=0.3"}),
+           survey, false);
+  const auto stage = MakeOdometryStage();
+  config::Config config;
+  config.input.imu_from_lidar_xyz_qxyzw = {0, 0, 0.1, 0, 0, 0, 1};
+  config.odometry.scan_labels = "network";
+  config.segment.model = std::string(FORESTINV_SOURCE_DIR) + "/models/mid360.pt";
+  StageContext context;
+  context.config = &config;
+  context.threads = 2;
+  context.work_dir = dir / "work";
+  context.out_dir = dir / "work/.tmp/odometry";
+  context.log_path = survey + "/survey.bag";
+  std::filesystem::create_directories(context.out_dir);
+  const StageResult result = stage->Run(context);
+  const auto scans = result.metrics["scans"].get<size_t>();
+  EXPECT_GE(result.metrics["scans_labelled"].get<size_t>(), scans);
+  EXPECT_EQ(result.metrics["scans_unlabelled"].get<size_t>(), 0u);
+  // Foliage is most of what a MID360 sees under a canopy.
+  EXPECT_GT(result.metrics["foliage_points_not_registered"].get<double>(), 0.2 * scans * 4000);
+  EXPECT_GT(result.metrics["network_ms_per_scan_median"].get<double>(), 0.0);
+  const auto ate = odometry::testing::ComputeAte(io::ReadTum(context.OutputPath("trajectory.tum")),
+                                                 io::ReadTum(survey + "/trajectory.tum"));
+  EXPECT_LT(ate.rmse_m, 0.01) << ate.rmse_m;
+
+  config.odometry.scan_labels = dir / "no_such_labels.bag";
+  try {
+    stage->Run(context);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "odometry.scan_labels: " + config.odometry.scan_labels + ": no such file");
+  }
 }
 
 }  // namespace

@@ -387,6 +387,48 @@ TEST(SurveySimTest, VisibleFractionCountsSeenSectorsAtBreastHeight) {
   EXPECT_GT(trees[0].visible_fraction, 0.9);
 }
 
+// Wind moves foliage returns and nothing else: with the same beams, stem and
+// ground points are the same bytes, foliage points are displaced by at most
+// 1.1 × sway_m along each horizontal axis (sway and flutter at their peaks
+// together), by different amounts at different times.
+TEST(SurveySimTest, WindMovesOnlyTheFoliage) {
+  SceneGeometry scene = StemScene();
+  AddVerticalCylinder(&scene, Eigen::Vector2f(-4.0f, 0.0f), 1.0f, 1.0f, 5.0f, 48, 8,
+                      scene.AddTag(SurfaceTag{SemanticClass::kFoliage, 9, 0.4f}));
+  const RayCaster caster(scene);
+  const UniformMotion still(0.5, {0, 0, 1.0}, Eigen::Vector3d::Zero(), 0.0);
+  const config::SensorOptions sensor = Sensor("vlp16");
+  const auto model = MakeLidarModel(sensor);
+  const Wind wind{0.3, 2.0};
+  size_t foliage = 0, moved_far = 0;
+  double largest = 0;
+  for (int64_t frame = 0; frame < 3; ++frame) {
+    const SimFrame calm = SimulateFrame(caster, scene, still, *model, sensor, 1, frame);
+    const SimFrame windy = SimulateFrame(caster, scene, still, *model, sensor, 1, frame, wind);
+    ASSERT_EQ(calm.points.size(), windy.points.size());
+    for (size_t i = 0; i < calm.points.size(); ++i) {
+      const SimPoint &a = calm.points[i], &b = windy.points[i];
+      ASSERT_EQ(a.semantic_class, b.semantic_class);
+      const double moved = (a.xyz_lidar_m - b.xyz_lidar_m).norm();
+      if (a.semantic_class != SemanticClass::kFoliage) {
+        EXPECT_EQ(moved, 0.0) << i;
+        continue;
+      }
+      ++foliage;
+      largest = std::max(largest, moved);
+      moved_far += moved > 0.1 ? 1 : 0;
+    }
+  }
+  ASSERT_GT(foliage, 100u);
+  EXPECT_LE(largest, std::sqrt(2.0 * 1.1 * 1.1 + 0.35 * 0.35 * 0.25) * wind.sway_m + 1e-6);
+  EXPECT_GT(moved_far, foliage / 4);
+  // The same place sways differently over time, and differently on another tree.
+  const Eigen::Vector3f p(-4.0f, 1.0f, 3.0f);
+  EXPECT_GT((WindOffset(wind, p, 9, 0.0) - WindOffset(wind, p, 9, 0.5)).norm(), 0.01f);
+  EXPECT_GT((WindOffset(wind, p, 9, 0.0) - WindOffset(wind, p, 10, 0.0)).norm(), 0.01f);
+  EXPECT_EQ(WindOffset(Wind{0.0, 2.0}, p, 9, 1.0), Eigen::Vector3f::Zero());
+}
+
 TEST(SurveySimTest, BadSensorOptionsNameTheKey) {
   const SceneGeometry scene = StemScene();
   const RayCaster caster(scene);

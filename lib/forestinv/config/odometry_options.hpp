@@ -57,8 +57,17 @@ struct OdometryOptions {
   // shipped model for the log's sensor). Foliage points of a labelled scan are
   // left out of registration, the registration map and the loop-closure
   // clouds (they stay in the output map): leaves move in the wind, stems and
-  // ground do not. "" (default): every point is registered.
-  // WIND_RESULT
+  // ground do not. "" (default): every point is registered. Measured
+  // 2026-12-24, `forestinv run` on simulated paper-birch-25m (MID360):
+  //   - its 60 s with the foliage swaying 0.3 m (scene.wind_sway_m): ATE RMSE
+  //     1.98 cm registering everything, 0.30 cm with the truth labels, 0.38
+  //     cm with "network"; DBH RMSE 1.58 / 0.48 / 0.68 cm;
+  //   - in still air, the 180 s demo loop: ATE 0.77 / 0.28 / 0.36 cm, DBH
+  //     0.33 / 0.31 / 0.26 cm; the run 28 / 13 / 60 s (the network 21.5 ms
+  //     per scan on 2 threads; the odometry itself 11 -> 7 ms per scan with
+  //     the foliage out, its registration map 2.6 M -> 0.9 M points).
+  // Foliage is most of a scan under a canopy and its planes are chance ones;
+  // not the default for the network's cost (twice the run time).
   std::string scan_labels = "";
 
   // --- Scan-to-map registration (iterated error-state Kalman filter) ---

@@ -57,8 +57,9 @@ int64_t NumSurveyFrames(const Trajectory& trajectory, const LidarModel& model);
 // Wind in the foliage: each return from a foliage surface is moved by where
 // the wind has blown that part of the crown at the beam's time. Crowns sway
 // as a whole (each tree with its own phase, period_s), leaves and twigs
-// flutter about three times faster in patches about a metre across; sway_m is
-// the amplitude of the whole motion (0: still air). Stems, ground and
+// flutter about three times faster in patches about a metre across. Along
+// each horizontal axis the sway reaches 0.75 × sway_m and the flutter 0.35 ×
+// sway_m (half that vertically); 0: still air. Stems, ground and
 // understory other than foliage stay put. The geometry itself does not move
 // (occlusion is the still forest's): enough to give registration a moving
 // part of the scene, which is what the odometry's semantic feedback is for.

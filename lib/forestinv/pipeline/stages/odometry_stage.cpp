@@ -128,7 +128,12 @@ class OdometryStage : public Stage {
             "odometry/loops.csv", "odometry/georeference.json"};
   }
   nlohmann::json Params(const config::Config& config) const override {
-    return {{"input", config.ToJson()["input"]}, {"odometry", config.ToJson()["odometry"]}};
+    nlohmann::json params = {{"input", config.ToJson()["input"]}, {"odometry", config.ToJson()["odometry"]}};
+    // The network's labels depend on which model it is.
+    if (config.odometry.scan_labels == kNetworkLabels) {
+      params["segment_model"] = {{"model", config.segment.model}, {"sensor", config.segment.sensor}};
+    }
+    return params;
   }
   int Version() const override { return 3; }  // 2: loop closure and pose graph; 3: GNSS georeference
 
