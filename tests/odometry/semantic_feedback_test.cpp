@@ -42,16 +42,23 @@ std::string Simulate(const ::forestinv::testing::ScratchDir& dir, const std::str
   return out;
 }
 
-OdometryResult RunWithLabels(const std::string& survey, const std::string& label_log) {
+// stride > 1: only every stride-th scan gets its labels (as the network with
+// odometry.scan_labels_stride), the others take them from the labelled ones.
+OdometryResult RunWithLabels(const std::string& survey, const std::string& label_log, int stride = 1) {
   const config::InputOptions input = SimInput();
   auto reader = io::OpenSurvey(survey + "/survey.bag", input);
   std::unique_ptr<io::SurveyReader> labels;
   ScanLabeller labeller;
+  config::OdometryOptions options;
+  options.scan_labels_stride = stride;
   if (!label_log.empty()) {
     labels = io::OpenSurvey(label_log, pipeline::ScanLabelLogInput(input));
-    labeller = LabelsFromLog(*labels);
+    ScanLabeller from_log = LabelsFromLog(*labels);
+    labeller = [from_log, stride, n = 0](Scan* scan) mutable {
+      if (n++ % stride == 0) from_log(scan);
+    };
   }
-  return RunOdometry(*reader, config::OdometryOptions(), ImuFromLidar(), {}, labeller);
+  return RunOdometry(*reader, options, ImuFromLidar(), {}, labeller);
 }
 
 class SemanticFeedbackTest : public ::testing::Test {
@@ -92,6 +99,27 @@ TEST_F(SemanticFeedbackTest, LeavingSwayingFoliageOutOfRegistrationImprovesTheTr
   // Foliage stays in the output map, not in the registration map.
   EXPECT_GT(static_cast<double>(fed.map.size()), 0.9 * static_cast<double>(all.map.size()));
   EXPECT_LT(fed.diagnostics.back().map_points, all.diagnostics.back().map_points);
+}
+
+// Labels for every third scan only: the scans between take their foliage from
+// the voxels the labelled scans saw it in, and the trajectory is nearly as good.
+TEST_F(SemanticFeedbackTest, ScansBetweenLabelledOnesTakeTheirFoliageFromThem) {
+  const auto truth = io::ReadTum(survey_ + "/trajectory.tum");
+  const OdometryResult all = RunWithLabels(survey_, "");
+  const OdometryResult every = RunWithLabels(survey_, survey_ + "/truth_labels.bag");
+  const OdometryResult third = RunWithLabels(survey_, survey_ + "/truth_labels.bag", 3);
+  const double ate_all = testing::ComputeAte(all.trajectory, truth).rmse_m;
+  const double ate_every = testing::ComputeAte(every.trajectory, truth).rmse_m;
+  const double ate_third = testing::ComputeAte(third.trajectory, truth).rmse_m;
+  std::printf("wind 0.3 m: ATE RMSE %.2f cm all registered, %.2f cm every scan labelled, %.2f cm every third\n",
+              ate_all * 100, ate_every * 100, ate_third * 100);
+  EXPECT_EQ(every.scans_labels_transferred, 0u);
+  EXPECT_GT(third.scans_labels_transferred, third.trajectory.size() / 2);
+  EXPECT_LT(third.scans_labelled, every.scans_labelled / 2);
+  EXPECT_GT(third.foliage_points_not_registered, every.foliage_points_not_registered / 2);
+  EXPECT_LT(ate_third, 0.5 * ate_all);
+  EXPECT_LT(ate_third, 1.5 * ate_every + 0.001);
+  EXPECT_TRUE(third.warnings.empty() || third.warnings[0].find("no labels") == std::string::npos);
 }
 
 TEST_F(SemanticFeedbackTest, ALabelLogThatDoesNotFitIsAnErrorNamingIt) {

@@ -31,6 +31,7 @@ bool OdometryOptions::Check(std::string* why) const {
   if (!(max_range_m > min_range_m)) return Reject(why, "max_range_m", "> min_range_m");
   if (!Positive(scan_voxel_m)) return Reject(why, "scan_voxel_m", "> 0");
   if (max_registration_points < 0) return Reject(why, "max_registration_points", ">= 0");
+  if (scan_labels_stride < 1) return Reject(why, "scan_labels_stride", ">= 1");
   // Three points make a plane; more than 20 is a wide neighbourhood, not a local plane.
   if (plane_neighbours < 3 || plane_neighbours > 20) return Reject(why, "plane_neighbours", "in [3, 20]");
   if (!Positive(plane_max_neighbour_distance_m)) return Reject(why, "plane_max_neighbour_distance_m", "> 0");

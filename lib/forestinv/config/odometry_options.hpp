@@ -66,9 +66,23 @@ struct OdometryOptions {
   //     0.33 / 0.31 / 0.26 cm; the run 28 / 13 / 60 s (the network 21.5 ms
   //     per scan on 2 threads; the odometry itself 11 -> 7 ms per scan with
   //     the foliage out, its registration map 2.6 M -> 0.9 M points).
-  // Foliage is most of a scan under a canopy and its planes are chance ones;
-  // not the default for the network's cost (twice the run time).
+  // Foliage is most of a scan under a canopy and its planes are chance ones.
+  // Not the default: the network's cost at stride 1 (twice the run time),
+  // DBH's bias moving up on long surveys (see scan_labels_stride), and the
+  // network's output not yet checked to be the same on 1 and 2 threads.
   std::string scan_labels = "";
+  // With "network", only every N-th scan is run through the network; the
+  // scans between take their foliage from the voxels (0.25 m, in the map
+  // frame, placed with the IMU's prediction) that labelled scans mostly called
+  // foliage (or, for a voxel they never saw, any of its 26 neighbours: leaves
+  // sway out of their voxels). 180 s demo loop, stride 1 / 3 / 5: the run 60
+  // / 42 / 25 s (28 s without feedback), ATE 0.36 / 0.31 / 0.30 cm, DBH RMSE
+  // 0.26 / 0.23 / 0.26 cm; the 60 s survey in 0.3 m of wind at 5: ATE 0.37
+  // cm, DBH 0.82 cm, 12 s (as fast as without feedback). On longer surveys
+  // DBH moved the other way although ATE halved: 10 min at 5, ATE 0.87 ->
+  // 0.40 cm, DBH RMSE 0.24 -> 0.37 cm, bias -0.04 -> +0.27 cm; demo-small
+  // (40 s) ATE 0.54 -> 0.34 cm, DBH 0.52 -> 0.52 cm, bias +0.15 -> +0.39 cm.
+  int scan_labels_stride = 1;
 
   // --- Scan-to-map registration (iterated error-state Kalman filter) ---
   // Map neighbours per point for the local plane (FAST-LIO2 uses 5; four
@@ -268,6 +282,8 @@ struct OdometryOptions {
       "register and map at most this many of a scan's voxel centroids, spread evenly (0 = all)");
     v("scan_labels", scan_labels,
       "per-scan labels: a label log, or network; foliage is then not registered (\"\" = off)");
+    v("scan_labels_stride", scan_labels_stride,
+      "scan_labels = network: label every N-th scan, the others from the labelled scans' voxels");
     v("plane_neighbours", plane_neighbours, "map neighbours per point for its local plane");
     v("plane_max_neighbour_distance_m", plane_max_neighbour_distance_m,
       "use a plane only when its farthest neighbour is within this (m)");

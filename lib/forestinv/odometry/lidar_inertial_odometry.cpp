@@ -1,13 +1,15 @@
 #include "forestinv/odometry/lidar_inertial_odometry.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <exception>
-#include <mutex>
 #include <memory>
+#include <mutex>
 #include <thread>
+#include <unordered_map>
 
 #include <fmt/format.h>
 #include <tbb/parallel_invoke.h>
@@ -58,6 +60,61 @@ const std::vector<Eigen::Vector3d>& EvenSubset(const std::vector<Eigen::Vector3d
   for (size_t i = 0; i < most; ++i) (*subset)[i] = points[(i * n + most - 1) / most];
   return *subset;
 }
+
+// The classes labelled scans gave each voxel of the map frame, for the
+// unlabelled scans between them (odometry.scan_labels_stride).
+constexpr double kLabelVoxelM = 0.25;
+
+class LabelVoxels {
+ public:
+  explicit LabelVoxels(double voxel_m) : inverse_voxel_(1.0 / voxel_m) {}
+  bool empty() const { return votes_.empty(); }
+  void Vote(const Eigen::Vector3d& world, uint8_t label) {
+    if (label >= kNumSemanticClasses) return;
+    uint16_t& c = votes_[Key(world)][label];
+    if (c < UINT16_MAX) ++c;
+  }
+  // Whether most votes of world's voxel were foliage; a voxel without votes
+  // goes by its 26 neighbours (any mostly foliage): leaves swaying out of
+  // the voxels they were seen in are still leaves.
+  bool Foliage(const Eigen::Vector3d& world) const {
+    const Eigen::Vector3i c = Cell(world);
+    const int verdict = MostlyFoliage(c);
+    if (verdict >= 0) return verdict == 1;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (MostlyFoliage(c + Eigen::Vector3i(dx, dy, dz)) == 1) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  Eigen::Vector3i Cell(const Eigen::Vector3d& p) const {
+    return (p * inverse_voxel_).array().floor().cast<int>().matrix();
+  }
+  // 1 mostly foliage, 0 not, -1 no votes.
+  int MostlyFoliage(const Eigen::Vector3i& cell) const {
+    const auto it = votes_.find(KeyOf(cell));
+    if (it == votes_.end()) return -1;
+    uint32_t total = 0;
+    for (const uint16_t c : it->second) total += c;
+    return 2u * it->second[static_cast<size_t>(SemanticClass::kFoliage)] > total ? 1 : 0;
+  }
+  uint64_t Key(const Eigen::Vector3d& p) const { return KeyOf(Cell(p)); }
+  static uint64_t KeyOf(const Eigen::Vector3i& cell) {
+    uint64_t k = 0;
+    for (int a = 0; a < 3; ++a) {
+      const int64_t v = int64_t{cell[a]} + (int64_t{1} << 20);
+      k = (k << 21) | (static_cast<uint64_t>(v) & ((uint64_t{1} << 21) - 1));
+    }
+    return k;
+  }
+  double inverse_voxel_;
+  std::unordered_map<uint64_t, std::array<uint16_t, kNumSemanticClasses>> votes_;
+};
 
 Eigen::Isometry3d Pose(const NavState& x) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -309,9 +366,15 @@ class Odometry {
     std::vector<double> kept_intensity;
     std::vector<float> kept_range;
     const PointField* intensity = scan.cloud.FindField(fields::kIntensity);
-    // Semantic feedback: a labelled scan's foliage goes to the output map only.
+    // Semantic feedback: a labelled scan's foliage goes to the output map
+    // only; between labelled scans (scan_labels_stride), the foliage is where
+    // labelled scans saw it, placed with the prediction.
     const PointField* label = use_labels_ ? scan.cloud.FindField(fields::kLabel) : nullptr;
+    const bool vote = label != nullptr && o_.scan_labels_stride > 1;
+    const bool transfer = use_labels_ && label == nullptr && !label_voxels_.empty();
+    const Eigen::Isometry3d predicted_pose = Pose(x_);
     std::vector<Eigen::Vector3d> not_foliage;
+    std::vector<uint8_t> kept_label;
     kept.reserve(body.size());
     for (size_t i = 0; i < body.size(); ++i) {
       const double range = scan.cloud.xyz[i].norm();
@@ -319,14 +382,24 @@ class Odometry {
       kept.push_back(body[i]);
       kept_range.push_back(static_cast<float>(range));
       if (intensity != nullptr) kept_intensity.push_back(intensity->values[i]);
-      if (label == nullptr) continue;
-      if (label->values[i] == static_cast<double>(SemanticClass::kFoliage)) {
+      bool foliage = false;
+      if (label != nullptr) {
+        foliage = label->values[i] == static_cast<double>(SemanticClass::kFoliage);
+        if (vote) kept_label.push_back(static_cast<uint8_t>(label->values[i]));
+      } else if (transfer) {
+        foliage = label_voxels_.Foliage(predicted_pose * body[i]);
+      } else {
+        continue;
+      }
+      if (foliage) {
         ++result_.foliage_points_not_registered;
       } else {
         not_foliage.push_back(body[i]);
       }
     }
-    const std::vector<Eigen::Vector3d> sparse = VoxelCentroids(label != nullptr ? not_foliage : kept, o_.scan_voxel_m);
+    if (transfer) ++result_.scans_labels_transferred;
+    const std::vector<Eigen::Vector3d> sparse =
+        VoxelCentroids(label != nullptr || transfer ? not_foliage : kept, o_.scan_voxel_m);
     // With max_registration_points, only this subset is registered and goes
     // into the map: inserting the rest cost as much as registering them, and
     // a dense scanner's subset alone maps as densely as a sparser scanner.
@@ -362,6 +435,7 @@ class Odometry {
         [&] {
           for (auto& p : kept) p = world_from_body * p;
           output_map_.Add(kept, kept_intensity, d.scan_index, o_.output_keep == "nearest" ? &kept_range : nullptr);
+          for (size_t i = 0; i < kept_label.size(); ++i) label_voxels_.Vote(kept[i], kept_label[i]);
         });
 
     if (!result_.trajectory.empty()) {
@@ -477,6 +551,7 @@ class Odometry {
   Eigen::Isometry3d imu_from_lidar_;
   bool lidar_only_ = false;
   bool use_labels_ = false;  // scans may carry a label field from odometry.scan_labels
+  LabelVoxels label_voxels_{kLabelVoxelM};
   Eigen::Vector3d lidar_only_omega_rad_s_ = Eigen::Vector3d::Zero();
   ImuNoise noise_;
   ImuInitializer init_;
@@ -653,7 +728,7 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
   OdometryResult result = odometry.Finish(started);
   result.scans_labelled = labelled;
   result.scans_unlabelled = unlabelled;
-  if (unlabelled > 0) {
+  if (unlabelled > 0 && options.scan_labels_stride == 1) {
     result.warnings.push_back(std::to_string(unlabelled) + " of " + std::to_string(labelled + unlabelled) +
                               " scans had no labels (odometry.scan_labels): those were registered with all their points");
   }

@@ -63,6 +63,7 @@ struct OdometryResult {
   // With scan labels (odometry.scan_labels): scans that had labels and those
   // that had none (registered whole), and the foliage points left out.
   size_t scans_labelled = 0, scans_unlabelled = 0;
+  size_t scans_labels_transferred = 0;  // unlabelled scans that took foliage from labelled scans' voxels
   uint64_t foliage_points_not_registered = 0;
   double distance_m = 0;         // path length of the trajectory
   bool lidar_only = false;       // the log had no IMU: constant-velocity prediction

@@ -160,7 +160,8 @@ class OdometryStage : public Stage {
         throw Error(fmt::format("odometry.scan_labels = network: {}: model is for sensor {}, but the log's sensor is {}",
                                 model.path, network->meta().sensor, model.sensor));
       }
-      labeller = [&](Scan* scan) {
+      labeller = [&, scan_index = size_t{0}](Scan* scan) mutable {
+        if (scan_index++ % static_cast<size_t>(options.scan_labels_stride) != 0) return;
         const auto start = std::chrono::steady_clock::now();
         const segment::ScanLabels labels = network->Label(scan->cloud);
         network_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
@@ -215,6 +216,7 @@ class OdometryStage : public Stage {
                       {"map_rarely_hit_voxels_dropped", r.map_rarely_hit_dropped},
                       {"scans_labelled", r.scans_labelled},
                       {"scans_unlabelled", r.scans_unlabelled},
+                      {"scans_labels_transferred", r.scans_labels_transferred},
                       {"foliage_points_not_registered", r.foliage_points_not_registered},
                       {"ms_per_scan_median", Percentile(ms, 0.5)},
                       {"ms_per_scan_p95", Percentile(ms, 0.95)},
