@@ -90,8 +90,9 @@ TEST(OdometryStage, WritesItsOutputsFromASurveyLog) {
   EXPECT_TRUE(warned);
 }
 
-// odometry.scan_labels = network: the stage labels every scan with the
-// segmentation model as it reads it and leaves the foliage out of
+// odometry.scan_labels = network: the stage labels every other scan
+// (scan_labels_stride 2) with the segmentation model as it reads it, the
+// scans between take their foliage from those, and the foliage is left out of
 // registration; a label log that does not exist is a one-line error.
 TEST(OdometryStage, LabelsEachScanWithTheNetworkForSemanticFeedback) {
   ::forestinv::testing::ScratchDir dir;
@@ -105,6 +106,7 @@ TEST(OdometryStage, LabelsEachScanWithTheNetworkForSemanticFeedback) {
   config::Config config;
   config.input.imu_from_lidar_xyz_qxyzw = {0, 0, 0.1, 0, 0, 0, 1};
   config.odometry.scan_labels = "network";
+  config.odometry.scan_labels_stride = 2;
   config.segment.model = std::string(FORESTINV_SOURCE_DIR) + "/models/mid360.pt";
   StageContext context;
   context.config = &config;
@@ -115,8 +117,12 @@ TEST(OdometryStage, LabelsEachScanWithTheNetworkForSemanticFeedback) {
   std::filesystem::create_directories(context.out_dir);
   const StageResult result = stage->Run(context);
   const auto scans = result.metrics["scans"].get<size_t>();
-  EXPECT_GE(result.metrics["scans_labelled"].get<size_t>(), scans);
-  EXPECT_EQ(result.metrics["scans_unlabelled"].get<size_t>(), 0u);
+  const auto labelled = result.metrics["scans_labelled"].get<size_t>();
+  const auto unlabelled = result.metrics["scans_unlabelled"].get<size_t>();
+  EXPECT_GE(labelled + unlabelled, scans);
+  EXPECT_LE(labelled, unlabelled + 1);
+  EXPECT_GE(labelled + 1, unlabelled);
+  EXPECT_GE(result.metrics["scans_labels_transferred"].get<size_t>() + 2, unlabelled);
   // Foliage is most of what a MID360 sees under a canopy.
   EXPECT_GT(result.metrics["foliage_points_not_registered"].get<double>(), 0.2 * scans * 4000);
   EXPECT_GT(result.metrics["network_ms_per_scan_median"].get<double>(), 0.0);

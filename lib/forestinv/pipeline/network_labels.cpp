@@ -96,22 +96,27 @@ ModelChoice FindSegmentationModel(const config::Config& config, const std::strin
   return choice;
 }
 
+segment::RangeSegmenter OpenSegmenter(const ModelChoice& model, const config::Config& config, int threads) {
+  segment::RangeSegmenterOptions options;
+  options.min_points = static_cast<size_t>(config.segment.network_min_points);
+  options.threads = std::max(1, threads);
+  segment::RangeSegmenter segmenter(model.path, options);
+  // A network sees a sensor's own scan pattern; another sensor's scans look
+  // nothing like its training data.
+  if (!model.sensor.empty() && segmenter.meta().sensor != model.sensor) {
+    throw Error(fmt::format("{}: model is for sensor {}, but the log's sensor is {} (segment.sensor / its point layout)",
+                            model.path, segmenter.meta().sensor, model.sensor));
+  }
+  return segmenter;
+}
+
 NetworkLabels LabelMapWithNetwork(const PointCloud& map, const std::string& log_path,
                                   const std::vector<io::StampedPose>& trajectory, const config::Config& config,
                                   const ModelChoice& model, int threads, const std::string& scan_labels_dir) {
   if (trajectory.size() < 2) throw Error("segment: the odometry trajectory has fewer than two poses");
   const config::SegmentOptions& o = config.segment;
-  segment::RangeSegmenterOptions seg_options;
-  seg_options.min_points = static_cast<size_t>(o.network_min_points);
-  seg_options.threads = std::max(1, threads);
   const std::string& model_path = model.path;
-  const segment::RangeSegmenter segmenter(model_path, seg_options);
-  // A network sees a sensor's own scan pattern; another sensor's scans look
-  // nothing like its training data.
-  if (!model.sensor.empty() && segmenter.meta().sensor != model.sensor) {
-    throw Error(fmt::format("{}: model is for sensor {}, but the log's sensor is {} (segment.sensor / its point layout)",
-                            model_path, segmenter.meta().sensor, model.sensor));
-  }
+  const segment::RangeSegmenter segmenter = OpenSegmenter(model, config, threads);
   segment::LabelFusionOptions fusion_options;
   fusion_options.voxel_m = o.fusion_voxel_m;
   fusion_options.range_scale_m = o.fusion_range_scale_m;

@@ -11,6 +11,7 @@
 #include "forestinv/config/config.hpp"
 #include "forestinv/core/point_cloud.hpp"
 #include "forestinv/io/tum.hpp"
+#include "forestinv/segment/range_segmenter.hpp"
 
 namespace forestinv::pipeline {
 
@@ -31,6 +32,11 @@ std::vector<std::string> ModelDirs();
 
 // "mid360", "vlp16", "os1-64" from a reader's point-time description ("" when unknown).
 std::string SensorOfPointLayout(const std::string& point_time_convention);
+
+// The network of `model` with config.segment's options on `threads` threads.
+// Throws Error naming the model when it was trained for another sensor than
+// the log's (model.sensor, when known).
+segment::RangeSegmenter OpenSegmenter(const ModelChoice& model, const config::Config& config, int threads);
 
 struct NetworkLabels {
   std::vector<uint8_t> labels;  // one SemanticClass per map point

@@ -19,8 +19,8 @@
 #include "forestinv/odometry/lidar_inertial_odometry.hpp"
 #include "forestinv/pipeline/labelled_scans.hpp"
 #include "forestinv/pipeline/network_labels.hpp"
-#include "forestinv/segment/range_segmenter.hpp"
 #include "forestinv/pipeline/work_dir.hpp"
+#include "forestinv/segment/range_segmenter.hpp"
 
 namespace forestinv::pipeline {
 namespace {
@@ -152,13 +152,10 @@ class OdometryStage : public Stage {
     if (options.scan_labels == kNetworkLabels) {
       const ModelChoice model = FindSegmentationModel(*context.config, context.log_path);
       if (model.path.empty()) throw Error("odometry.scan_labels = network: " + model.why);
-      segment::RangeSegmenterOptions seg_options;
-      seg_options.min_points = static_cast<size_t>(context.config->segment.network_min_points);
-      seg_options.threads = std::max(1, context.threads);
-      network = std::make_unique<segment::RangeSegmenter>(model.path, seg_options);
-      if (!model.sensor.empty() && network->meta().sensor != model.sensor) {
-        throw Error(fmt::format("odometry.scan_labels = network: {}: model is for sensor {}, but the log's sensor is {}",
-                                model.path, network->meta().sensor, model.sensor));
+      try {
+        network = std::make_unique<segment::RangeSegmenter>(OpenSegmenter(model, *context.config, context.threads));
+      } catch (const Error& e) {
+        throw Error(std::string("odometry.scan_labels = network: ") + e.what());
       }
       labeller = [&, scan_index = size_t{0}](Scan* scan) mutable {
         if (scan_index++ % static_cast<size_t>(options.scan_labels_stride) != 0) return;
