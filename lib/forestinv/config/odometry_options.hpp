@@ -67,9 +67,10 @@ struct OdometryOptions {
   //     per scan on 2 threads; the odometry itself 11 -> 7 ms per scan with
   //     the foliage out, its registration map 2.6 M -> 0.9 M points).
   // Foliage is most of a scan under a canopy and its planes are chance ones.
-  // Not the default: the network's cost at stride 1 (twice the run time),
-  // DBH's bias moving up on long surveys (see scan_labels_stride), and the
-  // network's output not yet checked to be the same on 1 and 2 threads.
+  // Not the default: the network's cost at stride 1 (twice the run time) and
+  // DBH's bias moving up on long surveys (see scan_labels_stride). The result
+  // does not depend on the thread count (demo-small at stride 5, 1 and 2
+  // threads: trajectory and map byte-identical).
   std::string scan_labels = "";
   // With "network", only every N-th scan is run through the network; the
   // scans between take their foliage from the voxels (0.25 m, in the map
