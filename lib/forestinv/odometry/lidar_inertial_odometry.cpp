@@ -67,24 +67,24 @@ constexpr double kLabelVoxelM = 0.25;
 
 class LabelVoxels {
  public:
-  explicit LabelVoxels(double voxel_m) : inverse_voxel_(1.0 / voxel_m) {}
+  explicit LabelVoxels(double voxel_m) : voxel_m_(voxel_m) {}
   bool empty() const { return votes_.empty(); }
   void Vote(const Eigen::Vector3d& world, uint8_t label) {
     if (label >= kNumSemanticClasses) return;
-    uint16_t& c = votes_[Key(world)][label];
+    uint16_t& c = votes_[VoxelKey(world, voxel_m_)][label];
     if (c < UINT16_MAX) ++c;
   }
   // Whether most votes of world's voxel were foliage; a voxel without votes
   // goes by its 26 neighbours (any mostly foliage): leaves swaying out of
   // the voxels they were seen in are still leaves.
   bool Foliage(const Eigen::Vector3d& world) const {
-    const Eigen::Vector3i c = Cell(world);
-    const int verdict = MostlyFoliage(c);
+    const uint64_t key = VoxelKey(world, voxel_m_);
+    const int verdict = MostlyFoliage(key);
     if (verdict >= 0) return verdict == 1;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
-          if (MostlyFoliage(c + Eigen::Vector3i(dx, dy, dz)) == 1) return true;
+          if (MostlyFoliage(Neighbour(key, dx, dy, dz)) == 1) return true;
         }
       }
     }
@@ -92,27 +92,20 @@ class LabelVoxels {
   }
 
  private:
-  Eigen::Vector3i Cell(const Eigen::Vector3d& p) const {
-    return (p * inverse_voxel_).array().floor().cast<int>().matrix();
+  // The key of the voxel (dx, dy, dz) away: VoxelKey packs 21 bits per axis, x highest.
+  static uint64_t Neighbour(uint64_t key, int dx, int dy, int dz) {
+    return key + (static_cast<uint64_t>(int64_t{dx}) << 42) + (static_cast<uint64_t>(int64_t{dy}) << 21) +
+           static_cast<uint64_t>(int64_t{dz});
   }
   // 1 mostly foliage, 0 not, -1 no votes.
-  int MostlyFoliage(const Eigen::Vector3i& cell) const {
-    const auto it = votes_.find(KeyOf(cell));
+  int MostlyFoliage(uint64_t key) const {
+    const auto it = votes_.find(key);
     if (it == votes_.end()) return -1;
     uint32_t total = 0;
     for (const uint16_t c : it->second) total += c;
     return 2u * it->second[static_cast<size_t>(SemanticClass::kFoliage)] > total ? 1 : 0;
   }
-  uint64_t Key(const Eigen::Vector3d& p) const { return KeyOf(Cell(p)); }
-  static uint64_t KeyOf(const Eigen::Vector3i& cell) {
-    uint64_t k = 0;
-    for (int a = 0; a < 3; ++a) {
-      const int64_t v = int64_t{cell[a]} + (int64_t{1} << 20);
-      k = (k << 21) | (static_cast<uint64_t>(v) & ((uint64_t{1} << 21) - 1));
-    }
-    return k;
-  }
-  double inverse_voxel_;
+  double voxel_m_;
   std::unordered_map<uint64_t, std::array<uint16_t, kNumSemanticClasses>> votes_;
 };
 
