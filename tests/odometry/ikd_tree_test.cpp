@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -57,6 +58,22 @@ void ExpectMatchesBruteForce(const IkdTree& tree, const Reference& ref, uint32_t
   ASSERT_EQ(tree.size(), alive);
   const auto queries = RandomPoints(200, 12.0f, seed);
   std::vector<IkdNeighbour> found;
+  // The interleaved searches answer as the one-at-a-time ones, neighbour for neighbour.
+  for (int k : {1, 5, 12}) {
+    for (float reach : {0.5f, std::numeric_limits<float>::infinity()}) {
+      std::vector<std::vector<IkdNeighbour>> batch;
+      tree.KNearestBatch(queries, k, &batch, reach);
+      ASSERT_EQ(batch.size(), queries.size());
+      for (size_t i = 0; i < queries.size(); ++i) {
+        tree.KNearest(queries[i], k, &found, reach);
+        ASSERT_EQ(batch[i].size(), found.size());
+        for (size_t j = 0; j < found.size(); ++j) {
+          EXPECT_EQ(batch[i][j].tag, found[j].tag);
+          EXPECT_EQ(batch[i][j].squared_distance_m2, found[j].squared_distance_m2);
+        }
+      }
+    }
+  }
   for (const auto& q : queries) {
     for (int k : {1, 5, 12}) {
       tree.KNearest(q, k, &found);

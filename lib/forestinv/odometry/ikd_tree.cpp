@@ -1,6 +1,7 @@
 #include "forestinv/odometry/ikd_tree.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -230,7 +231,7 @@ IkdTree::CubeSlot& IkdTree::CubeAt(uint64_t key) {
   if (cubes_.empty() || 10 * (cubes_used_ + 1) > 7 * cubes_.size()) {
     std::vector<CubeSlot> old;
     old.swap(cubes_);
-    cube_bits_ = old.empty() ? 16 : cube_bits_ + 1;
+    cube_bits_ = old.empty() ? 10 : cube_bits_ + 1;  // small first: a tile of a TiledMap may hold few
     cubes_.assign(size_t{1} << cube_bits_, CubeSlot{});
     cubes_used_ = 0;
     for (const CubeSlot& c : old) {
@@ -555,6 +556,103 @@ void IkdTree::KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeigh
   out->reserve(static_cast<size_t>(k) + 1);
   float bound2 = std::isinf(max_distance_m) ? max_distance_m : max_distance_m * max_distance_m;
   KNearestAt(root_, query, static_cast<size_t>(k), out, &bound2, 0.0f);
+}
+
+void IkdTree::KNearestInto(const Eigen::Vector3f& query, size_t k, std::vector<IkdNeighbour>* best,
+                           float* bound2) const {
+  if (k == 0 || root_ < 0) return;
+  KNearestAt(root_, query, k, best, bound2, 0.0f);
+}
+
+void IkdTree::Prefetch(int32_t n) const {
+  // A node may straddle two cache lines: both are fetched.
+  const char* p = reinterpret_cast<const char*>(&nodes_[static_cast<size_t>(n)]);
+  __builtin_prefetch(p);
+  __builtin_prefetch(p + sizeof(Node) - 1);
+}
+
+bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
+                      std::vector<KnnPending>* pending) const {
+  // KNearestAt with its recursion as a stack: the far child goes below the
+  // near one, so the near subtree is done first, as there.
+  while (!pending->empty()) {
+    const KnnPending top = pending->back();
+    pending->pop_back();
+    if (top.plane_d2 > *bound2) continue;
+    const int32_t n = top.node;
+    const Node& nd = nodes_[n];
+    if (AllDeleted(n) || BoxDistance2(n, q) > *bound2) return true;
+    if (!nd.deleted) {
+      const float d2 = (nd.point - q).squaredNorm();
+      if (d2 <= *bound2) {
+        Offer({nd.point, nd.tag, d2}, k, best);
+        if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
+      }
+    }
+    const float diff = q[nd.axis] - nd.point[nd.axis];
+    const int32_t near = diff < 0 ? nd.left : nd.right;
+    const int32_t far = diff < 0 ? nd.right : nd.left;
+    if (far >= 0) {
+      pending->push_back({far, diff * diff});
+      Prefetch(far);
+    }
+    if (near >= 0) {
+      pending->push_back({near, 0.0f});
+      Prefetch(near);
+    }
+    return true;
+  }
+  return false;
+}
+
+void IkdTree::KNearestInterleaved(const std::vector<KnnWalk>& walks, size_t k) {
+  // Eight walks in flight: enough to cover a memory access with the others'
+  // turns, few enough that their nodes stay in the cache until their turn.
+  constexpr size_t kLanes = 8;
+  struct Lane {
+    const KnnWalk* walk = nullptr;
+    std::vector<KnnPending> pending;
+  };
+  std::array<Lane, kLanes> lanes;
+  size_t next = 0, active = 0;
+  const auto start = [&](Lane& lane) {
+    lane.walk = nullptr;
+    while (next < walks.size()) {
+      const KnnWalk& w = walks[next++];
+      if (k == 0 || w.tree == nullptr || w.tree->root_ < 0) continue;
+      lane.walk = &w;
+      lane.pending.clear();
+      lane.pending.push_back({w.tree->root_, 0.0f});
+      w.tree->Prefetch(w.tree->root_);
+      return;
+    }
+  };
+  for (Lane& lane : lanes) {
+    start(lane);
+    if (lane.walk != nullptr) ++active;
+  }
+  while (active > 0) {
+    for (Lane& lane : lanes) {
+      if (lane.walk == nullptr) continue;
+      const KnnWalk& w = *lane.walk;
+      if (w.tree->KnnStep(w.point, k, w.best, w.bound2, &lane.pending)) continue;
+      start(lane);
+      if (lane.walk == nullptr) --active;
+    }
+  }
+}
+
+void IkdTree::KNearestBatch(const std::vector<Eigen::Vector3f>& queries, int k,
+                            std::vector<std::vector<IkdNeighbour>>* outs, float max_distance_m) const {
+  outs->resize(queries.size());
+  const float reach2 = std::isinf(max_distance_m) ? max_distance_m : max_distance_m * max_distance_m;
+  std::vector<float> bound2(queries.size(), reach2);
+  std::vector<KnnWalk> walks(queries.size());
+  for (size_t i = 0; i < queries.size(); ++i) {
+    (*outs)[i].clear();
+    walks[i] = {this, queries[i], &(*outs)[i], &bound2[i]};
+  }
+  if (k > 0) KNearestInterleaved(walks, static_cast<size_t>(k));
 }
 
 void IkdTree::RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const {

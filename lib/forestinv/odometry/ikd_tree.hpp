@@ -96,6 +96,29 @@ class IkdTree {
   // in tree order). Fewer than k when the tree holds fewer within reach.
   void KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeighbour>* out,
                 float max_distance_m = std::numeric_limits<float>::infinity()) const;
+  // Continues a k-nearest search into this tree: `best` (nearest first, at
+  // most k) takes this tree's points within sqrt(*bound2), and *bound2 shrinks
+  // to the k-th's squared distance once k are held. KNearest is this from an
+  // empty list and the squared reach; a search over several trees (TiledMap)
+  // passes the list and bound from one tree to the next.
+  void KNearestInto(const Eigen::Vector3f& query, size_t k, std::vector<IkdNeighbour>* best, float* bound2) const;
+  // One search for KNearestInterleaved: KNearestInto(point, k, best, bound2)
+  // on `tree` (none when null).
+  struct KnnWalk {
+    const IkdTree* tree = nullptr;
+    Eigen::Vector3f point = Eigen::Vector3f::Zero();
+    std::vector<IkdNeighbour>* best = nullptr;
+    float* bound2 = nullptr;
+  };
+  // KNearestInto for every walk, several at a time: the walks take turns, one
+  // node each, and the nodes a walk goes to next are prefetched meanwhile, so
+  // one walk's wait for memory overlaps the others' (the odometry's map is far
+  // larger than the cache: a search on its own mostly waits). Each walk visits
+  // its nodes in KNearestInto's order: the answers are the same.
+  static void KNearestInterleaved(const std::vector<KnnWalk>& walks, size_t k);
+  // KNearest for each query (outs[i] for queries[i]), interleaved.
+  void KNearestBatch(const std::vector<Eigen::Vector3f>& queries, int k, std::vector<std::vector<IkdNeighbour>>* outs,
+                     float max_distance_m = std::numeric_limits<float>::infinity()) const;
   // Every point within radius_m of `query` (distance ≤ radius_m), in tree order.
   void RadiusSearch(const Eigen::Vector3f& query, float radius_m, std::vector<IkdNeighbour>* out) const;
   // Every point inside `box`, in tree order (squared_distance_m2 is 0).
@@ -156,6 +179,18 @@ class IkdTree {
   float BoxDistance2(int32_t n, const Eigen::Vector3f& q) const;
   void KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best,
                   float* bound2, float plane_d2) const;
+  // A pending subtree of an interleaved walk: its root and the squared
+  // distance to its parent's splitting plane (KNearestAt's plane_d2).
+  struct KnnPending {
+    int32_t node;
+    float plane_d2;
+  };
+  // One turn of an interleaved walk: drops the pending subtrees the bound
+  // prunes without a look, and looks at the first one it cannot. False when
+  // the walk is done.
+  bool KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
+               std::vector<KnnPending>* pending) const;
+  void Prefetch(int32_t n) const;
   void RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const;
   void BoxAt(int32_t n, const IkdBox& box, std::vector<IkdNeighbour>* out) const;
   void PointsAt(int32_t n, std::vector<IkdNeighbour>* out) const;

@@ -21,6 +21,7 @@
 #include "forestinv/odometry/cube_budget.hpp"
 #include "forestinv/odometry/deskew.hpp"
 #include "forestinv/odometry/ikd_tree.hpp"
+#include "forestinv/odometry/tiled_map.hpp"
 #include "forestinv/odometry/imu_propagation.hpp"
 #include "forestinv/odometry/scan_registration.hpp"
 #include "forestinv/odometry/so3.hpp"
@@ -129,6 +130,10 @@ PoseSample SampleOf(const NavState& x) {
 // turn rate instead of the last reading held (200 Hz IMUs sample every 5 ms).
 constexpr int64_t kCoastAfterNs = 50'000'000;
 
+// The registration map's tiles (tiled_map.hpp): ~8 m, a whole number of map
+// voxels so that no voxel straddles two tiles.
+double MapTileSize(double map_voxel_m) { return map_voxel_m * std::max(1.0, std::round(8.0 / map_voxel_m)); }
+
 class Odometry {
  public:
   Odometry(const config::OdometryOptions& options, const Eigen::Isometry3d& imu_from_lidar, bool lidar_only,
@@ -136,6 +141,7 @@ class Odometry {
       : o_(options), imu_from_lidar_(imu_from_lidar), lidar_only_(lidar_only), use_labels_(use_labels),
         noise_(ImuNoise::FromOptions(options)),
         init_(options),
+        map_(MapTileSize(options.map_voxel_m)),
         map_budget_(options.map_cube_m, static_cast<uint32_t>(options.map_cube_points)),
         output_map_(options.output_voxel_m),
         registration_options_(options) {
@@ -193,7 +199,7 @@ class Odometry {
     // The registration map is done with (the back-end registers keyframe
     // clouds): freed before the output map is copied out, which lowers the
     // stage's peak memory by the tree's size.
-    map_ = IkdTree();
+    map_ = TiledMap(MapTileSize(o_.map_voxel_m));
     result_.map = output_map_.ToCloud(o_.output_min_hit_fraction, &result_.map_rarely_hit_dropped);
     output_map_ = VoxelMap(o_.output_voxel_m);
     result_.map_budget_refused = map_budget_.refused();
@@ -556,7 +562,7 @@ class Odometry {
   std::deque<ImuSample> imu_;
   std::deque<Scan> scans_;
   std::vector<Scan> still_scans_;
-  IkdTree map_;
+  TiledMap map_;
   CubeBudget map_budget_;
   VoxelMap output_map_;
   bool trimmed_once_ = false;

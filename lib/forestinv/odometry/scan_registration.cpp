@@ -43,19 +43,28 @@ void Linearise(const Eigen::Vector3d& p, const NavState& x, double max_residual_
 
 // Finds each point's plane among its nearest map points (search = true), or
 // keeps the planes found before and only re-linearises.
-void MatchPoints(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
+template <class Map>
+void MatchPoints(const std::vector<Eigen::Vector3d>& points_body, const Map& map,
                  const config::OdometryOptions& o, const NavState& x, bool search, std::vector<Match>* matches,
                  MapNeighbours* nearest) {
   const size_t k = static_cast<size_t>(o.plane_neighbours);
   const float reach = static_cast<float>(o.plane_max_neighbour_distance_m);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points_body.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-    std::vector<IkdNeighbour> neighbours;
+    // The block's searches run interleaved (IkdTree::KNearestInterleaved).
+    std::vector<Eigen::Vector3f> queries;
+    std::vector<std::vector<IkdNeighbour>> found;
+    if (search) {
+      queries.reserve(r.size());
+      for (size_t i = r.begin(); i != r.end(); ++i) {
+        queries.push_back((x.world_from_body * points_body[i] + x.position_m).cast<float>());
+      }
+      map.KNearestBatch(queries, static_cast<int>(k), &found, reach);
+    }
     for (size_t i = r.begin(); i != r.end(); ++i) {
       Match& m = (*matches)[i];
       const Eigen::Vector3d& p = points_body[i];
       if (search) {
-        const Eigen::Vector3d q = x.world_from_body * p + x.position_m;
-        map.KNearest(q.cast<float>(), static_cast<int>(k), &neighbours, reach);
+        const std::vector<IkdNeighbour>& neighbours = found[i - r.begin()];
         m.found = neighbours.size() == k && FitPlane(neighbours, &m.plane) &&
                   m.plane.thickness_m <= o.plane_max_thickness_m && m.plane.spread >= o.plane_min_spread;
         if (nearest != nullptr) {
@@ -101,9 +110,13 @@ bool FitPlane(const std::vector<IkdNeighbour>& points, Plane* plane) {
   return true;
 }
 
-RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
-                                const config::OdometryOptions& o, NavState* state, Covariance15* covariance,
-                                MapNeighbours* nearest) {
+namespace {
+
+// RegisterScan on either kind of map.
+template <class Map>
+RegistrationResult Register(const std::vector<Eigen::Vector3d>& points_body, const Map& map,
+                            const config::OdometryOptions& o, NavState* state, Covariance15* covariance,
+                            MapNeighbours* nearest) {
   RegistrationResult result;
   if (nearest != nullptr) {
     nearest->k = static_cast<size_t>(std::max(0, o.plane_neighbours));
@@ -164,6 +177,20 @@ RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body,
     *covariance = 0.5 * (posterior + posterior.transpose());
   }
   return result;
+}
+
+}  // namespace
+
+RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
+                                const config::OdometryOptions& options, NavState* state, Covariance15* covariance,
+                                MapNeighbours* nearest) {
+  return Register(points_body, map, options, state, covariance, nearest);
+}
+
+RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body, const TiledMap& map,
+                                const config::OdometryOptions& options, NavState* state, Covariance15* covariance,
+                                MapNeighbours* nearest) {
+  return Register(points_body, map, options, state, covariance, nearest);
 }
 
 }  // namespace forestinv::odometry

@@ -15,6 +15,7 @@
 
 #include "forestinv/config/odometry_options.hpp"
 #include "forestinv/odometry/ikd_tree.hpp"
+#include "forestinv/odometry/tiled_map.hpp"
 #include "forestinv/odometry/imu_propagation.hpp"
 
 namespace forestinv::odometry {
@@ -62,6 +63,10 @@ struct MapNeighbours {
 // given, receives the neighbours found (for the map update: a point whose
 // voxel already holds a more central neighbour need not be offered to it).
 RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body, const IkdTree& map,
+                                const config::OdometryOptions& options, NavState* state,
+                                Covariance15* covariance, MapNeighbours* nearest = nullptr);
+// The same against a tiled map (the odometry's).
+RegistrationResult RegisterScan(const std::vector<Eigen::Vector3d>& points_body, const TiledMap& map,
                                 const config::OdometryOptions& options, NavState* state,
                                 Covariance15* covariance, MapNeighbours* nearest = nullptr);
 
