@@ -239,7 +239,7 @@ IkdTree::CubeSlot& IkdTree::CubeAt(uint64_t key) {
     }
   }
   const size_t mask = cubes_.size() - 1;
-  for (size_t s = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - cube_bits_));; s = (s + 1) & mask) {
+  for (size_t s = CubeHome(key);; s = (s + 1) & mask) {
     if (cubes_[s].key == key) return cubes_[s];
     if (cubes_[s].key == kNoCube) {
       cubes_[s].key = key;
@@ -253,7 +253,7 @@ IkdTree::CubeSlot& IkdTree::CubeAt(uint64_t key) {
 uint32_t IkdTree::CubeCount(uint64_t key) const {
   if (cubes_.empty()) return 0;
   const size_t mask = cubes_.size() - 1;
-  for (size_t s = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - cube_bits_));; s = (s + 1) & mask) {
+  for (size_t s = CubeHome(key);; s = (s + 1) & mask) {
     if (cubes_[s].key == key) return cubes_[s].count;
     if (cubes_[s].key == kNoCube) return 0;
   }

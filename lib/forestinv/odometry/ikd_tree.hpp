@@ -191,6 +191,10 @@ class IkdTree {
   bool KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
                std::vector<KnnPending>* pending) const;
   void Prefetch(int32_t n) const;
+  // A cube key's first slot in cubes_ (Fibonacci hashing).
+  size_t CubeHome(uint64_t key) const {
+    return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - cube_bits_));
+  }
   void RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const;
   void BoxAt(int32_t n, const IkdBox& box, std::vector<IkdNeighbour>* out) const;
   void PointsAt(int32_t n, std::vector<IkdNeighbour>* out) const;

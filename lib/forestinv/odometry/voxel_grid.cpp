@@ -80,8 +80,7 @@ VoxelMap::VoxelMap(double voxel_m)
 
 size_t VoxelMap::InsertKey(uint64_t key, bool* added) {
   const size_t mask = slots_.size() - 1;
-  // Fibonacci hashing (the product's top bits) spreads the packed x|y|z keys.
-  for (size_t s = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits_));; s = (s + 1) & mask) {
+  for (size_t s = Home(key);; s = (s + 1) & mask) {
     if (slots_[s] == key) {
       *added = false;
       return s;
@@ -111,10 +110,32 @@ void VoxelMap::Grow() {
 
 void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
                    uint32_t scan_index, const std::vector<float>* ranges) {
-  for (size_t i = 0; i < points_world.size(); ++i) {
-    if (2 * (used_ + 1) > slots_.size()) Grow();  // at most half full: short probe runs
+  const size_t n = points_world.size();
+  // Room for every point first (at most half full: short probe runs), so the
+  // slots stay put while the loop below looks ahead into them.
+  while (2 * (used_ + n) > slots_.size()) Grow();
+  std::vector<uint64_t> keys(n);
+  for (size_t i = 0; i < n; ++i) keys[i] = VoxelKey(points_world[i], voxel_m_);
+  // The map is far larger than the cache: the slots of the points a little
+  // ahead are fetched while this one is placed, and, nearer ahead, the
+  // observations of the voxel found in its home slot.
+  constexpr size_t kSlotsAhead = 16, kPointsAhead = 8;
+  for (size_t i = 0; i < n; ++i) {
+    if (i + kSlotsAhead < n) {
+      const size_t h = Home(keys[i + kSlotsAhead]);
+      __builtin_prefetch(&slots_[h]);
+      __builtin_prefetch(&slot_point_[h]);
+    }
+    if (i + kPointsAhead < n) {
+      const size_t h = Home(keys[i + kPointsAhead]);
+      if (slots_[h] == keys[i + kPointsAhead]) {
+        const uint32_t k = slot_point_[h];
+        __builtin_prefetch(&obs_[k]);
+        __builtin_prefetch(&xyz_[k]);
+      }
+    }
     bool added = false;
-    const size_t slot = InsertKey(VoxelKey(points_world[i], voxel_m_), &added);
+    const size_t slot = InsertKey(keys[i], &added);
     const float intensity_i = intensity.empty() ? 0.0f : static_cast<float>(intensity[i]);
     if (added) {
       slot_point_[slot] = static_cast<uint32_t>(xyz_.size());

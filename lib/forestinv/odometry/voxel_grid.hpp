@@ -52,6 +52,9 @@ class VoxelMap {
   // The key's slot; *added is true when the key was new (its point index is
   // then to be set).
   size_t InsertKey(uint64_t key, bool* added);
+  // The key's first slot to probe: Fibonacci hashing (the product's top
+  // bits) spreads the packed x|y|z keys.
+  size_t Home(uint64_t key) const { return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits_)); }
   // Per point, the hits of the most-hit of its voxel's 26 neighbours (0 when none is occupied).
   std::vector<uint32_t> MostHitNeighbourHits() const;
   void Grow();
