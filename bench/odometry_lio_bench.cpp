@@ -55,6 +55,17 @@
 // 24.6 ms, 6.2x -> 7.0x real time; the 20.6k-point survey 20.4 -> 18.8 ms
 // median (map insertion 14.5 -> 10.6 ms mean per scan), 3.4x -> 3.9x; ATE
 // unchanged to the last digit on both.
+// 2026-12-24 (session 14), the registration map as 8 m tiles of ikd-trees
+// (tiled_map.hpp: a scan's insertions a tile per task), the registration's
+// searches interleaved eight at a time with prefetch, and the output voxel
+// map's slots read ahead: 20.6k-point survey, 1 / 2 threads, median 32.5 /
+// 20.1 -> 30.5 / 17.5 ms, 2.56x / 3.75x -> 2.84x / 4.7x real time (map
+// insertion 11.7 -> 7.0 ms mean per scan on 2 threads, registration 12.0 ->
+// 10.9 ms); 30 s datasheet survey median 10.9 -> 10.4 ms, p95 24.6 -> 16.0 ms,
+// 7.0x -> 8.4x; ATE unchanged to the last digit on both. Tried and dropped:
+// Morton-ordered scan centroids, 64-byte aligned nodes, prefetching the near
+// child only, read-ahead of the insert walks, THP-backed map arrays (+5 %
+// on 2 threads, -3 % on 1, +100 MB). A search still looks at ~40 nodes.
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag;
 // FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s

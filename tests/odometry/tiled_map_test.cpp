@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/odometry/cube_budget.hpp"
 
 namespace forestinv::odometry {
 namespace {
@@ -113,6 +114,23 @@ TEST(TiledMap, FindsTheNearestPointManyTilesAway) {
   EXPECT_EQ(found[1].tag, 8u);
   tiled.KNearest(Eigen::Vector3f(26.0f, -18.0f, 0.0f), 2, &found, 5.0f);
   EXPECT_EQ(found.size(), 0u);  // 5.5 m away: beyond the reach
+}
+
+// The odometry's growth budget (a cap per 2 m cube, which tiles of 4 m do not
+// split) refuses the same points on the tiles, filled one by one, as on one tree.
+TEST(TiledMap, WithABudgetKeepsWhatOneTreeKeeps) {
+  TiledMap tiled(kTile);
+  IkdTree tree;
+  CubeBudget tiled_budget(2.0, 25), tree_budget(2.0, 25);
+  for (uint32_t seed : {7u, 8u, 9u}) {
+    const auto points = RandomPoints(5000, 12.0f, seed);
+    const std::vector<uint32_t> tags(points.size(), seed);
+    tiled.InsertDownsampled(points, tags, kVoxel, [&](const Eigen::Vector3f& p) { return tiled_budget.Admit(p); });
+    tree.InsertDownsampled(points, tags, kVoxel, [&](const Eigen::Vector3f& p) { return tree_budget.Admit(p); });
+  }
+  EXPECT_GT(tree_budget.refused(), 0u);
+  EXPECT_EQ(tiled_budget.refused(), tree_budget.refused());
+  ExpectSameAnswers(tiled, tree, 30);
 }
 
 TEST(TiledMap, SameContentOnAnyThreadCount) {
