@@ -48,7 +48,8 @@ struct OdometryOptions {
   // -> 0.91 cm, DBH 0.24 -> 0.39 cm (98.99 % against 99.24 %); VLP-16
   // transect 11.3 -> 8.1 ms, ATE 3.73 -> 3.75 cm, DBH 0.40 -> 0.42 cm.
   // Inserting every centroid but registering 4000 kept the 3-min ATE (0.77)
-  // but not its DBH (0.42 cm) and cost 9.9 ms per scan.
+  // but not its DBH (0.42 cm) and cost 9.9 ms per scan. With the tiled
+  // registration map (2026-12-25): all 17.5 ms, 4000 8.7 ms (ATE as above).
   int max_registration_points = 0;
   // Semantic feedback: per-scan labels, from a log (one PointCloud2 topic
   // with a `label` field of our classes, a message per scan with its stamp and
@@ -128,6 +129,10 @@ struct OdometryOptions {
   // (DBH 0.87 / −0.78); 0.05 m with 4 neighbours 0.055 % / 0.082 % (DBH
   // 0.77 / −0.67, ATE 0.82 cm); 0.03 m with 4 neighbours 0.045 % / 0.069 %
   // (DBH 0.67 / −0.56) but the front-end's time 35 → 48 s for the 180 s.
+  // The map is held as 8 m tiles of ikd-trees (odometry/tiled_map.hpp), each
+  // voxel keeping its most central point. Keeping its first instead (tried
+  // 2026-12-25): ATE 0.77 -> 0.69 cm on the 3-min loop and 0.87 -> 0.73 cm on
+  // the 10-min one, ~10 % faster, but DBH RMSE 0.33 -> 0.42 and 0.23 -> 0.51 cm.
   double map_voxel_m = 0.05;
   // Map points farther than this from the platform (along x or y) are deleted
   // from the registration map (m); 0 keeps everything.
