@@ -526,42 +526,23 @@ float IkdTree::BoxDistance2(int32_t n, const Eigen::Vector3f& q) const {
   return d.squaredNorm();
 }
 
-void IkdTree::KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best,
-                         float* bound2, float plane_d2) const {
-  // plane_d2: the squared distance to the parent's splitting plane, a lower
-  // bound for every point of this subtree that costs no look at this node;
-  // the node's own bounding box is the tighter bound, checked next.
-  if (plane_d2 > *bound2) return;
-  const Node& nd = nodes_[n];
-  if (AllDeleted(n) || BoxDistance2(n, q) > *bound2) return;
-  if (!nd.deleted) {
-    const float d2 = (nd.point - q).squaredNorm();
-    if (d2 <= *bound2) {
-      Offer({nd.point, nd.tag, d2}, k, best);
-      if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
-    }
-  }
-  // Left holds coordinates below the split, right the rest (InsertAt, BuildRange).
-  const float diff = q[nd.axis] - nd.point[nd.axis];
-  const int32_t near = diff < 0 ? nd.left : nd.right;
-  const int32_t far = diff < 0 ? nd.right : nd.left;
-  if (near >= 0) KNearestAt(near, q, k, best, bound2, 0.0f);
-  if (far >= 0) KNearestAt(far, q, k, best, bound2, diff * diff);
-}
-
 void IkdTree::KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeighbour>* out,
                        float max_distance_m) const {
   out->clear();
   if (k <= 0 || root_ < 0) return;
   out->reserve(static_cast<size_t>(k) + 1);
   float bound2 = std::isinf(max_distance_m) ? max_distance_m : max_distance_m * max_distance_m;
-  KNearestAt(root_, query, static_cast<size_t>(k), out, &bound2, 0.0f);
+  KNearestInto(query, static_cast<size_t>(k), out, &bound2);
 }
 
 void IkdTree::KNearestInto(const Eigen::Vector3f& query, size_t k, std::vector<IkdNeighbour>* best,
                            float* bound2) const {
   if (k == 0 || root_ < 0) return;
-  KNearestAt(root_, query, k, best, bound2, 0.0f);
+  // One walk on its own (KNearestInterleaved takes turns between several).
+  thread_local std::vector<KnnPending> pending;
+  pending.assign(1, {root_, 0.0f});
+  while (KnnStep(query, k, best, bound2, &pending)) {
+  }
 }
 
 void IkdTree::Prefetch(int32_t n) const {
@@ -573,8 +554,10 @@ void IkdTree::Prefetch(int32_t n) const {
 
 bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
                       std::vector<KnnPending>* pending) const {
-  // KNearestAt with its recursion as a stack: the far child goes below the
-  // near one, so the near subtree is done first, as there.
+  // A depth-first walk: the far child goes below the near one on the stack,
+  // so the near subtree is searched first and the bound it leaves prunes the
+  // far one. A pending subtree is pruned first by its parent's splitting
+  // plane, which costs no look at its node, then by the node's bounding box.
   while (!pending->empty()) {
     const KnnPending top = pending->back();
     pending->pop_back();
@@ -589,6 +572,7 @@ bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbo
         if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
       }
     }
+    // Left holds coordinates below the split, right the rest (InsertAt, BuildRange).
     const float diff = q[nd.axis] - nd.point[nd.axis];
     const int32_t near = diff < 0 ? nd.left : nd.right;
     const int32_t far = diff < 0 ? nd.right : nd.left;

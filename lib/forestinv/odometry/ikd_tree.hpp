@@ -177,15 +177,13 @@ class IkdTree {
     return nodes_[n].tree_deleted || nodes_[n].invalid == nodes_[n].size;
   }
   float BoxDistance2(int32_t n, const Eigen::Vector3f& q) const;
-  void KNearestAt(int32_t n, const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best,
-                  float* bound2, float plane_d2) const;
-  // A pending subtree of an interleaved walk: its root and the squared
-  // distance to its parent's splitting plane (KNearestAt's plane_d2).
+  // A pending subtree of a k-nearest walk: its root and the squared distance
+  // to its parent's splitting plane, a lower bound for all its points.
   struct KnnPending {
     int32_t node;
     float plane_d2;
   };
-  // One turn of an interleaved walk: drops the pending subtrees the bound
+  // One turn of a k-nearest walk: drops the pending subtrees the bound
   // prunes without a look, and looks at the first one it cannot. False when
   // the walk is done.
   bool KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
