@@ -21,10 +21,10 @@
 #include "forestinv/odometry/cube_budget.hpp"
 #include "forestinv/odometry/deskew.hpp"
 #include "forestinv/odometry/ikd_tree.hpp"
-#include "forestinv/odometry/tiled_map.hpp"
 #include "forestinv/odometry/imu_propagation.hpp"
 #include "forestinv/odometry/scan_registration.hpp"
 #include "forestinv/odometry/so3.hpp"
+#include "forestinv/odometry/tiled_map.hpp"
 #include "forestinv/odometry/voxel_grid.hpp"
 
 namespace forestinv::odometry {

@@ -2,7 +2,7 @@
 // LiDAR-inertial odometry over a whole survey log. Front-end: IMU
 // initialisation from the still start, per-IMU-sample propagation of the
 // error-state filter, per-point deskew, scan-to-map registration (iterated
-// ESKF, point-to-plane against the ikd-tree map), map insertion with on-tree
+// ESKF, point-to-plane against the map: ikd-trees in 8 m tiles), map insertion with on-tree
 // voxel downsampling. Scans are processed one by one in time order as soon as
 // the IMU covers them. Back-end (back_end.hpp), once the log is read: loop
 // closure, the keyframe pose graph, and every scan pose and map point
