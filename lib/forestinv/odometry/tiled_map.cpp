@@ -24,13 +24,18 @@ uint64_t TiledMap::Key(int32_t tx, int32_t ty) {
   return (static_cast<uint64_t>(static_cast<uint32_t>(tx)) << 32) | static_cast<uint32_t>(ty);
 }
 
+std::pair<int32_t, int32_t> TiledMap::TileOfKey(uint64_t key) {
+  return {static_cast<int32_t>(static_cast<uint32_t>(key >> 32)),
+          static_cast<int32_t>(static_cast<uint32_t>(key & 0xFFFFFFFFu))};
+}
+
 int32_t TiledMap::TileIndex(float v) const {
   const float t = std::clamp(std::floor(v / tile_m_), -kMaxTileIndex, kMaxTileIndex);
   auto i = static_cast<int32_t>(t);
   // The division rounds: settle on the tile whose edges, computed as
   // everywhere else (index · tile_m in float), hold v in [lo, hi).
-  if (v < static_cast<float>(i) * tile_m_) --i;
-  if (v >= static_cast<float>(i + 1) * tile_m_) ++i;
+  if (v < Edge(i)) --i;
+  if (v >= Edge(i + 1)) ++i;
   return i;
 }
 
@@ -51,8 +56,7 @@ void TiledMap::Recount() {
       continue;
     }
     size_ += n;
-    const auto tx = static_cast<int32_t>(static_cast<uint32_t>(it->first >> 32));
-    const auto ty = static_cast<int32_t>(static_cast<uint32_t>(it->first & 0xFFFFFFFFu));
+    const auto [tx, ty] = TileOfKey(it->first);
     min_tx_ = first ? tx : std::min(min_tx_, tx);
     max_tx_ = first ? tx : std::max(max_tx_, tx);
     min_ty_ = first ? ty : std::min(min_ty_, ty);
@@ -106,11 +110,11 @@ size_t TiledMap::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, c
 size_t TiledMap::DeleteBox(const IkdBox& box) {
   size_t deleted = 0;
   for (auto& [key, tree] : tiles_) {
-    const auto tx = static_cast<int32_t>(static_cast<uint32_t>(key >> 32));
-    const auto ty = static_cast<int32_t>(static_cast<uint32_t>(key & 0xFFFFFFFFu));
-    const float x0 = static_cast<float>(tx) * tile_m_, x1 = static_cast<float>(tx + 1) * tile_m_;
-    const float y0 = static_cast<float>(ty) * tile_m_, y1 = static_cast<float>(ty + 1) * tile_m_;
-    if (box.max.x() <= x0 || box.min.x() >= x1 || box.max.y() <= y0 || box.min.y() >= y1) continue;
+    const auto [tx, ty] = TileOfKey(key);
+    if (box.max.x() <= Edge(tx) || box.min.x() >= Edge(tx + 1) || box.max.y() <= Edge(ty) ||
+        box.min.y() >= Edge(ty + 1)) {
+      continue;
+    }
     deleted += tree->DeleteBox(box);
   }
   if (deleted > 0) Recount();
@@ -153,19 +157,15 @@ void TiledMap::SearchRings(const Eigen::Vector3f& query, size_t k, std::vector<I
   // tile's nearest side: the rings are searched outwards until that bound
   // passes the k-th point found.
   const int32_t tx = TileIndex(query.x()), ty = TileIndex(query.y());
-  const float x0 = static_cast<float>(tx) * tile_m_, x1 = static_cast<float>(tx + 1) * tile_m_;
-  const float y0 = static_cast<float>(ty) * tile_m_, y1 = static_cast<float>(ty + 1) * tile_m_;
-  const float edge =
-      std::max(0.0f, std::min({query.x() - x0, x1 - query.x(), query.y() - y0, y1 - query.y()}));
+  const float edge = std::max(0.0f, std::min({query.x() - Edge(tx), Edge(tx + 1) - query.x(),
+                                               query.y() - Edge(ty), Edge(ty + 1) - query.y()}));
   if (edge * edge > *bound2) return;
   const int32_t rings = std::max({max_tx_ - tx, tx - min_tx_, max_ty_ - ty, ty - min_ty_});
   const auto search = [&](int32_t ix, int32_t iy) {
     const IkdTree* tree = Find(ix, iy);
     if (tree == nullptr) return;
-    const float lx = static_cast<float>(ix) * tile_m_, hx = static_cast<float>(ix + 1) * tile_m_;
-    const float ly = static_cast<float>(iy) * tile_m_, hy = static_cast<float>(iy + 1) * tile_m_;
-    const float dx = std::max({lx - query.x(), 0.0f, query.x() - hx});
-    const float dy = std::max({ly - query.y(), 0.0f, query.y() - hy});
+    const float dx = std::max({Edge(ix) - query.x(), 0.0f, query.x() - Edge(ix + 1)});
+    const float dy = std::max({Edge(iy) - query.y(), 0.0f, query.y() - Edge(iy + 1)});
     if (dx * dx + dy * dy > *bound2) return;
     tree->KNearestInto(query, k, best, bound2);
   };

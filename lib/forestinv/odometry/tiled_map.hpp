@@ -20,6 +20,7 @@
 #include <limits>
 #include <memory>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "forestinv/odometry/ikd_tree.hpp"
@@ -57,7 +58,12 @@ class TiledMap {
 
  private:
   static uint64_t Key(int32_t tx, int32_t ty);
+  static std::pair<int32_t, int32_t> TileOfKey(uint64_t key);
+  // The tile index of coordinate v (m) along x or y, and the coordinate (m)
+  // of tile i's lower edge: every tile's edges are computed by Edge, so a
+  // point's tile holds it exactly.
   int32_t TileIndex(float v) const;
+  float Edge(int32_t i) const { return static_cast<float>(i) * tile_m_; }
   const IkdTree* Find(int32_t tx, int32_t ty) const;
   // Continues a search (IkdTree::KNearestInto) from the query's own tile
   // into the rings of tiles around it, as far as the bound reaches.
