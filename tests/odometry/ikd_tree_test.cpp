@@ -387,6 +387,49 @@ TEST(IkdTree, ReplacingPointsOnSplitPlanesDeletesThem) {
   }
 }
 
+// A cube's point replaced by one nearer the centre mostly takes the old
+// point's node (its split kept apart from the point); the rest are deleted
+// and inserted. Either way the searches agree with brute force, and the
+// in-place ones leave no deleted node behind.
+TEST(IkdTree, ReplacementsInPlaceKeepTheSearchesRight) {
+  const float voxel = 0.5f;
+  const auto first = RandomPoints(3000, 6.0f, 91);
+  std::vector<uint32_t> tags(first.size());
+  for (size_t i = 0; i < tags.size(); ++i) tags[i] = static_cast<uint32_t>(i);
+  IkdTree tree;
+  tree.InsertDownsampled(first, tags, voxel);
+  const size_t kept = tree.size();
+  // Each kept point moves halfway to its cube's centre, three times over.
+  std::vector<IkdNeighbour> points = tree.Points();
+  uint32_t next_tag = 100000;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<Eigen::Vector3f> nearer;
+    std::vector<uint32_t> nearer_tags;
+    for (const IkdNeighbour& n : points) {
+      const Eigen::Vector3f centre =
+          ((n.point / voxel).array().floor() + 0.5f).matrix() * voxel;
+      nearer.push_back(0.5f * (n.point + centre));
+      nearer_tags.push_back(next_tag++);
+    }
+    const uint64_t before = tree.stats().replaced_in_place;
+    const size_t nodes_before = tree.num_nodes();
+    EXPECT_EQ(tree.InsertDownsampled(nearer, nearer_tags, voxel), nearer.size());
+    const uint64_t in_place = tree.stats().replaced_in_place - before;
+    EXPECT_GT(in_place, nearer.size() / 2) << "round " << round;
+    // Only the others add a node (until a rebuild drops the deleted ones).
+    EXPECT_LE(tree.num_nodes(), nodes_before + (nearer.size() - in_place)) << "round " << round;
+    ASSERT_EQ(tree.size(), kept);
+    Reference ref;
+    for (size_t i = 0; i < nearer.size(); ++i) {
+      ref.points.push_back(nearer[i]);
+      ref.tags.push_back(nearer_tags[i]);
+      ref.alive.push_back(true);
+    }
+    ExpectMatchesBruteForce(tree, ref, 92 + static_cast<uint32_t>(round));
+    points = tree.Points();
+  }
+}
+
 // Compacting (renumbering the nodes depth-first as the tree grows, for
 // memory locality) changes where nodes live, never what the tree holds or answers.
 TEST(IkdTree, CompactionKeepsContentAndAnswers) {

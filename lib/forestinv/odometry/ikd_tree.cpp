@@ -52,6 +52,7 @@ int32_t IkdTree::NewNode(const Eigen::Vector3f& point, uint32_t tag) {
   Node node;
   node.point = point;
   node.box_min = node.box_max = point;
+  node.split = point[node.axis];
   node.tag = tag;
   if (!free_.empty()) {
     const int32_t n = free_.back();
@@ -119,6 +120,7 @@ int32_t IkdTree::BuildRange(std::vector<BuildItem>& items, size_t begin, size_t 
                    });
   const int32_t n = NewNode(items[mid].point, items[mid].tag);
   nodes_[n].axis = static_cast<uint8_t>(axis);
+  nodes_[n].split = items[mid].point[axis];
   const int32_t left = BuildRange(items, begin, mid);
   const int32_t right = BuildRange(items, mid + 1, end);
   nodes_[n].left = left;
@@ -177,7 +179,7 @@ int32_t IkdTree::InsertAt(int32_t n, const Eigen::Vector3f& point, uint32_t tag)
   if (n < 0) return NewNode(point, tag);
   PushDown(n);
   const Node& nd = nodes_[n];
-  const bool go_left = point[nd.axis] < nd.point[nd.axis];
+  const bool go_left = point[nd.axis] < nd.split;
   const int32_t child = go_left ? nd.left : nd.right;
   // The sibling's counts follow from this node's and the child's, so the walk
   // reads one node per level, not the sibling as well (a cache miss each).
@@ -346,6 +348,11 @@ size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, co
       }
       --crowded_cubes_;
     } else if (cube.count == 1) {
+      if (ReplaceInPlace(cube.point, p, tags[i])) {
+        cube.point = p;
+        ++inserted;
+        continue;
+      }
       DeletePoint(cube.point);
     }
     cube.count = 1;
@@ -443,7 +450,7 @@ int32_t IkdTree::DeletePointAt(int32_t n, const Eigen::Vector3f& p, size_t* coun
   // Coordinates below the split are on the left, above it on the right, equal
   // ones on either side (InsertAt sends them right, BuildRange either way).
   const uint8_t axis = nodes_[n].axis;
-  const float split = nodes_[n].point[axis], v = p[axis];
+  const float split = nodes_[n].split, v = p[axis];
   const bool walk_left = v <= split, walk_right = v >= split;
   // A child not walked keeps its counts, which follow from this node's and
   // the walked child's: the sibling is not read.
@@ -491,6 +498,41 @@ int32_t IkdTree::DeletePointAt(int32_t n, const Eigen::Vector3f& p, size_t* coun
   nd.invalid = own + left_invalid + right_invalid;
   if (NeedsRebuild(nd.size, std::max(left_size, right_size), nd.invalid)) return Rebuild(n, nullptr, 0);
   return n;
+}
+
+bool IkdTree::ReplaceInPlace(const Eigen::Vector3f& from, const Eigen::Vector3f& to, uint32_t tag) {
+  // The walk follows `from` down by the splits; a coordinate on a split
+  // could be on either side (BuildRange), which is left to the caller's
+  // delete and insert, as is a `to` on the other side of any split.
+  thread_local std::vector<int32_t> path;
+  path.clear();
+  for (int32_t n = root_; n >= 0;) {
+    if (AllDeleted(n)) return false;  // so no subtree label waits to be pushed down here
+    const Node& nd = nodes_[n];
+    path.push_back(n);
+    if (!nd.deleted && nd.point == from) {
+      Node& m = nodes_[n];
+      m.point = to;
+      m.tag = tag;
+      ++stats_.replaced_in_place;
+      // The boxes above grow by `to`; `from`'s place in them is a looser bound, no less right.
+      for (const int32_t a : path) {
+        nodes_[a].box_min = nodes_[a].box_min.cwiseMin(to);
+        nodes_[a].box_max = nodes_[a].box_max.cwiseMax(to);
+      }
+      return true;
+    }
+    const float v = from[nd.axis], w = to[nd.axis];
+    if (v == nd.split) return false;
+    if (v < nd.split) {
+      if (!(w <= nd.split)) return false;
+      n = nd.left;
+    } else {
+      if (!(w >= nd.split)) return false;
+      n = nd.right;
+    }
+  }
+  return false;
 }
 
 void IkdTree::DeletePoint(const Eigen::Vector3f& p) {
@@ -546,10 +588,7 @@ void IkdTree::KNearestInto(const Eigen::Vector3f& query, size_t k, std::vector<I
 }
 
 void IkdTree::Prefetch(int32_t n) const {
-  // A node may straddle two cache lines: both are fetched.
-  const char* p = reinterpret_cast<const char*>(&nodes_[static_cast<size_t>(n)]);
-  __builtin_prefetch(p);
-  __builtin_prefetch(p + sizeof(Node) - 1);
+  __builtin_prefetch(&nodes_[static_cast<size_t>(n)]);  // one cache line (alignas(64))
 }
 
 bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
@@ -573,7 +612,7 @@ bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbo
       }
     }
     // Left holds coordinates below the split, right the rest (InsertAt, BuildRange).
-    const float diff = q[nd.axis] - nd.point[nd.axis];
+    const float diff = q[nd.axis] - nd.split;
     const int32_t near = diff < 0 ? nd.left : nd.right;
     const int32_t far = diff < 0 ? nd.right : nd.left;
     if (far >= 0) {

@@ -66,6 +66,7 @@ struct IkdTreeStats {
   uint64_t rebuilds = 0;          // subtree rebuilds so far
   uint64_t rebuilt_points = 0;    // points placed by those rebuilds
   uint64_t compactions = 0;       // whole-tree rebuilds for memory locality (compact_growth)
+  uint64_t replaced_in_place = 0; // InsertDownsampled's replacements made in the old point's node
 };
 
 class IkdTree {
@@ -135,9 +136,13 @@ class IkdTree {
   const IkdTreeStats& stats() const { return stats_; }
 
  private:
-  struct Node {
+  struct alignas(64) Node {
     Eigen::Vector3f point;
     Eigen::Vector3f box_min, box_max;  // of every node in the subtree, deleted ones included
+    // Left holds coordinates ≤ split on `axis`, right ≥ split: the point's
+    // coordinate when the node was made, kept apart from the point so that a
+    // cube's point can be replaced in place (ReplaceInPlace).
+    float split = 0;
     uint32_t tag = 0;
     int32_t left = -1, right = -1;
     uint32_t size = 1;     // nodes in the subtree
@@ -165,6 +170,10 @@ class IkdTree {
   int32_t DeleteAt(int32_t n, const IkdBox& box, size_t* count);
   size_t DeleteInTree(const IkdBox& box);  // DeleteBox without the cube index
   void DeletePoint(const Eigen::Vector3f& p);  // every point at exactly p
+  // Puts `to` (and its tag) in the node of the point at exactly `from`, when
+  // `to` lies on the same side as `from` of every split above it; false (the
+  // tree unchanged) otherwise. One walk, no new node and no deleted one left.
+  bool ReplaceInPlace(const Eigen::Vector3f& from, const Eigen::Vector3f& to, uint32_t tag);
   // DeletePoint in subtree n, walking down by the splits; returns the subtree's
   // (maybe rebuilt) root and adds the points deleted to *count.
   int32_t DeletePointAt(int32_t n, const Eigen::Vector3f& p, size_t* count);
