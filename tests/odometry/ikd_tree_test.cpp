@@ -100,8 +100,46 @@ TEST(IkdTree, BuildMatchesBruteForce) {
   IkdTree tree;
   tree.Build(ref.points);
   ExpectMatchesBruteForce(tree, ref, 2);
-  // A balanced build: height ⌈log2(n + 1)⌉.
-  EXPECT_EQ(tree.Height(), static_cast<int>(std::ceil(std::log2(ref.points.size() + 1.0))));
+  // A balanced build: the splits halve the points until a bucket holds the
+  // rest, so ⌈log2((n + 1) / (b + 1))⌉ nodes and a bucket (3000 points: 10).
+  const double per_bucket = IkdTree::kBucketPoints + 1.0;
+  EXPECT_EQ(tree.Height(), 1 + static_cast<int>(std::ceil(std::log2((ref.points.size() + 1.0) / per_bucket))));
+}
+
+// A bucket fills up to kBucketPoints, takes a new point in place of deleted
+// ones, and splits in two when full: the height tells which happened.
+TEST(IkdTree, BucketsFillReuseDeletedPlacesAndSplit) {
+  const size_t full = IkdTree::kBucketPoints;
+  Reference ref;
+  ref.points = RandomPoints(full, 2.0f, 5);
+  for (uint32_t i = 0; i < ref.points.size(); ++i) ref.tags.push_back(i);
+  ref.alive.assign(ref.points.size(), true);
+  IkdTree tree;
+  tree.Build(ref.points);
+  EXPECT_EQ(tree.Height(), 1);  // one bucket
+  // Delete the points with x < 0 (about half), then insert as many: they take the freed places.
+  const IkdBox west{Eigen::Vector3f(-10, -10, -10), Eigen::Vector3f(0, 10, 10)};
+  const size_t deleted = tree.DeleteBox(west);
+  ASSERT_GT(deleted, 0u);
+  ASSERT_LT(deleted, full);
+  for (size_t i = 0; i < ref.points.size(); ++i) ref.alive[i] = !west.Contains(ref.points[i]);
+  const auto more = RandomPoints(deleted, 2.0f, 6);
+  for (size_t i = 0; i < more.size(); ++i) {
+    tree.Insert(more[i], 100 + static_cast<uint32_t>(i));
+    ref.points.push_back(more[i]);
+    ref.tags.push_back(100 + static_cast<uint32_t>(i));
+    ref.alive.push_back(true);
+  }
+  EXPECT_EQ(tree.size(), full);
+  EXPECT_EQ(tree.Height(), 1);
+  ExpectMatchesBruteForce(tree, ref, 7);
+  // One more: the full bucket splits into a node over two buckets.
+  tree.Insert(Eigen::Vector3f(0.1f, 0.2f, 0.3f), 999);
+  ref.points.emplace_back(0.1f, 0.2f, 0.3f);
+  ref.tags.push_back(999);
+  ref.alive.push_back(true);
+  EXPECT_EQ(tree.Height(), 2);
+  ExpectMatchesBruteForce(tree, ref, 8);
 }
 
 TEST(IkdTree, KNearestRespectsMaxDistance) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <numeric>
 
@@ -64,10 +65,65 @@ int32_t IkdTree::NewNode(const Eigen::Vector3f& point, uint32_t tag) {
   return static_cast<int32_t>(nodes_.size() - 1);
 }
 
+int32_t IkdTree::NewBucket() {
+  int32_t b = 0;
+  if (!free_buckets_.empty()) {
+    b = free_buckets_.back();
+    free_buckets_.pop_back();
+    buckets_[static_cast<size_t>(b)].count = 0;
+    buckets_[static_cast<size_t>(b)].deleted = 0;
+  } else {
+    if (buckets_.size() >= static_cast<size_t>(kBucketBit)) throw Error("ikd-tree: too many points");
+    b = static_cast<int32_t>(buckets_.size());
+    buckets_.emplace_back();
+  }
+  return b | kBucketBit;
+}
+
+void IkdTree::FreeBucket(int32_t n) { free_buckets_.push_back(n & ~kBucketBit); }
+
+void IkdTree::AddToBucket(Bucket* b, const Eigen::Vector3f& point, uint32_t tag) {
+  if (b->count == 0) {
+    b->box_min = b->box_max = point;
+  } else {
+    b->box_min = b->box_min.cwiseMin(point);
+    b->box_max = b->box_max.cwiseMax(point);
+  }
+  b->point[b->count] = point;
+  b->tag[b->count] = tag;
+  ++b->count;
+}
+
+int32_t IkdTree::InsertIntoBucket(int32_t n, const Eigen::Vector3f& point, uint32_t tag) {
+  Bucket& b = BucketAt(n);
+  if (b.count < kBucketPoints) {
+    AddToBucket(&b, point, tag);
+    return n;
+  }
+  if (b.deleted != 0) {
+    // Full with deleted points: they go, and the point takes a freed place.
+    const int held = b.count;
+    const uint32_t deleted = b.deleted;
+    b.count = 0;
+    b.deleted = 0;
+    for (int i = 0; i < held; ++i) {
+      if (((deleted >> i) & 1u) == 0) AddToBucket(&b, b.point[i], b.tag[i]);
+    }
+    AddToBucket(&b, point, tag);
+    return n;
+  }
+  return Rebuild(n, &point, tag);  // full: split into a node and two buckets
+}
+
 void IkdTree::PushDown(int32_t n) {
   if (!nodes_[n].tree_deleted) return;
   for (const int32_t c : {nodes_[n].left, nodes_[n].right}) {
     if (c < 0) continue;
+    if (IsBucket(c)) {
+      Bucket& b = BucketAt(c);
+      b.deleted = AllOf(b.count);
+      continue;
+    }
     nodes_[c].tree_deleted = nodes_[c].deleted = true;
     nodes_[c].invalid = nodes_[c].size;
   }
@@ -83,13 +139,23 @@ void IkdTree::Update(int32_t n) {
   nd.box_min = nd.box_max = nd.point;
   for (const int32_t c : {nd.left, nd.right}) {
     if (c < 0) continue;
-    nd.box_min = nd.box_min.cwiseMin(nodes_[c].box_min);
-    nd.box_max = nd.box_max.cwiseMax(nodes_[c].box_max);
+    nd.box_min = nd.box_min.cwiseMin(BoxMin(c));
+    nd.box_max = nd.box_max.cwiseMax(BoxMax(c));
   }
 }
 
 void IkdTree::Collect(int32_t n, std::vector<Eigen::Vector3f>* points, std::vector<uint32_t>* tags) {
   if (n < 0) return;
+  if (IsBucket(n)) {
+    const Bucket& b = BucketAt(n);
+    for (int i = 0; i < b.count; ++i) {
+      if (!Alive(b, i)) continue;
+      points->push_back(b.point[i]);
+      tags->push_back(b.tag[i]);
+    }
+    FreeBucket(n);
+    return;
+  }
   PushDown(n);
   Collect(nodes_[n].left, points, tags);
   if (!nodes_[n].deleted) {
@@ -102,6 +168,11 @@ void IkdTree::Collect(int32_t n, std::vector<Eigen::Vector3f>* points, std::vect
 
 int32_t IkdTree::BuildRange(std::vector<BuildItem>& items, size_t begin, size_t end) {
   if (begin >= end) return -1;
+  if (end - begin <= static_cast<size_t>(kBucketPoints)) {
+    const int32_t b = NewBucket();
+    for (size_t i = begin; i < end; ++i) AddToBucket(&BucketAt(b), items[i].point, items[i].tag);
+    return b;
+  }
   Eigen::Vector3f lo = items[begin].point, hi = lo;
   for (size_t i = begin + 1; i < end; ++i) {
     lo = lo.cwiseMin(items[i].point);
@@ -119,7 +190,7 @@ int32_t IkdTree::BuildRange(std::vector<BuildItem>& items, size_t begin, size_t 
                      return pa < pb || (pa == pb && a.index < b.index);
                    });
   const int32_t n = NewNode(items[mid].point, items[mid].tag);
-  nodes_[n].axis = static_cast<uint8_t>(axis);
+  nodes_[n].axis = static_cast<uint32_t>(axis);
   nodes_[n].split = items[mid].point[axis];
   const int32_t left = BuildRange(items, begin, mid);
   const int32_t right = BuildRange(items, mid + 1, end);
@@ -162,6 +233,8 @@ void IkdTree::Build(const std::vector<Eigen::Vector3f>& points, const std::vecto
   }
   nodes_.clear();
   free_.clear();
+  buckets_.clear();
+  free_buckets_.clear();
   ForgetCubes();
   cubes_failed_ = false;
   std::vector<Eigen::Vector3f> p = points;
@@ -170,13 +243,19 @@ void IkdTree::Build(const std::vector<Eigen::Vector3f>& points, const std::vecto
     t.resize(p.size());
     std::iota(t.begin(), t.end(), 0u);
   }
-  nodes_.reserve(p.size());
+  nodes_.reserve(p.size() / 4 + 1);
+  buckets_.reserve(p.size() / 4 + 1);
   root_ = BuildFrom(p, t);
   compacted_size_ = p.size();
 }
 
 int32_t IkdTree::InsertAt(int32_t n, const Eigen::Vector3f& point, uint32_t tag) {
-  if (n < 0) return NewNode(point, tag);
+  if (n < 0) {
+    const int32_t b = NewBucket();
+    AddToBucket(&BucketAt(b), point, tag);
+    return b;
+  }
+  if (IsBucket(n)) return InsertIntoBucket(n, point, tag);
   PushDown(n);
   const Node& nd = nodes_[n];
   const bool go_left = point[nd.axis] < nd.split;
@@ -371,45 +450,74 @@ size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, co
 
 void IkdTree::Compact() {
   // New numbers in depth-first order (an explicit stack: no recursion on
-  // deep trees), then the nodes are moved there in place, cycle by cycle: no
-  // second node array, so no fresh pages to fault in and no reallocation on
-  // the next insert (a copy sized to the tree was reallocated at once).
+  // deep trees), for the nodes and the buckets apart, then both are moved
+  // there in place, cycle by cycle: no second array, so no fresh pages to
+  // fault in and no reallocation on the next insert (a copy sized to the tree
+  // was reallocated at once).
   constexpr int32_t kUnused = -1;
-  std::vector<int32_t> number(nodes_.size(), kUnused);
-  int32_t next = 0;
+  std::vector<int32_t> number(nodes_.size(), kUnused), bucket_number(buckets_.size(), kUnused);
+  int32_t next = 0, next_bucket = 0;
   std::vector<int32_t> stack;
   if (root_ >= 0) stack.push_back(root_);
   while (!stack.empty()) {
     const int32_t n = stack.back();
     stack.pop_back();
+    if (IsBucket(n)) {
+      bucket_number[static_cast<size_t>(n & ~kBucketBit)] = next_bucket++;
+      continue;
+    }
     number[n] = next++;
     if (nodes_[n].right >= 0) stack.push_back(nodes_[n].right);
     if (nodes_[n].left >= 0) stack.push_back(nodes_[n].left);
   }
+  const auto renumber = [&](int32_t c) {
+    if (c < 0) return c;
+    return IsBucket(c) ? bucket_number[static_cast<size_t>(c & ~kBucketBit)] | kBucketBit : number[c];
+  };
   for (size_t i = 0; i < nodes_.size(); ++i) {
-    if (number[i] == kUnused) {
-      number[i] = next++;  // free slots go after the tree, to be cut off
-      continue;
-    }
+    if (number[i] == kUnused) continue;
     Node& nd = nodes_[i];
-    if (nd.left >= 0) nd.left = number[nd.left];
-    if (nd.right >= 0) nd.right = number[nd.right];
+    nd.left = renumber(nd.left);
+    nd.right = renumber(nd.right);
   }
-  if (root_ >= 0) root_ = number[root_];
-  for (size_t i = 0; i < nodes_.size(); ++i) {
-    while (number[i] != static_cast<int32_t>(i)) {
-      const int32_t to = number[i];
-      std::swap(nodes_[i], nodes_[to]);
-      std::swap(number[i], number[to]);
+  root_ = renumber(root_);
+  // Free slots go after the tree, to be cut off.
+  const auto move_in_place = [kUnused](auto& items, std::vector<int32_t>& to, int32_t used) {
+    int32_t after = used;
+    for (auto& t : to) {
+      if (t == kUnused) t = after++;
     }
-  }
-  nodes_.resize(SizeOf(root_));
+    for (size_t i = 0; i < items.size(); ++i) {
+      while (to[i] != static_cast<int32_t>(i)) {
+        const int32_t j = to[i];
+        std::swap(items[i], items[static_cast<size_t>(j)]);
+        std::swap(to[i], to[static_cast<size_t>(j)]);
+      }
+    }
+    items.resize(static_cast<size_t>(used));
+  };
+  move_in_place(nodes_, number, next);
+  move_in_place(buckets_, bucket_number, next_bucket);
   free_.clear();
+  free_buckets_.clear();
   ++stats_.compactions;
 }
 
 int32_t IkdTree::DeleteAt(int32_t n, const IkdBox& box, size_t* count) {
   if (n < 0 || AllDeleted(n)) return n;
+  if (IsBucket(n)) {
+    Bucket& b = BucketAt(n);
+    if (Disjoint(b.box_min, b.box_max, box)) return n;
+    for (int i = 0; i < b.count; ++i) {
+      if (Alive(b, i) && box.Contains(b.point[i])) {
+        b.deleted = b.deleted | (1u << i);
+        ++*count;
+      }
+    }
+    if (!AllDeleted(n)) return n;
+    FreeBucket(n);
+    return -1;
+  }
   if (Disjoint(nodes_[n].box_min, nodes_[n].box_max, box)) return n;
   PushDown(n);
   if (Inside(nodes_[n].box_min, nodes_[n].box_max, box)) {
@@ -445,6 +553,18 @@ size_t IkdTree::DeleteInTree(const IkdBox& box) {
 
 int32_t IkdTree::DeletePointAt(int32_t n, const Eigen::Vector3f& p, size_t* count) {
   if (n < 0 || AllDeleted(n)) return n;
+  if (IsBucket(n)) {
+    Bucket& b = BucketAt(n);
+    for (int i = 0; i < b.count; ++i) {
+      if (Alive(b, i) && b.point[i] == p) {
+        b.deleted = b.deleted | (1u << i);
+        ++*count;
+      }
+    }
+    if (!AllDeleted(n)) return n;
+    FreeBucket(n);
+    return -1;
+  }
   if ((p.array() < nodes_[n].box_min.array()).any() || (p.array() > nodes_[n].box_max.array()).any()) return n;
   PushDown(n);
   // Coordinates below the split are on the left, above it on the right, equal
@@ -508,6 +628,24 @@ bool IkdTree::ReplaceInPlace(const Eigen::Vector3f& from, const Eigen::Vector3f&
   path.clear();
   for (int32_t n = root_; n >= 0;) {
     if (AllDeleted(n)) return false;  // so no subtree label waits to be pushed down here
+    if (IsBucket(n)) {
+      // No split inside a bucket: any point of it may be replaced.
+      Bucket& b = BucketAt(n);
+      for (int i = 0; i < b.count; ++i) {
+        if (!Alive(b, i) || b.point[i] != from) continue;
+        b.point[i] = to;
+        b.tag[i] = tag;
+        b.box_min = b.box_min.cwiseMin(to);
+        b.box_max = b.box_max.cwiseMax(to);
+        for (const int32_t a : path) {
+          nodes_[a].box_min = nodes_[a].box_min.cwiseMin(to);
+          nodes_[a].box_max = nodes_[a].box_max.cwiseMax(to);
+        }
+        ++stats_.replaced_in_place;
+        return true;
+      }
+      return false;
+    }
     const Node& nd = nodes_[n];
     path.push_back(n);
     if (!nd.deleted && nd.point == from) {
@@ -563,8 +701,7 @@ size_t IkdTree::DeleteBox(const IkdBox& box) {
 }
 
 float IkdTree::BoxDistance2(int32_t n, const Eigen::Vector3f& q) const {
-  const Node& nd = nodes_[n];
-  const Eigen::Vector3f d = (nd.box_min - q).cwiseMax(q - nd.box_max).cwiseMax(0.0f);
+  const Eigen::Vector3f d = (BoxMin(n) - q).cwiseMax(q - BoxMax(n)).cwiseMax(0.0f);
   return d.squaredNorm();
 }
 
@@ -588,6 +725,12 @@ void IkdTree::KNearestInto(const Eigen::Vector3f& query, size_t k, std::vector<I
 }
 
 void IkdTree::Prefetch(int32_t n) const {
+  if (IsBucket(n)) {
+    // The box and the points: the first two of its three lines (the tags only for what is taken).
+    const char* p = reinterpret_cast<const char*>(&BucketAt(n));
+    for (size_t line = 0; line < offsetof(Bucket, tag); line += 64) __builtin_prefetch(p + line);
+    return;
+  }
   __builtin_prefetch(&nodes_[static_cast<size_t>(n)]);  // one cache line (alignas(64))
 }
 
@@ -602,6 +745,18 @@ bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbo
     pending->pop_back();
     if (top.plane_d2 > *bound2) continue;
     const int32_t n = top.node;
+    if (IsBucket(n)) {
+      const Bucket& b = BucketAt(n);
+      if (BoxDistance2(n, q) > *bound2) return true;
+      for (int i = 0; i < b.count; ++i) {
+        if (!Alive(b, i)) continue;
+        const float d2 = (b.point[i] - q).squaredNorm();
+        if (d2 > *bound2) continue;
+        Offer({b.point[i], b.tag[i], d2}, k, best);
+        if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
+      }
+      return true;
+    }
     const Node& nd = nodes_[n];
     if (AllDeleted(n) || BoxDistance2(n, q) > *bound2) return true;
     if (!nd.deleted) {
@@ -680,6 +835,15 @@ void IkdTree::KNearestBatch(const std::vector<Eigen::Vector3f>& queries, int k,
 
 void IkdTree::RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const {
   if (n < 0 || AllDeleted(n) || BoxDistance2(n, q) > r2) return;
+  if (IsBucket(n)) {
+    const Bucket& b = BucketAt(n);
+    for (int i = 0; i < b.count; ++i) {
+      if (!Alive(b, i)) continue;
+      const float d2 = (b.point[i] - q).squaredNorm();
+      if (d2 <= r2) out->push_back({b.point[i], b.tag[i], d2});
+    }
+    return;
+  }
   const Node& nd = nodes_[n];
   RadiusAt(nd.left, q, r2, out);
   if (!nd.deleted) {
@@ -696,6 +860,14 @@ void IkdTree::RadiusSearch(const Eigen::Vector3f& query, float radius_m, std::ve
 
 void IkdTree::BoxAt(int32_t n, const IkdBox& box, std::vector<IkdNeighbour>* out) const {
   if (n < 0 || AllDeleted(n)) return;
+  if (IsBucket(n)) {
+    const Bucket& b = BucketAt(n);
+    if (Disjoint(b.box_min, b.box_max, box)) return;
+    for (int i = 0; i < b.count; ++i) {
+      if (Alive(b, i) && box.Contains(b.point[i])) out->push_back({b.point[i], b.tag[i], 0.0f});
+    }
+    return;
+  }
   const Node& nd = nodes_[n];
   if (Disjoint(nd.box_min, nd.box_max, box)) return;
   BoxAt(nd.left, box, out);
@@ -708,12 +880,13 @@ void IkdTree::BoxSearch(const IkdBox& box, std::vector<IkdNeighbour>* out) const
   BoxAt(root_, box, out);
 }
 
-size_t IkdTree::size() const { return root_ < 0 ? 0 : nodes_[root_].size - nodes_[root_].invalid; }
+size_t IkdTree::size() const { return SizeOf(root_) - InvalidOf(root_); }
 
 size_t IkdTree::num_nodes() const { return SizeOf(root_); }
 
 int IkdTree::HeightAt(int32_t n) const {
   if (n < 0) return 0;
+  if (IsBucket(n)) return 1;
   return 1 + std::max(HeightAt(nodes_[n].left), HeightAt(nodes_[n].right));
 }
 
@@ -721,6 +894,13 @@ int IkdTree::Height() const { return HeightAt(root_); }
 
 void IkdTree::PointsAt(int32_t n, std::vector<IkdNeighbour>* out) const {
   if (n < 0 || AllDeleted(n)) return;
+  if (IsBucket(n)) {
+    const Bucket& b = BucketAt(n);
+    for (int i = 0; i < b.count; ++i) {
+      if (Alive(b, i)) out->push_back({b.point[i], b.tag[i], 0.0f});
+    }
+    return;
+  }
   const Node& nd = nodes_[n];
   PointsAt(nd.left, out);
   if (!nd.deleted) out->push_back({nd.point, nd.tag, 0.0f});
