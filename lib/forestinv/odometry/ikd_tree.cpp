@@ -724,11 +724,13 @@ void IkdTree::KNearestInto(const Eigen::Vector3f& query, size_t k, std::vector<I
   }
 }
 
-void IkdTree::Prefetch(int32_t n) const {
+void IkdTree::Prefetch(int32_t n, bool whole) const {
   if (IsBucket(n)) {
-    // The box and the points: the first two of its three lines (the tags only for what is taken).
+    // Its box and points (the tags are read only for points taken); a far
+    // subtree is often dropped by its box alone: then only the box's line.
     const char* p = reinterpret_cast<const char*>(&BucketAt(n));
-    for (size_t line = 0; line < offsetof(Bucket, tag); line += 64) __builtin_prefetch(p + line);
+    const size_t bytes = whole ? offsetof(Bucket, tag) : 1;
+    for (size_t at = 0; at < bytes; at += 64) __builtin_prefetch(p + at);
     return;
   }
   __builtin_prefetch(&nodes_[static_cast<size_t>(n)]);  // one cache line (alignas(64))
@@ -772,11 +774,11 @@ bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbo
     const int32_t far = diff < 0 ? nd.right : nd.left;
     if (far >= 0) {
       pending->push_back({far, diff * diff});
-      Prefetch(far);
+      Prefetch(far, /*whole=*/false);
     }
     if (near >= 0) {
       pending->push_back({near, 0.0f});
-      Prefetch(near);
+      Prefetch(near, /*whole=*/true);
     }
     return true;
   }
@@ -801,7 +803,7 @@ void IkdTree::KNearestInterleaved(const std::vector<KnnWalk>& walks, size_t k) {
       lane.walk = &w;
       lane.pending.clear();
       lane.pending.push_back({w.tree->root_, 0.0f});
-      w.tree->Prefetch(w.tree->root_);
+      w.tree->Prefetch(w.tree->root_, /*whole=*/true);
       return;
     }
   };

@@ -238,7 +238,7 @@ class IkdTree {
   // the walk is done.
   bool KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
                std::vector<KnnPending>* pending) const;
-  void Prefetch(int32_t n) const;
+  void Prefetch(int32_t n, bool whole) const;
   // A cube key's first slot in cubes_ (Fibonacci hashing).
   size_t CubeHome(uint64_t key) const {
     return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - cube_bits_));
