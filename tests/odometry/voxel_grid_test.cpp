@@ -56,6 +56,23 @@ TEST(VoxelMap, KeepsTheFirstPointPerVoxelWithItsFields) {
 }
 
 }  // namespace
+// The table holds key + 1 so that zero marks a free slot: the voxel whose
+// key is 0 (the packing's lowest corner) is a voxel like any other.
+TEST(VoxelMap, KeepsTheVoxelWhoseKeyIsZero) {
+  const double voxel = 0.5;
+  const double corner = -static_cast<double>(int64_t{1} << 20) * voxel + 0.1;
+  const Eigen::Vector3d p(corner, corner, corner);
+  ASSERT_EQ(VoxelKey(p, voxel), 0u);
+  VoxelMap map(voxel);
+  map.Add({p, Eigen::Vector3d(corner + 0.2, corner, corner), Eigen::Vector3d(1, 2, 3)}, {}, 0);
+  map.Add({p}, {}, 1);
+  const PointCloud cloud = map.ToCloud();
+  ASSERT_EQ(cloud.size(), 2u);
+  EXPECT_EQ(cloud.xyz[0], p);
+  EXPECT_EQ(map.hits(0), 3u);  // the three points of the corner voxel
+  EXPECT_EQ(cloud.xyz[1], Eigen::Vector3d(1, 2, 3));
+}
+
 TEST(VoxelKey, GivesBackItsVoxel) {
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.2, -0.7, 3.9), Eigen::Vector3d(-1234.5, 987.6, -0.01),
                                   Eigen::Vector3d(0, 0, 0)}) {

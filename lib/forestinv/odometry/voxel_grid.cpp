@@ -74,19 +74,20 @@ std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& 
 }
 
 VoxelMap::VoxelMap(double voxel_m)
-    : voxel_m_(voxel_m), slots_(size_t{1} << bits_, kEmpty), slot_point_(size_t{1} << bits_, 0) {
+    : voxel_m_(voxel_m), slots_(size_t{1} << bits_), slot_point_(size_t{1} << bits_) {
   if (!(voxel_m > 0)) throw Error("odometry: output voxel size must be > 0");
 }
 
 size_t VoxelMap::InsertKey(uint64_t key, bool* added) {
   const size_t mask = slots_.size() - 1;
+  const uint64_t stored = key + 1;
   for (size_t s = Home(key);; s = (s + 1) & mask) {
-    if (slots_[s] == key) {
+    if (slots_[s] == stored) {
       *added = false;
       return s;
     }
     if (slots_[s] == kEmpty) {
-      slots_[s] = key;
+      slots_[s] = stored;
       ++used_;
       *added = true;
       return s;
@@ -95,8 +96,8 @@ size_t VoxelMap::InsertKey(uint64_t key, bool* added) {
 }
 
 void VoxelMap::Grow() {
-  std::vector<uint64_t> old(slots_.size() * 2, kEmpty);
-  std::vector<uint32_t> old_point(slots_.size() * 2, 0);
+  HugePageArray<uint64_t> old(slots_.size() * 2);
+  HugePageArray<uint32_t> old_point(slots_.size() * 2);
   old.swap(slots_);
   old_point.swap(slot_point_);
   ++bits_;
@@ -104,7 +105,7 @@ void VoxelMap::Grow() {
   for (size_t s = 0; s < old.size(); ++s) {
     if (old[s] == kEmpty) continue;
     bool added = false;
-    slot_point_[InsertKey(old[s], &added)] = old_point[s];
+    slot_point_[InsertKey(old[s] - 1, &added)] = old_point[s];
   }
 }
 
@@ -128,7 +129,7 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
     }
     if (i + kPointsAhead < n) {
       const size_t h = Home(keys[i + kPointsAhead]);
-      if (slots_[h] == keys[i + kPointsAhead]) {
+      if (slots_[h] == keys[i + kPointsAhead] + 1) {
         const uint32_t k = slot_point_[h];
         __builtin_prefetch(&obs_[k]);
         __builtin_prefetch(&xyz_[k]);

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "forestinv/core/chunked_vector.hpp"
+#include "forestinv/core/huge_page_array.hpp"
 #include "forestinv/core/point_cloud.hpp"
 
 namespace forestinv::odometry {
@@ -45,10 +47,10 @@ class VoxelMap {
   PointCloud ToCloud(double min_hit_fraction = 0, size_t* dropped = nullptr) const;
 
  private:
-  // Open addressing over the voxel keys (kEmpty marks a free slot; VoxelKey
-  // uses 63 bits, so it never produces it): the map's millions of voxels
-  // without a heap node each, as std::unordered_map would allocate.
-  static constexpr uint64_t kEmpty = ~uint64_t{0};
+  // Open addressing over the voxel keys, each slot holding key + 1 (VoxelKey
+  // uses 63 bits) so that a zeroed table is empty: the map's millions of
+  // voxels without a heap node each, as std::unordered_map would allocate.
+  static constexpr uint64_t kEmpty = 0;
   // The key's slot; *added is true when the key was new (its point index is
   // then to be set).
   size_t InsertKey(uint64_t key, bool* added);
@@ -61,8 +63,10 @@ class VoxelMap {
 
   double voxel_m_;
   int bits_ = 16;  // slots_.size() == 2^bits_
-  std::vector<uint64_t> slots_;
-  std::vector<uint32_t> slot_point_;  // per slot: index into xyz_ of its voxel's point
+  // On huge pages, zeroed by the kernel: each doubling of a 60 s survey's
+  // table faulted in and filled up to ~200 MB of 4 KB pages (scans of 30-240 ms).
+  HugePageArray<uint64_t> slots_;
+  HugePageArray<uint32_t> slot_point_;  // per slot: index into xyz_ of its voxel's point
   size_t used_ = 0;
   // Per point, together (one cache line per update): its distance from the
   // sensor when measured (with ranges; else 0) and its voxel's hits.
@@ -70,10 +74,13 @@ class VoxelMap {
     float range = 0;
     uint32_t hits = 1;
   };
-  std::vector<Observations> obs_;
-  std::vector<Eigen::Vector3d> xyz_;
-  std::vector<float> intensity_;
-  std::vector<uint32_t> scan_index_;
+  // In chunks: a survey's map grows to millions of points, and a vector's
+  // doubling copied all of them at once (scans of 100-240 ms on a 60 s
+  // survey, the old and new buffers both held meanwhile).
+  ChunkedVector<Observations> obs_;
+  ChunkedVector<Eigen::Vector3d> xyz_;
+  ChunkedVector<float> intensity_;
+  ChunkedVector<uint32_t> scan_index_;
 };
 
 }  // namespace forestinv::odometry
