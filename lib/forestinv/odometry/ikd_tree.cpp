@@ -24,7 +24,7 @@ bool Inside(const Eigen::Vector3f& box_min, const Eigen::Vector3f& box_max, cons
 
 // Keeps `best` sorted by distance (then by arrival, so ties stay in tree order)
 // and at most k long.
-void Offer(const IkdNeighbour& candidate, size_t k, std::vector<IkdNeighbour>* best) {
+inline void Offer(const IkdNeighbour& candidate, size_t k, std::vector<IkdNeighbour>* best) {
   auto it = std::upper_bound(best->begin(), best->end(), candidate,
                              [](const IkdNeighbour& a, const IkdNeighbour& b) {
                                return a.squared_distance_m2 < b.squared_distance_m2;
@@ -700,10 +700,6 @@ size_t IkdTree::DeleteBox(const IkdBox& box) {
   return count;
 }
 
-float IkdTree::BoxDistance2(int32_t n, const Eigen::Vector3f& q) const {
-  const Eigen::Vector3f d = (BoxMin(n) - q).cwiseMax(q - BoxMax(n)).cwiseMax(0.0f);
-  return d.squaredNorm();
-}
 
 void IkdTree::KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeighbour>* out,
                        float max_distance_m) const {
@@ -718,8 +714,8 @@ void IkdTree::KNearestInto(const Eigen::Vector3f& query, size_t k, std::vector<I
                            float* bound2) const {
   if (k == 0 || root_ < 0) return;
   // One walk on its own (KNearestInterleaved takes turns between several).
-  thread_local std::vector<KnnPending> pending;
-  pending.assign(1, {root_, 0.0f});
+  thread_local KnnStack pending;
+  pending.Reset(root_);
   while (KnnStep(query, k, best, bound2, &pending)) {
   }
 }
@@ -737,16 +733,15 @@ void IkdTree::Prefetch(int32_t n, bool whole) const {
 }
 
 bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
-                      std::vector<KnnPending>* pending) const {
+                      KnnStack* pending) const {
   // A depth-first walk: the far child goes below the near one on the stack,
   // so the near subtree is searched first and the bound it leaves prunes the
   // far one. A pending subtree is pruned first by its parent's splitting
   // plane, which costs no look at its node, then by the node's bounding box.
   while (!pending->empty()) {
-    const KnnPending top = pending->back();
-    pending->pop_back();
-    if (top.plane_d2 > *bound2) continue;
-    const int32_t n = top.node;
+    float plane_d2 = 0;
+    const int32_t n = pending->Pop(&plane_d2);
+    if (plane_d2 > *bound2) continue;
     if (IsBucket(n)) {
       const Bucket& b = BucketAt(n);
       if (BoxDistance2(n, q) > *bound2) return true;
@@ -773,11 +768,11 @@ bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbo
     const int32_t near = diff < 0 ? nd.left : nd.right;
     const int32_t far = diff < 0 ? nd.right : nd.left;
     if (far >= 0) {
-      pending->push_back({far, diff * diff});
+      pending->Push(far, diff * diff);
       Prefetch(far, /*whole=*/false);
     }
     if (near >= 0) {
-      pending->push_back({near, 0.0f});
+      pending->Push(near, 0.0f);
       Prefetch(near, /*whole=*/true);
     }
     return true;
@@ -791,7 +786,7 @@ void IkdTree::KNearestInterleaved(const std::vector<KnnWalk>& walks, size_t k) {
   constexpr size_t kLanes = 8;
   struct Lane {
     const KnnWalk* walk = nullptr;
-    std::vector<KnnPending> pending;
+    KnnStack pending;
   };
   std::array<Lane, kLanes> lanes;
   size_t next = 0, active = 0;
@@ -801,8 +796,7 @@ void IkdTree::KNearestInterleaved(const std::vector<KnnWalk>& walks, size_t k) {
       const KnnWalk& w = walks[next++];
       if (k == 0 || w.tree == nullptr || w.tree->root_ < 0) continue;
       lane.walk = &w;
-      lane.pending.clear();
-      lane.pending.push_back({w.tree->root_, 0.0f});
+      lane.pending.Reset(w.tree->root_);
       w.tree->Prefetch(w.tree->root_, /*whole=*/true);
       return;
     }

@@ -226,18 +226,47 @@ class IkdTree {
   void FreeBucket(int32_t n);
   static void AddToBucket(Bucket* b, const Eigen::Vector3f& point, uint32_t tag);
   int32_t InsertIntoBucket(int32_t n, const Eigen::Vector3f& point, uint32_t tag);
-  float BoxDistance2(int32_t n, const Eigen::Vector3f& q) const;
-  // A pending subtree of a k-nearest walk: its root and the squared distance
-  // to its parent's splitting plane, a lower bound for all its points.
-  struct KnnPending {
-    int32_t node;
-    float plane_d2;
+  float BoxDistance2(int32_t n, const Eigen::Vector3f& q) const {
+    const Eigen::Vector3f d = (BoxMin(n) - q).cwiseMax(q - BoxMax(n)).cwiseMax(0.0f);
+    return d.squaredNorm();
+  }
+  // The pending subtrees of a k-nearest walk: each one's root and the squared
+  // distance to its parent's splitting plane, a lower bound for all its
+  // points. Two plain arrays (a std::vector of the pairs cost a call per push
+  // and a load stalled on the pair's two stores per pop).
+  class KnnStack {
+   public:
+    bool empty() const { return size_ == 0; }
+    void Reset(int32_t root) {
+      size_ = 0;
+      Push(root, 0.0f);
+    }
+    void Push(int32_t node, float plane_d2) {
+      if (size_ == node_.size()) {
+        node_.resize(2 * size_ + 16);
+        plane_d2_.resize(2 * size_ + 16);
+      }
+      node_[size_] = node;
+      plane_d2_[size_] = plane_d2;
+      ++size_;
+    }
+    // The top's node and plane distance, popped.
+    int32_t Pop(float* plane_d2) {
+      --size_;
+      *plane_d2 = plane_d2_[size_];
+      return node_[size_];
+    }
+
+   private:
+    std::vector<int32_t> node_;
+    std::vector<float> plane_d2_;
+    size_t size_ = 0;
   };
   // One turn of a k-nearest walk: drops the pending subtrees the bound
   // prunes without a look, and looks at the first one it cannot. False when
   // the walk is done.
   bool KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
-               std::vector<KnnPending>* pending) const;
+               KnnStack* pending) const;
   void Prefetch(int32_t n, bool whole) const;
   // A cube key's first slot in cubes_ (Fibonacci hashing).
   size_t CubeHome(uint64_t key) const {
