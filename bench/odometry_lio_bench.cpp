@@ -66,6 +66,18 @@
 // Morton-ordered scan centroids, 64-byte aligned nodes, prefetching the near
 // child only, read-ahead of the insert walks, THP-backed map arrays (+5 %
 // on 2 threads, -3 % on 1, +100 MB). A search still looks at ~40 nodes.
+// 2026-12-25, ikd-tree buckets (up to 32 points at the bottom of the tree,
+// searched side by side; a search now looks at ~17 nodes and ~2.6 buckets),
+// in-place replacement of a cube's point, and the output map's data in chunks
+// with its slot table on huge pages: 20.6k-point survey, 1 / 2 threads,
+// median 32.8 / 16.4 -> 22.9 / 13.3 ms (measured the same day), p95 ~31 ->
+// 21 ms on 2 threads, 2.8x / 4.8x -> 3.8x / 6.5x real time, peak 720 -> 600
+// MB; the 30 s datasheet survey 10.4 -> 7.3 ms, 8.4x -> 12.5x; ATE unchanged
+// to the last digit on both. Tried and dropped: seeding each search's bound
+// with the previous query's neighbours (no fewer looks), balance_alpha 0.6
+// (searches faster, inserts slower: even), 4 or 16 interleaved walks instead
+// of 8 (the same), the output map's Add deferred beside the next scan's
+// registration (+1 % on 2 threads, -3 % on 1).
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag;
 // FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s

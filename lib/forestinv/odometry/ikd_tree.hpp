@@ -34,7 +34,7 @@ struct IkdTreeOptions {
   double balance_alpha = 0.7;
   // Rebuild a subtree when more than this fraction of its nodes are deleted (α_del).
   double delete_alpha = 0.5;
-  // Subtrees with fewer nodes are not rebuilt (a small subtree is cheap to search).
+  // Subtrees of fewer points are not rebuilt (a small subtree is cheap to search).
   int min_rebuild_size = 16;
   // After a downsampled insertion, renumber the nodes in depth-first order
   // once the tree holds this fraction more points than at the last compaction
