@@ -50,6 +50,7 @@ IkdTree::IkdTree(IkdTreeOptions options) : options_(options) {
 }
 
 int32_t IkdTree::NewNode(const Eigen::Vector3f& point, uint32_t tag) {
+  if (free_.empty() && nodes_.size() >= static_cast<size_t>(kBucketBit)) throw Error("ikd-tree: too many points");
   Node node;
   node.point = point;
   node.box_min = node.box_max = point;

@@ -32,7 +32,7 @@ struct IkdTreeOptions {
   // Rebuild a subtree when one child holds more than this fraction of its nodes
   // (0.5 < alpha < 1; ikd-Tree's α_bal).
   double balance_alpha = 0.7;
-  // Rebuild a subtree when more than this fraction of its nodes are deleted (α_del).
+  // Rebuild a subtree when more than this fraction of its points are deleted (α_del).
   double delete_alpha = 0.5;
   // Subtrees of fewer points are not rebuilt (a small subtree is cheap to search).
   int min_rebuild_size = 16;
@@ -145,15 +145,15 @@ class IkdTree {
  private:
   struct alignas(64) Node {
     Eigen::Vector3f point;
-    Eigen::Vector3f box_min, box_max;  // of every node in the subtree, deleted ones included
+    Eigen::Vector3f box_min, box_max;  // of every point in the subtree, deleted ones included
     // Left holds coordinates ≤ split on `axis`, right ≥ split: the point's
     // coordinate when the node was made, kept apart from the point so that a
     // cube's point can be replaced in place (ReplaceInPlace).
     float split = 0;
     uint32_t tag = 0;
     int32_t left = -1, right = -1;
-    uint32_t size = 1;     // nodes in the subtree
-    uint32_t invalid = 0;  // deleted nodes in the subtree
+    uint32_t size = 1;     // points in the subtree (its own and its buckets')
+    uint32_t invalid = 0;  // deleted points in the subtree
     uint8_t axis = 0;
     bool deleted = false;       // this node's point
     bool tree_deleted = false;  // the whole subtree; children may not carry the label yet
@@ -208,7 +208,7 @@ class IkdTree {
   static_assert(kBucketPoints <= 32, "a bucket's deleted points are bits of a uint32_t");
   static bool Alive(const Bucket& b, int i) { return ((b.deleted >> i) & 1u) == 0; }
   static uint32_t AllOf(int count) { return count >= 32 ? ~0u : (1u << count) - 1u; }
-  static uint32_t DeletedIn(const Bucket& b) { return static_cast<uint32_t>(__builtin_popcountll(b.deleted)); }
+  static uint32_t DeletedIn(const Bucket& b) { return static_cast<uint32_t>(__builtin_popcount(b.deleted)); }
   // Points held in subtree n (deleted ones included), and how many are deleted.
   uint32_t SizeOf(int32_t n) const {
     return n < 0 ? 0 : IsBucket(n) ? BucketAt(n).count : nodes_[static_cast<size_t>(n)].size;
