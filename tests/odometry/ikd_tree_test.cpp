@@ -189,7 +189,7 @@ TEST(IkdTree, InsertsAndBoxDeletesMatchBruteForce) {
   }
   ExpectMatchesBruteForce(tree, ref, 6);
   // Deleted nodes are rebuilt away, not kept for ever.
-  EXPECT_LE(tree.num_nodes(), 2 * tree.size() + 16);
+  EXPECT_LE(tree.points_held(), 2 * tree.size() + 16);
 
   const auto more = RandomPoints(2000, 10.0f, 7);
   for (size_t i = 0; i < more.size(); ++i) {
@@ -214,7 +214,7 @@ TEST(IkdTree, DeletingEverythingEmptiesTheTree) {
   tree.Build(RandomPoints(500, 5.0f, 9));
   EXPECT_EQ(tree.DeleteBox({Eigen::Vector3f::Constant(-100), Eigen::Vector3f::Constant(100)}), 500u);
   EXPECT_EQ(tree.size(), 0u);
-  EXPECT_EQ(tree.num_nodes(), 0u);
+  EXPECT_EQ(tree.points_held(), 0u);
   std::vector<IkdNeighbour> found;
   tree.KNearest(Eigen::Vector3f::Zero(), 5, &found);
   EXPECT_TRUE(found.empty());
@@ -450,12 +450,12 @@ TEST(IkdTree, ReplacementsInPlaceKeepTheSearchesRight) {
       nearer_tags.push_back(next_tag++);
     }
     const uint64_t before = tree.stats().replaced_in_place;
-    const size_t nodes_before = tree.num_nodes();
+    const size_t held_before = tree.points_held();
     EXPECT_EQ(tree.InsertDownsampled(nearer, nearer_tags, voxel), nearer.size());
     const uint64_t in_place = tree.stats().replaced_in_place - before;
     EXPECT_GT(in_place, nearer.size() / 2) << "round " << round;
     // Only the others add a node (until a rebuild drops the deleted ones).
-    EXPECT_LE(tree.num_nodes(), nodes_before + (nearer.size() - in_place)) << "round " << round;
+    EXPECT_LE(tree.points_held(), held_before + (nearer.size() - in_place)) << "round " << round;
     ASSERT_EQ(tree.size(), kept);
     Reference ref;
     for (size_t i = 0; i < nearer.size(); ++i) {

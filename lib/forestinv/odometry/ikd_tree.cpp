@@ -83,6 +83,20 @@ int32_t IkdTree::NewBucket() {
 
 void IkdTree::FreeBucket(int32_t n) { free_buckets_.push_back(n & ~kBucketBit); }
 
+template <class Doomed>
+int32_t IkdTree::DeleteInBucket(int32_t n, const Doomed& doomed, size_t* count) {
+  Bucket& b = BucketAt(n);
+  for (int i = 0; i < b.count; ++i) {
+    if (Alive(b, i) && doomed(b.point[i])) {
+      b.deleted |= 1u << i;
+      ++*count;
+    }
+  }
+  if (!AllDeleted(n)) return n;
+  FreeBucket(n);  // emptied: the parent's counts and box follow from its children
+  return -1;
+}
+
 void IkdTree::AddToBucket(Bucket* b, const Eigen::Vector3f& point, uint32_t tag) {
   if (b->count == 0) {
     b->box_min = b->box_max = point;
@@ -191,7 +205,7 @@ int32_t IkdTree::BuildRange(std::vector<BuildItem>& items, size_t begin, size_t 
                      return pa < pb || (pa == pb && a.index < b.index);
                    });
   const int32_t n = NewNode(items[mid].point, items[mid].tag);
-  nodes_[n].axis = static_cast<uint32_t>(axis);
+  nodes_[n].axis = static_cast<uint8_t>(axis);
   nodes_[n].split = items[mid].point[axis];
   const int32_t left = BuildRange(items, begin, mid);
   const int32_t right = BuildRange(items, mid + 1, end);
@@ -507,17 +521,8 @@ void IkdTree::Compact() {
 int32_t IkdTree::DeleteAt(int32_t n, const IkdBox& box, size_t* count) {
   if (n < 0 || AllDeleted(n)) return n;
   if (IsBucket(n)) {
-    Bucket& b = BucketAt(n);
-    if (Disjoint(b.box_min, b.box_max, box)) return n;
-    for (int i = 0; i < b.count; ++i) {
-      if (Alive(b, i) && box.Contains(b.point[i])) {
-        b.deleted = b.deleted | (1u << i);
-        ++*count;
-      }
-    }
-    if (!AllDeleted(n)) return n;
-    FreeBucket(n);
-    return -1;
+    if (Disjoint(BoxMin(n), BoxMax(n), box)) return n;
+    return DeleteInBucket(n, [&](const Eigen::Vector3f& q) { return box.Contains(q); }, count);
   }
   if (Disjoint(nodes_[n].box_min, nodes_[n].box_max, box)) return n;
   PushDown(n);
@@ -554,18 +559,7 @@ size_t IkdTree::DeleteInTree(const IkdBox& box) {
 
 int32_t IkdTree::DeletePointAt(int32_t n, const Eigen::Vector3f& p, size_t* count) {
   if (n < 0 || AllDeleted(n)) return n;
-  if (IsBucket(n)) {
-    Bucket& b = BucketAt(n);
-    for (int i = 0; i < b.count; ++i) {
-      if (Alive(b, i) && b.point[i] == p) {
-        b.deleted = b.deleted | (1u << i);
-        ++*count;
-      }
-    }
-    if (!AllDeleted(n)) return n;
-    FreeBucket(n);
-    return -1;
-  }
+  if (IsBucket(n)) return DeleteInBucket(n, [&](const Eigen::Vector3f& q) { return q == p; }, count);
   if ((p.array() < nodes_[n].box_min.array()).any() || (p.array() > nodes_[n].box_max.array()).any()) return n;
   PushDown(n);
   // Coordinates below the split are on the left, above it on the right, equal
@@ -627,6 +621,15 @@ bool IkdTree::ReplaceInPlace(const Eigen::Vector3f& from, const Eigen::Vector3f&
   // delete and insert, as is a `to` on the other side of any split.
   thread_local std::vector<int32_t> path;
   path.clear();
+  // The boxes above grow by `to`; `from`'s place in them is a looser bound, no less right.
+  const auto replaced = [&] {
+    for (const int32_t a : path) {
+      nodes_[a].box_min = nodes_[a].box_min.cwiseMin(to);
+      nodes_[a].box_max = nodes_[a].box_max.cwiseMax(to);
+    }
+    ++stats_.replaced_in_place;
+    return true;
+  };
   for (int32_t n = root_; n >= 0;) {
     if (AllDeleted(n)) return false;  // so no subtree label waits to be pushed down here
     if (IsBucket(n)) {
@@ -638,28 +641,16 @@ bool IkdTree::ReplaceInPlace(const Eigen::Vector3f& from, const Eigen::Vector3f&
         b.tag[i] = tag;
         b.box_min = b.box_min.cwiseMin(to);
         b.box_max = b.box_max.cwiseMax(to);
-        for (const int32_t a : path) {
-          nodes_[a].box_min = nodes_[a].box_min.cwiseMin(to);
-          nodes_[a].box_max = nodes_[a].box_max.cwiseMax(to);
-        }
-        ++stats_.replaced_in_place;
-        return true;
+        return replaced();
       }
       return false;
     }
-    const Node& nd = nodes_[n];
+    Node& nd = nodes_[n];
     path.push_back(n);
     if (!nd.deleted && nd.point == from) {
-      Node& m = nodes_[n];
-      m.point = to;
-      m.tag = tag;
-      ++stats_.replaced_in_place;
-      // The boxes above grow by `to`; `from`'s place in them is a looser bound, no less right.
-      for (const int32_t a : path) {
-        nodes_[a].box_min = nodes_[a].box_min.cwiseMin(to);
-        nodes_[a].box_max = nodes_[a].box_max.cwiseMax(to);
-      }
-      return true;
+      nd.point = to;
+      nd.tag = tag;
+      return replaced();
     }
     const float v = from[nd.axis], w = to[nd.axis];
     if (v == nd.split) return false;
@@ -743,27 +734,23 @@ bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbo
     float plane_d2 = 0;
     const int32_t n = pending->Pop(&plane_d2);
     if (plane_d2 > *bound2) continue;
+    const auto look = [&](const Eigen::Vector3f& point, uint32_t tag) {
+      const float d2 = (point - q).squaredNorm();
+      if (d2 > *bound2) return;
+      Offer({point, tag, d2}, k, best);
+      if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
+    };
     if (IsBucket(n)) {
       const Bucket& b = BucketAt(n);
       if (BoxDistance2(n, q) > *bound2) return true;
       for (int i = 0; i < b.count; ++i) {
-        if (!Alive(b, i)) continue;
-        const float d2 = (b.point[i] - q).squaredNorm();
-        if (d2 > *bound2) continue;
-        Offer({b.point[i], b.tag[i], d2}, k, best);
-        if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
+        if (Alive(b, i)) look(b.point[i], b.tag[i]);
       }
       return true;
     }
     const Node& nd = nodes_[n];
     if (AllDeleted(n) || BoxDistance2(n, q) > *bound2) return true;
-    if (!nd.deleted) {
-      const float d2 = (nd.point - q).squaredNorm();
-      if (d2 <= *bound2) {
-        Offer({nd.point, nd.tag, d2}, k, best);
-        if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
-      }
-    }
+    if (!nd.deleted) look(nd.point, nd.tag);
     // Left holds coordinates below the split, right the rest (InsertAt, BuildRange).
     const float diff = q[nd.axis] - nd.split;
     const int32_t near = diff < 0 ? nd.left : nd.right;
@@ -879,7 +866,7 @@ void IkdTree::BoxSearch(const IkdBox& box, std::vector<IkdNeighbour>* out) const
 
 size_t IkdTree::size() const { return SizeOf(root_) - InvalidOf(root_); }
 
-size_t IkdTree::num_nodes() const { return SizeOf(root_); }
+size_t IkdTree::points_held() const { return SizeOf(root_); }
 
 int IkdTree::HeightAt(int32_t n) const {
   if (n < 0) return 0;

@@ -134,8 +134,8 @@ class IkdTree {
 
   // Points not deleted.
   size_t size() const;
-  // Points held, deleted ones not yet rebuilt away included.
-  size_t num_nodes() const;
+  // Points held, deleted ones not yet rebuilt away included (as nodes or in buckets).
+  size_t points_held() const;
   // Longest root-to-leaf path (nodes, a bucket counting as one); 0 when empty.
   int Height() const;
   // Every point not deleted, in tree order (squared_distance_m2 is 0).
@@ -226,6 +226,10 @@ class IkdTree {
   void FreeBucket(int32_t n);
   static void AddToBucket(Bucket* b, const Eigen::Vector3f& point, uint32_t tag);
   int32_t InsertIntoBucket(int32_t n, const Eigen::Vector3f& point, uint32_t tag);
+  // Deletes bucket n's points that `doomed` picks (adding them to *count);
+  // returns the bucket, or -1 once it holds no living point (it is freed).
+  template <class Doomed>
+  int32_t DeleteInBucket(int32_t n, const Doomed& doomed, size_t* count);
   float BoxDistance2(int32_t n, const Eigen::Vector3f& q) const {
     const Eigen::Vector3f d = (BoxMin(n) - q).cwiseMax(q - BoxMax(n)).cwiseMax(0.0f);
     return d.squaredNorm();
