@@ -194,6 +194,7 @@ class Odometry {
   // started: when the first message came (for the front-end's wall time).
   OdometryResult Finish(std::chrono::steady_clock::time_point started) {
     while (!scans_.empty()) ProcessFront();
+    UpdateMaps();
     CloseKeyframeCloud();
     result_.init = init_.Result();
     // The registration map is done with (the back-end registers keyframe
@@ -342,9 +343,84 @@ class Odometry {
     ProcessScan(scan, /*still=*/false);
   }
 
+  // A scan after deskewing, range cut and downsampling: what registration and
+  // the maps take.
+  struct PreparedScan {
+    ScanDiagnostics d;
+    std::vector<Eigen::Vector3d> kept;  // body frame, in range (the output map's points)
+    std::vector<double> kept_intensity;
+    std::vector<float> kept_range;
+    std::vector<uint8_t> kept_label;      // when labelled scans vote (scan_labels_stride > 1)
+    std::vector<Eigen::Vector3d> sparse;  // voxel centroids of kept (or of its non-foliage)
+  };
+
+  // A registered scan's map updates, made while the next scan is prepared
+  // (which reads neither map): the same maps as right away, since nothing
+  // searches the registration map before the next registration.
+  struct PendingMapUpdate {
+    bool pending = false;
+    size_t diagnostics_index = 0;
+    uint32_t scan_index = 0;
+    Eigen::Isometry3d world_from_body = Eigen::Isometry3d::Identity();
+    std::vector<Eigen::Vector3f> world;  // the registration map's new points
+    std::vector<Eigen::Vector3d> kept, sparse;
+    std::vector<double> kept_intensity;
+    std::vector<float> kept_range;
+    int64_t stamp_ns = 0;
+  };
+
   // `predicted`: the poses over the sweep when the caller predicted them (LiDAR-only).
   void ProcessScan(const Scan& scan, bool still, const std::vector<PoseSample>* predicted = nullptr) {
     const auto t0 = std::chrono::steady_clock::now();
+    PreparedScan s;
+    tbb::parallel_invoke([&] { UpdateMaps(); }, [&] { s = Prepare(scan, still, predicted); });
+    ScanDiagnostics& d = s.d;
+    // With max_registration_points, only this subset is registered and goes
+    // into the map: inserting the rest cost as much as registering them, and
+    // a dense scanner's subset alone maps as densely as a sparser scanner.
+    std::vector<Eigen::Vector3d> subset;
+    const std::vector<Eigen::Vector3d>& registered =
+        EvenSubset(s.sparse, static_cast<size_t>(o_.max_registration_points), &subset);
+    d.registered_points = registered.size();
+    MapNeighbours nearest;
+    if (!still && map_.size() > 0) {
+      const RegistrationResult r = RegisterScan(registered, map_, registration_options_, &x_, &p_, &nearest);
+      d.inliers = r.num_inliers;
+      d.rms_residual_m = r.rms_residual_m;
+      d.degeneracy = r.degeneracy;
+      d.iterations = r.iterations;
+      d.converged = r.converged;
+    }
+    const Eigen::Isometry3d world_from_body = Pose(x_);
+    PendingMapUpdate& u = pending_;
+    u.world.clear();
+    u.world.reserve(registered.size());
+    for (size_t i = 0; i < registered.size(); ++i) {
+      const Eigen::Vector3f p = (world_from_body * registered[i]).cast<float>();
+      if (!VoxelHasMoreCentralNeighbour(p, nearest, i, o_.map_voxel_m)) u.world.push_back(p);
+    }
+    // Votes now: the next scan's preparation reads them.
+    for (size_t i = 0; i < s.kept_label.size(); ++i) label_voxels_.Vote(world_from_body * s.kept[i], s.kept_label[i]);
+    u.pending = true;
+    u.diagnostics_index = result_.diagnostics.size();
+    u.scan_index = d.scan_index;
+    u.stamp_ns = d.stamp_ns;
+    u.world_from_body = world_from_body;
+    u.kept = std::move(s.kept);
+    u.sparse = std::move(s.sparse);
+    u.kept_intensity = std::move(s.kept_intensity);
+    u.kept_range = std::move(s.kept_range);
+
+    if (!result_.trajectory.empty()) {
+      result_.distance_m += (world_from_body.translation() - result_.trajectory.back().world_from_body.translation()).norm();
+    }
+    result_.trajectory.push_back({d.stamp_ns, world_from_body});
+    d.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    result_.diagnostics.push_back(d);
+    if (progress) progress(result_.diagnostics.size());
+  }
+
+  PreparedScan Prepare(const Scan& scan, bool still, const std::vector<PoseSample>* predicted) {
     int64_t end_ns = ScanEndStamp(scan);
     std::vector<PoseSample> samples;
     if (still) {
@@ -357,13 +433,11 @@ class Odometry {
     }
     const std::vector<Eigen::Vector3d> body = DeskewScan(scan, samples, imu_from_lidar_, end_ns);
 
-    ScanDiagnostics d;
+    PreparedScan s;
+    ScanDiagnostics& d = s.d;
     d.scan_index = static_cast<uint32_t>(result_.trajectory.size());
     d.stamp_ns = end_ns;
     d.raw_points = scan.cloud.size();
-    std::vector<Eigen::Vector3d> kept;
-    std::vector<double> kept_intensity;
-    std::vector<float> kept_range;
     const PointField* intensity = scan.cloud.FindField(fields::kIntensity);
     // Semantic feedback: a labelled scan's foliage goes to the output map
     // only; between labelled scans (scan_labels_stride), the foliage is where
@@ -373,18 +447,17 @@ class Odometry {
     const bool transfer = use_labels_ && label == nullptr && !label_voxels_.empty();
     const Eigen::Isometry3d predicted_pose = Pose(x_);
     std::vector<Eigen::Vector3d> not_foliage;
-    std::vector<uint8_t> kept_label;
-    kept.reserve(body.size());
+    s.kept.reserve(body.size());
     for (size_t i = 0; i < body.size(); ++i) {
       const double range = scan.cloud.xyz[i].norm();
       if (!(range >= o_.min_range_m && range <= o_.max_range_m)) continue;
-      kept.push_back(body[i]);
-      kept_range.push_back(static_cast<float>(range));
-      if (intensity != nullptr) kept_intensity.push_back(intensity->values[i]);
+      s.kept.push_back(body[i]);
+      s.kept_range.push_back(static_cast<float>(range));
+      if (intensity != nullptr) s.kept_intensity.push_back(intensity->values[i]);
       bool foliage = false;
       if (label != nullptr) {
         foliage = label->values[i] == static_cast<double>(SemanticClass::kFoliage);
-        if (vote) kept_label.push_back(static_cast<uint8_t>(label->values[i]));
+        if (vote) s.kept_label.push_back(static_cast<uint8_t>(label->values[i]));
       } else if (transfer) {
         foliage = label_voxels_.Foliage(predicted_pose * body[i]);
       } else {
@@ -397,64 +470,38 @@ class Odometry {
       }
     }
     if (transfer) ++result_.scans_labels_transferred;
-    const std::vector<Eigen::Vector3d> sparse =
-        VoxelCentroids(label != nullptr || transfer ? not_foliage : kept, o_.scan_voxel_m);
-    // With max_registration_points, only this subset is registered and goes
-    // into the map: inserting the rest cost as much as registering them, and
-    // a dense scanner's subset alone maps as densely as a sparser scanner.
-    std::vector<Eigen::Vector3d> subset;
-    const std::vector<Eigen::Vector3d>& registered =
-        EvenSubset(sparse, static_cast<size_t>(o_.max_registration_points), &subset);
-    d.registered_points = registered.size();
-    MapNeighbours nearest;
-    if (!still && map_.size() > 0) {
-      const RegistrationResult r = RegisterScan(registered, map_, registration_options_, &x_, &p_, &nearest);
-      d.inliers = r.num_inliers;
-      d.rms_residual_m = r.rms_residual_m;
-      d.degeneracy = r.degeneracy;
-      d.iterations = r.iterations;
-      d.converged = r.converged;
-    }
-    const Eigen::Isometry3d world_from_body = Pose(x_);
-    std::vector<Eigen::Vector3f> world;
-    world.reserve(registered.size());
-    for (size_t i = 0; i < registered.size(); ++i) {
-      const Eigen::Vector3f p = (world_from_body * registered[i]).cast<float>();
-      if (!VoxelHasMoreCentralNeighbour(p, nearest, i, o_.map_voxel_m)) world.push_back(p);
-    }
-    // The registration map and the output map are independent: each is filled
-    // on its own thread (the same maps as one after the other).
+    s.sparse = VoxelCentroids(label != nullptr || transfer ? not_foliage : s.kept, o_.scan_voxel_m);
+    return s;
+  }
+
+  // Makes the pending map update: the registration map and the output map
+  // are independent and each is filled on its own thread; the keyframe cloud
+  // takes the scan too.
+  void UpdateMaps() {
+    PendingMapUpdate& u = pending_;
+    if (!u.pending) return;
+    u.pending = false;
     tbb::parallel_invoke(
         [&] {
           std::function<bool(const Eigen::Vector3f&)> admit;
           if (map_budget_.enabled()) admit = [this](const Eigen::Vector3f& p) { return map_budget_.Admit(p); };
-          map_.InsertDownsampled(world, std::vector<uint32_t>(world.size(), d.scan_index), o_.map_voxel_m, admit);
-          TrimMap();
+          map_.InsertDownsampled(u.world, std::vector<uint32_t>(u.world.size(), u.scan_index), o_.map_voxel_m, admit);
+          TrimMap(u.world_from_body.translation());
+          result_.diagnostics[u.diagnostics_index].map_points = map_.size();
         },
         [&] {
-          for (auto& p : kept) p = world_from_body * p;
-          output_map_.Add(kept, kept_intensity, d.scan_index, o_.output_keep == "nearest" ? &kept_range : nullptr);
-          for (size_t i = 0; i < kept_label.size(); ++i) label_voxels_.Vote(kept[i], kept_label[i]);
+          for (auto& p : u.kept) p = u.world_from_body * p;
+          output_map_.Add(u.kept, u.kept_intensity, u.scan_index, o_.output_keep == "nearest" ? &u.kept_range : nullptr);
+          AddKeyframe(u.scan_index, u.stamp_ns, u.world_from_body);
+          const Eigen::Isometry3d keyframe_from_body = keyframe_from_world_ * u.world_from_body;
+          for (const auto& p : u.sparse) keyframe_points_.push_back(keyframe_from_body * p);
         });
-
-    if (!result_.trajectory.empty()) {
-      result_.distance_m += (world_from_body.translation() - result_.trajectory.back().world_from_body.translation()).norm();
-    }
-    result_.trajectory.push_back({end_ns, world_from_body});
-    AddKeyframe(d.scan_index, end_ns, world_from_body);
-    const Eigen::Isometry3d keyframe_from_body = keyframe_from_world_ * world_from_body;
-    for (const auto& p : sparse) keyframe_points_.push_back(keyframe_from_body * p);
-    d.map_points = map_.size();
-    d.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    result_.diagnostics.push_back(d);
-    if (progress) progress(result_.diagnostics.size());
   }
 
   // Keeps the registration map to a square of map_radius_m around the platform
   // (checked when it has moved a quarter of that since the last trim).
-  void TrimMap() {
+  void TrimMap(const Eigen::Vector3d& p) {
     if (o_.map_radius_m <= 0) return;
-    const Eigen::Vector3d p = x_.position_m;
     if (trimmed_once_ && (p - last_trim_).head<2>().norm() < 0.25 * o_.map_radius_m) return;
     trimmed_once_ = true;
     last_trim_ = p;
@@ -572,6 +619,7 @@ class Odometry {
   std::vector<Eigen::Vector3d> keyframe_points_;  // the open keyframe's, in its frame
   Eigen::Isometry3d keyframe_from_world_ = Eigen::Isometry3d::Identity();
   config::OdometryOptions registration_options_;
+  PendingMapUpdate pending_;
   OdometryResult result_;
 };
 
