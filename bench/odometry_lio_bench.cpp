@@ -215,7 +215,9 @@ void BM_OdometryPaperBirch(benchmark::State& state) {
       labels = io::OpenSurvey(options.scan_labels, pipeline::ScanLabelLogInput(input));
       labeller = odometry::LabelsFromLog(*labels);
     }
-    result = odometry::RunOdometry(*reader, options, imu_from_lidar, {}, labeller);
+    // As the stage does: the keyframe clouds spilled to a file (unnamed, in the system's temporary folder).
+    result = odometry::RunOdometry(*reader, options, imu_from_lidar, {}, labeller,
+                                   std::filesystem::temp_directory_path().string());
     wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   std::vector<double> ms;

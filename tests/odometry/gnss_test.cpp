@@ -201,8 +201,8 @@ TEST(OptimiseKeyframes, FixesInTheGraphPullADriftingOdometryBack) {
                                  Pose(Eigen::Vector3d::Zero(), 0.05 * kDeg * step.translation().norm());
   }
   const Keyframes k = EveryTenth(drifted);
-  std::vector<KeyframeCloud> clouds;
-  for (size_t i = 0; i < k.poses.size(); ++i) clouds.push_back({k.stamps[i], k.poses[i], {}});
+  KeyframeClouds clouds;
+  for (size_t i = 0; i < k.poses.size(); ++i) clouds.Add(k.stamps[i], k.poses[i], {});
   const Eigen::Isometry3d enu_from_map = Pose(Eigen::Vector3d(5, 5, 0), 30 * kDeg);
   const auto fixes = Fixes(truth, enu_from_map, 0.3, false);
   config::OdometryOptions o = Options();

@@ -7,12 +7,12 @@
 
 namespace forestinv::odometry {
 
-BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o,
+BackEndResult OptimiseKeyframes(const KeyframeClouds& keyframes, const config::OdometryOptions& o,
                                 bool gravity, std::vector<Eigen::Isometry3d>* keyframe_poses,
                                 const std::vector<GnssObservation>* gnss) {
   BackEndResult result;
   keyframe_poses->clear();
-  for (const auto& k : keyframes) keyframe_poses->push_back(k.world_from_body);
+  for (size_t k = 0; k < keyframes.size(); ++k) keyframe_poses->push_back(keyframes.world_from_body(k));
   const bool use_gnss = gnss != nullptr && o.gnss && !gnss->empty();
   PoseGraphGnss graph_gnss;
   if (use_gnss && o.gnss_in_graph) {
@@ -33,7 +33,7 @@ BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, con
     PoseGraphEdge e;
     e.from = k - 1;
     e.to = k;
-    e.from_T_to = keyframes[k - 1].world_from_body.inverse() * keyframes[k].world_from_body;
+    e.from_T_to = keyframes.world_from_body(k - 1).inverse() * keyframes.world_from_body(k);
     // Odometry error accumulates like a random walk along the path: variance
     // proportional to the distance between the keyframes (with a floor, so a
     // keyframe taken for a turn on the spot is not a rigid link).

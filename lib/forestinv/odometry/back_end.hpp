@@ -41,7 +41,7 @@ struct BackEndResult {
 // odometry.gnss), the final keyframes are aligned to them: the georeference.
 // gravity: add the roll/pitch factors (not LiDAR-only, where the frame is not
 // levelled); it also makes the GNSS alignment yaw-only.
-BackEndResult OptimiseKeyframes(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& options,
+BackEndResult OptimiseKeyframes(const KeyframeClouds& keyframes, const config::OdometryOptions& options,
                                 bool gravity, std::vector<Eigen::Isometry3d>* keyframe_poses,
                                 const std::vector<GnssObservation>* gnss = nullptr);
 

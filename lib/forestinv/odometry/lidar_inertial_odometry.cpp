@@ -137,13 +137,14 @@ double MapTileSize(double map_voxel_m) { return map_voxel_m * std::max(1.0, std:
 class Odometry {
  public:
   Odometry(const config::OdometryOptions& options, const Eigen::Isometry3d& imu_from_lidar, bool lidar_only,
-           bool use_labels)
+           bool use_labels, const std::string& spill_dir)
       : o_(options), imu_from_lidar_(imu_from_lidar), lidar_only_(lidar_only), use_labels_(use_labels),
         noise_(ImuNoise::FromOptions(options)),
         init_(options),
         map_(MapTileSize(options.map_voxel_m)),
         map_budget_(options.map_cube_m, static_cast<uint32_t>(options.map_cube_points)),
         output_map_(options.output_voxel_m),
+        keyframe_clouds_(spill_dir),
         registration_options_(options) {
     result_.lidar_only = lidar_only;
     // Without the IMU the prediction can be several centimetres off (a bump):
@@ -534,11 +535,9 @@ class Odometry {
   // closure registers.
   void CloseKeyframeCloud() {
     if (keyframe_clouds_.size() == result_.keyframes.size()) return;  // none open
-    KeyframeCloud cloud;
-    cloud.stamp_ns = result_.keyframes.back().stamp_ns;
-    cloud.world_from_body = result_.keyframes.back().world_from_body;
-    for (const auto& p : VoxelCentroids(keyframe_points_, o_.loop_voxel_m)) cloud.points_body.push_back(p.cast<float>());
-    keyframe_clouds_.push_back(std::move(cloud));
+    std::vector<Eigen::Vector3f> cloud;
+    for (const auto& p : VoxelCentroids(keyframe_points_, o_.loop_voxel_m)) cloud.push_back(p.cast<float>());
+    keyframe_clouds_.Add(result_.keyframes.back().stamp_ns, result_.keyframes.back().world_from_body, cloud);
     keyframe_points_.clear();
   }
 
@@ -564,9 +563,9 @@ class Odometry {
     if (keyframe_clouds_.empty()) return;
     std::vector<int64_t> stamps;
     std::vector<Eigen::Isometry3d> odometry;
-    for (const auto& k : keyframe_clouds_) {
-      stamps.push_back(k.stamp_ns);
-      odometry.push_back(k.world_from_body);
+    for (size_t k = 0; k < keyframe_clouds_.size(); ++k) {
+      stamps.push_back(keyframe_clouds_.stamp_ns(k));
+      odometry.push_back(keyframe_clouds_.world_from_body(k));
     }
     if (o_.gnss && !gnss_fixes_.empty()) {
       result_.gnss = MakeGnssObservations(gnss_fixes_, result_.front_end_trajectory, stamps, odometry, o_);
@@ -615,7 +614,7 @@ class Odometry {
   bool trimmed_once_ = false;
   Eigen::Vector3d last_trim_ = Eigen::Vector3d::Zero();
   std::vector<ImuSample> imu_log_;  // every IMU sample, for the time offset check
-  std::vector<KeyframeCloud> keyframe_clouds_;
+  KeyframeClouds keyframe_clouds_;
   std::vector<Eigen::Vector3d> keyframe_points_;  // the open keyframe's, in its frame
   Eigen::Isometry3d keyframe_from_world_ = Eigen::Isometry3d::Identity();
   config::OdometryOptions registration_options_;
@@ -744,11 +743,11 @@ ScanLabeller LabelsFromLog(io::SurveyReader& labels) {
 
 OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptions& options,
                            const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress,
-                           const ScanLabeller& labeller) {
+                           const ScanLabeller& labeller, const std::string& spill_dir) {
   std::string why;
   if (!options.Check(&why)) throw Error("odometry." + why);
   const bool lidar_only = reader.Summary().imu_topic.empty();
-  Odometry odometry(options, imu_from_lidar, lidar_only, static_cast<bool>(labeller));
+  Odometry odometry(options, imu_from_lidar, lidar_only, static_cast<bool>(labeller), spill_dir);
   odometry.progress = progress;
   size_t labelled = 0, unlabelled = 0;
   bool any_imu = false;

@@ -114,8 +114,11 @@ using ScanLabeller = std::function<void(Scan* scan)>;
 ScanLabeller LabelsFromLog(io::SurveyReader& labels);
 
 // `labeller`, when given, is called on every scan before it is used.
+// `spill_dir`, when given, takes the keyframes' clouds for loop closure out
+// of memory (KeyframeClouds): the stage's memory then stops growing with the
+// survey's length once its ground is mapped.
 OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptions& options,
                            const Eigen::Isometry3d& imu_from_lidar, const OdometryProgress& progress = {},
-                           const ScanLabeller& labeller = {});
+                           const ScanLabeller& labeller = {}, const std::string& spill_dir = {});
 
 }  // namespace forestinv::odometry

@@ -15,13 +15,13 @@ namespace {
 
 // Keyframes first..last placed in keyframe `frame`'s body frame with the
 // odometry poses, voxelised.
-std::vector<Eigen::Vector3f> Submap(const std::vector<KeyframeCloud>& keyframes, size_t frame, size_t first,
+std::vector<Eigen::Vector3f> Submap(const KeyframeClouds& keyframes, size_t frame, size_t first,
                                     size_t last, double voxel_m) {
   std::vector<Eigen::Vector3d> points;
-  const Eigen::Isometry3d frame_from_world = keyframes[frame].world_from_body.inverse();
+  const Eigen::Isometry3d frame_from_world = keyframes.world_from_body(frame).inverse();
   for (size_t k = first; k <= last; ++k) {
-    const Eigen::Isometry3d frame_from_k = frame_from_world * keyframes[k].world_from_body;
-    for (const auto& p : keyframes[k].points_body) points.push_back(frame_from_k * p.cast<double>());
+    const Eigen::Isometry3d frame_from_k = frame_from_world * keyframes.world_from_body(k);
+    for (const auto& p : keyframes.Points(k)) points.push_back(frame_from_k * p.cast<double>());
   }
   const std::vector<Eigen::Vector3d> centroids = VoxelCentroids(points, voxel_m);
   std::vector<Eigen::Vector3f> out(centroids.size());
@@ -37,18 +37,18 @@ struct TargetRange {
   bool operator==(const TargetRange& o) const { return frame == o.frame && first == o.first && last == o.last; }
 };
 
-TargetRange TargetOf(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o,
+TargetRange TargetOf(const KeyframeClouds& keyframes, const config::OdometryOptions& o,
                      const LoopClosure& loop) {
   const size_t n = keyframes.size();
   const size_t i = loop.later, j = loop.earlier;
   const int64_t gap_ns = static_cast<int64_t>(o.loop_min_time_gap_s * 1e9);
   const size_t wt = static_cast<size_t>(o.loop_target_keyframes);
   size_t last = std::min(n - 1, j + wt);
-  while (last > j && keyframes[i].stamp_ns - keyframes[last].stamp_ns < gap_ns / 2) --last;
+  while (last > j && keyframes.stamp_ns(i) - keyframes.stamp_ns(last) < gap_ns / 2) --last;
   return {j, j >= wt ? j - wt : 0, last};
 }
 
-void Verify(const std::vector<KeyframeCloud>& keyframes, const config::OdometryOptions& o, const IkdTree& target,
+void Verify(const KeyframeClouds& keyframes, const config::OdometryOptions& o, const IkdTree& target,
             LoopClosure* loop) {
   const size_t n = keyframes.size();
   const size_t i = loop->later, j = loop->earlier;
@@ -64,7 +64,7 @@ void Verify(const std::vector<KeyframeCloud>& keyframes, const config::OdometryO
   icp.plane_max_thickness_m = o.plane_max_thickness_m;
   icp.inlier_distance_m = o.loop_inlier_distance_m;
   icp.max_residual_m = std::max(o.loop_inlier_distance_m, 0.5 * o.loop_max_correction_m);
-  const Eigen::Isometry3d guess = keyframes[j].world_from_body.inverse() * keyframes[i].world_from_body;
+  const Eigen::Isometry3d guess = keyframes.world_from_body(j).inverse() * keyframes.world_from_body(i);
   loop->registration = RegisterPointToPlane(source, target, guess, icp);
   loop->earlier_from_later = loop->registration.target_from_source;
   loop->correction_m = (guess.inverse() * loop->earlier_from_later).translation().norm();
@@ -85,20 +85,20 @@ void Verify(const std::vector<KeyframeCloud>& keyframes, const config::OdometryO
 
 }  // namespace
 
-std::vector<LoopClosure> FindLoopClosures(const std::vector<KeyframeCloud>& keyframes,
+std::vector<LoopClosure> FindLoopClosures(const KeyframeClouds& keyframes,
                                           const config::OdometryOptions& o) {
   std::vector<LoopClosure> loops;
   const int64_t gap_ns = static_cast<int64_t>(o.loop_min_time_gap_s * 1e9);
   double path_since_candidate = 0;  // along the keyframes since the last candidate (m)
   for (size_t i = 0; i < keyframes.size(); ++i) {
-    const Eigen::Vector3d p = keyframes[i].world_from_body.translation();
-    if (i > 0) path_since_candidate += (p - keyframes[i - 1].world_from_body.translation()).norm();
+    const Eigen::Vector3d p = keyframes.world_from_body(i).translation();
+    if (i > 0) path_since_candidate += (p - keyframes.world_from_body(i - 1).translation()).norm();
     if (!loops.empty() && path_since_candidate < o.loop_candidate_spacing_m) continue;
     double best = o.loop_search_radius_m;
     size_t best_j = i;
     for (size_t j = 0; j < i; ++j) {
-      if (keyframes[i].stamp_ns - keyframes[j].stamp_ns < gap_ns) break;  // stamps increase with j
-      const double d = (keyframes[j].world_from_body.translation() - p).norm();
+      if (keyframes.stamp_ns(i) - keyframes.stamp_ns(j) < gap_ns) break;  // stamps increase with j
+      const double d = (keyframes.world_from_body(j).translation() - p).norm();
       if (d <= best) {  // ties go to the later keyframe: the one with less drift in between
         best = d;
         best_j = j;

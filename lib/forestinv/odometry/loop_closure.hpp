@@ -15,15 +15,10 @@
 #include <vector>
 
 #include "forestinv/config/odometry_options.hpp"
+#include "forestinv/odometry/keyframe_clouds.hpp"
 #include "forestinv/odometry/point_to_plane_icp.hpp"
 
 namespace forestinv::odometry {
-
-struct KeyframeCloud {
-  int64_t stamp_ns = 0;
-  Eigen::Isometry3d world_from_body = Eigen::Isometry3d::Identity();  // odometry estimate
-  std::vector<Eigen::Vector3f> points_body;  // the keyframe's scans in its body frame, voxelised
-};
 
 struct LoopClosure {
   size_t earlier = 0, later = 0;  // keyframe indices
@@ -38,7 +33,7 @@ struct LoopClosure {
 
 // Every candidate, verified (accepted or not), in keyframe order. Candidates
 // are registered in parallel; each result depends only on its inputs.
-std::vector<LoopClosure> FindLoopClosures(const std::vector<KeyframeCloud>& keyframes,
+std::vector<LoopClosure> FindLoopClosures(const KeyframeClouds& keyframes,
                                           const config::OdometryOptions& options);
 
 }  // namespace forestinv::odometry

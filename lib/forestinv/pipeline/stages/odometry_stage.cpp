@@ -176,7 +176,7 @@ class OdometryStage : public Stage {
     Progress progress("odometry", expected_scans, "scans");
     const odometry::OdometryResult r =
         odometry::RunOdometry(*reader, options, IsometryFromXyzQxyzw(context.config->input.imu_from_lidar_xyz_qxyzw),
-                              [&](size_t /*done*/) { progress.Advance(); }, labeller);
+                              [&](size_t /*done*/) { progress.Advance(); }, labeller, context.out_dir);
     progress.Finish();
     const auto write_start = std::chrono::steady_clock::now();
 
