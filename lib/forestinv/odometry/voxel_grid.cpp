@@ -112,9 +112,11 @@ void VoxelMap::Grow() {
 void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
                    uint32_t scan_index, const std::vector<float>* ranges) {
   const size_t n = points_world.size();
-  // Room for every point first (at most half full: short probe runs), so the
-  // slots stay put while the loop below looks ahead into them.
-  while (2 * (used_ + n) > slots_.size()) Grow();
+  // Room for every point first, so the slots stay put while the loop below
+  // looks ahead into them. At most three quarters full: a hit's probe run
+  // stays within its first cache line or two (8 slots a line), and the table
+  // is half the size of a half-full one for up to 1.5x as many voxels.
+  while (4 * (used_ + n) > 3 * slots_.size()) Grow();
   std::vector<uint64_t> keys(n);
   for (size_t i = 0; i < n; ++i) keys[i] = VoxelKey(points_world[i], voxel_m_);
   // The map is far larger than the cache: the slots of the points a little
