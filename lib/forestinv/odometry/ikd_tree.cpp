@@ -397,7 +397,18 @@ size_t IkdTree::InsertDownsampled(const std::vector<Eigen::Vector3f>& points, co
   if ((!cubes_valid_ || cube_m_ != voxel) && !(cubes_failed_ && cube_m_ == voxel)) IndexCubes(voxel);
   size_t inserted = 0;
   std::vector<IkdNeighbour> in_voxel;
+  // The cube table is far larger than the cache: the home slots of the
+  // points a little ahead are fetched while this one is placed.
+  constexpr size_t kAhead = 8;
+  const auto prefetch = [&](size_t i) {
+    uint64_t key = 0;
+    if (i < points.size() && cubes_valid_ && !cubes_.empty() && CubeKey(points[i], voxel, &key)) {
+      __builtin_prefetch(&cubes_[CubeHome(key)]);
+    }
+  };
+  for (size_t i = 0; i < kAhead; ++i) prefetch(i);
   for (size_t i = 0; i < points.size(); ++i) {
+    prefetch(i + kAhead);
     const Eigen::Vector3f& p = points[i];
     if (!p.allFinite()) throw Error("ikd-tree: cannot insert a point that is not finite");
     const Eigen::Vector3f lo = (p / voxel).array().floor().matrix() * voxel;
