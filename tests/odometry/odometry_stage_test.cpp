@@ -74,6 +74,19 @@ TEST(OdometryStage, WritesItsOutputsFromASurveyLog) {
   for (const char* key : {"distance_m", "ms_per_scan_median", "ms_per_scan_p95", "keyframes", "map_points"}) {
     EXPECT_TRUE(result.metrics.contains(key)) << key;
   }
+  // The keyframe clouds went to an unnamed spill file in the stage's folder:
+  // nothing is left there but the outputs.
+  EXPECT_TRUE(result.metrics["keyframe_clouds_spilled"].get<bool>());
+  EXPECT_GT(result.metrics["keyframe_clouds_mb"].get<double>(), 0.0);
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(context.out_dir)) {
+    ++files;
+    const std::string name = entry.path().filename().string();
+    bool output = false;
+    for (const auto& o : stage->Outputs()) output = output || std::filesystem::path(o).filename().string() == name;
+    EXPECT_TRUE(output) << "left in the stage folder: " << name;
+  }
+  EXPECT_EQ(files, stage->Outputs().size());
 
   // 8 s at 0.5 m/s is too little path to find the heading from 5 Hz fixes:
   // the georeference says so, and so does a warning.

@@ -560,6 +560,8 @@ class Odometry {
   }
 
   void RunBackEnd() {
+    result_.keyframe_cloud_bytes = keyframe_clouds_.stored_bytes();
+    result_.keyframe_clouds_spilled = keyframe_clouds_.spilled();
     if (keyframe_clouds_.empty()) return;
     std::vector<int64_t> stamps;
     std::vector<Eigen::Isometry3d> odometry;

@@ -75,6 +75,10 @@ struct OdometryResult {
   std::vector<LoopClosure> loops;
   size_t loops_closed = 0;
   double max_loop_correction_m = 0;
+  // The keyframes' clouds as stored for loop closure (KeyframeClouds): bytes,
+  // and whether in the spill file (RunOdometry's spill_dir) or in memory.
+  size_t keyframe_cloud_bytes = 0;
+  bool keyframe_clouds_spilled = false;
 
   // GNSS: the log's fixes as observations (empty without a GNSS topic or with
   // odometry.gnss off), whether they were in the pose graph, and the

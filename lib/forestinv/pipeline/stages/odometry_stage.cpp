@@ -225,6 +225,8 @@ class OdometryStage : public Stage {
                       {"loop_candidates", r.loops.size()},
                       {"loops_closed", r.loops_closed},
                       {"max_loop_correction_m", r.max_loop_correction_m},
+                      {"keyframe_clouds_mb", static_cast<double>(r.keyframe_cloud_bytes) / (1 << 20)},
+                      {"keyframe_clouds_spilled", r.keyframe_clouds_spilled},
                       {"longest_imu_gap_s", r.longest_imu_gap_s},
                       {"front_end_s", r.front_end_s},
                       {"time_offset_check_s", r.time_offset_check_s},
