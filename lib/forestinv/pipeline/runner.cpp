@@ -1,5 +1,7 @@
 #include "forestinv/pipeline/runner.hpp"
 
+#include <malloc.h>
+
 #include <tbb/global_control.h>
 
 #include <chrono>
@@ -237,6 +239,10 @@ void RunState::RunOne(const Stage& stage, const std::string& log_path) {
     spdlog::debug("{}: failed: {}", name, e.what());
     throw Error(name + ": " + e.what() + unrecorded);
   }
+  // What the stage freed goes back to the system before the next stage runs:
+  // malloc keeps freed heap (and each worker thread's arena) for reuse, and
+  // the odometry's maps left ~0.2 GB of it under the next stage's own peak.
+  ::malloc_trim(0);
   const StageRecord& done = manifest_.stages[name];
   for (const auto& w : result.warnings) spdlog::warn("{}: {}", name, w);
   spdlog::info("{}: done in {:.2f} s", name, done.duration_s);
