@@ -50,7 +50,9 @@ struct OdometryOptions {
   // Inserting every centroid but registering 4000 kept the 3-min ATE (0.77)
   // but not its DBH (0.42 cm) and cost 9.9 ms per scan. With the tiled
   // registration map (2026-12-25): all 17.5 ms, 4000 8.7 ms (ATE as above);
-  // with its buckets (same day): all 13.3 ms, 4000 6.8 ms.
+  // with its buckets (same day): all 13.3 ms, 4000 6.8 ms; with the map
+  // updates beside the next scan's preparation (same day): all 12.2-12.6 ms,
+  // 4000 6.4 ms.
   int max_registration_points = 0;
   // Semantic feedback: per-scan labels, from a log (one PointCloud2 topic
   // with a `label` field of our classes, a message per scan with its stamp and

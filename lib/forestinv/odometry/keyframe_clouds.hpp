@@ -2,9 +2,9 @@
 // The keyframes of a front-end run and their clouds (the scans since each
 // keyframe in its body frame, voxelised: what loop closure registers). The
 // clouds are the one part of the odometry that grows with the length of a
-// survey rather than with the ground it covers (~0.7 MB per keyframe on a
-// MID360, a keyframe every metre), so they are kept compact and, given a
-// folder, out of memory:
+// survey rather than with the ground it covers (~65k points per keyframe on
+// a MID360, 0.8 MB as floats, a keyframe every metre), so they are kept
+// compact and, given a folder, out of memory:
 // - each coordinate is stored in 16 bits, in steps of the cloud's largest
 //   coordinate / 32767 (0.9 mm at most for points within 30 m, 1.8 mm within
 //   60 m; the loop clouds are 5 cm voxels);
