@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include "forestinv/core/error.hpp"
@@ -394,11 +395,18 @@ class Odometry {
     }
     const Eigen::Isometry3d world_from_body = Pose(x_);
     PendingMapUpdate& u = pending_;
+    // The points placed and checked on both threads, then kept in order.
+    std::vector<Eigen::Vector3f> placed(registered.size());
+    std::vector<uint8_t> offer(registered.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, registered.size(), 2048), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i != r.end(); ++i) {
+        placed[i] = (world_from_body * registered[i]).cast<float>();
+        offer[i] = !VoxelHasMoreCentralNeighbour(placed[i], nearest, i, o_.map_voxel_m);
+      }
+    });
     u.world.clear();
-    u.world.reserve(registered.size());
     for (size_t i = 0; i < registered.size(); ++i) {
-      const Eigen::Vector3f p = (world_from_body * registered[i]).cast<float>();
-      if (!VoxelHasMoreCentralNeighbour(p, nearest, i, o_.map_voxel_m)) u.world.push_back(p);
+      if (offer[i]) u.world.push_back(placed[i]);
     }
     // Votes now: the next scan's preparation reads them.
     for (size_t i = 0; i < s.kept_label.size(); ++i) label_voxels_.Vote(world_from_body * s.kept[i], s.kept_label[i]);

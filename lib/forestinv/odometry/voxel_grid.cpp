@@ -56,11 +56,35 @@ void RadixSortByKey(std::vector<std::pair<uint64_t, uint32_t>>* keyed) {
   if (from != keyed) keyed->swap(buffer);
 }
 
+// Bits needed for values 0..v.
+int BitsFor(uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); }
+
+// Repacks VoxelKeys with each axis relative to its smallest value and as few
+// bits as its span needs: the same order and the same equal keys, in fewer
+// bytes (a scan's ~30 bits instead of 63), so the radix sort makes fewer passes.
+void CompactKeys(std::vector<std::pair<uint64_t, uint32_t>>* keyed) {
+  constexpr uint64_t kMask = (uint64_t{1} << 21) - 1;
+  uint64_t lo[3] = {kMask, kMask, kMask}, hi[3] = {0, 0, 0};
+  for (const auto& k : *keyed) {
+    for (int a = 0; a < 3; ++a) {
+      const uint64_t v = (k.first >> (21 * (2 - a))) & kMask;
+      lo[a] = std::min(lo[a], v);
+      hi[a] = std::max(hi[a], v);
+    }
+  }
+  const int bits_y = BitsFor(hi[1] - lo[1]), bits_z = BitsFor(hi[2] - lo[2]);
+  for (auto& k : *keyed) {
+    const uint64_t x = (k.first >> 42) - lo[0], y = ((k.first >> 21) & kMask) - lo[1], z = (k.first & kMask) - lo[2];
+    k.first = (x << (bits_y + bits_z)) | (y << bits_z) | z;
+  }
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& points, double voxel_m) {
   std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
   for (size_t i = 0; i < points.size(); ++i) keyed[i] = {VoxelKey(points[i], voxel_m), static_cast<uint32_t>(i)};
+  CompactKeys(&keyed);
   RadixSortByKey(&keyed);
   std::vector<Eigen::Vector3d> out;
   for (size_t i = 0; i < keyed.size();) {
