@@ -41,6 +41,34 @@ TEST(VoxelCentroids, MatchBruteForceGrouping) {
   for (size_t i = 0; i < again.size(); ++i) EXPECT_LT((again[i] - centroids[i]).norm(), 1e-12);
 }
 
+// Centroids come in voxel order (x, then y, then z) whatever the points'
+// span: one voxel, a flat layer (no z span), metres around the origin, and
+// ±100 km (about 19 bits an axis at 0.5 m).
+TEST(VoxelCentroids, ComeInVoxelOrderOverAnySpan) {
+  std::mt19937 rng(2);
+  const double voxel = 0.5;
+  for (const double reach : {0.1, 3.0, 1e5}) {
+    for (const bool flat : {false, true}) {
+      std::uniform_real_distribution<double> u(-reach, reach);
+      std::vector<Eigen::Vector3d> points(3000);
+      for (auto& p : points) p = Eigen::Vector3d(u(rng), u(rng), flat ? 0.2 : u(rng));
+      std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> groups;
+      for (const auto& p : points) {
+        auto& g = groups[{int(std::floor(p.x() / voxel)), int(std::floor(p.y() / voxel)), int(std::floor(p.z() / voxel))}];
+        if (g.second == 0) g.first.setZero();
+        g.first += p;
+        ++g.second;
+      }
+      const auto centroids = VoxelCentroids(points, voxel);
+      ASSERT_EQ(centroids.size(), groups.size()) << reach << " " << flat;
+      size_t i = 0;
+      for (const auto& [key, g] : groups) {
+        EXPECT_LT((centroids[i++] - g.first / g.second).norm(), 1e-9) << reach << " " << flat;
+      }
+    }
+  }
+}
+
 TEST(VoxelMap, KeepsTheFirstPointPerVoxelWithItsFields) {
   VoxelMap map(0.1);
   map.Add({Eigen::Vector3d(0.01, 0.01, 0.01), Eigen::Vector3d(0.5, 0, 0)}, {10, 20}, 0);
