@@ -3,12 +3,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <deque>
-#include <exception>
 #include <memory>
-#include <mutex>
-#include <thread>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -17,6 +13,7 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/core/semantic_class.hpp"
+#include "forestinv/io/message_prefetch.hpp"
 #include "forestinv/io/tum.hpp"
 #include "forestinv/odometry/back_end.hpp"
 #include "forestinv/odometry/cube_budget.hpp"
@@ -632,75 +629,6 @@ class Odometry {
   OdometryResult result_;
 };
 
-// Reads a SurveyReader on a thread of its own into a bounded queue (at most
-// kScansAhead scans and kMessagesAhead messages ahead). Next() hands the
-// messages out in the reader's order; an error the reader threw is rethrown
-// by Next() in its place. The destructor stops and joins the thread.
-class MessagePrefetch {
- public:
-  explicit MessagePrefetch(io::SurveyReader& reader) : reader_(reader), thread_([this] { Run(); }) {}
-  ~MessagePrefetch() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    changed_.notify_all();
-    thread_.join();
-  }
-  MessagePrefetch(const MessagePrefetch&) = delete;
-  MessagePrefetch& operator=(const MessagePrefetch&) = delete;
-
-  bool Next(io::LogMessage* message) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [this] { return !queue_.empty() || done_; });
-    if (queue_.empty()) {
-      if (error_) std::rethrow_exception(error_);
-      return false;
-    }
-    *message = std::move(queue_.front());
-    queue_.pop_front();
-    if (message->kind == io::LogMessage::Kind::kScan) --scans_;
-    lock.unlock();
-    changed_.notify_all();
-    return true;
-  }
-
- private:
-  static constexpr size_t kScansAhead = 3, kMessagesAhead = 4096;
-
-  void Run() {
-    try {
-      io::LogMessage message;
-      while (reader_.Next(&message)) {
-        std::unique_lock<std::mutex> lock(mutex_);
-        changed_.wait(lock, [this] { return stop_ || (scans_ < kScansAhead && queue_.size() < kMessagesAhead); });
-        if (stop_) return;
-        if (message.kind == io::LogMessage::Kind::kScan) ++scans_;
-        queue_.push_back(std::move(message));
-        message = io::LogMessage();
-        lock.unlock();
-        changed_.notify_all();
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      error_ = std::current_exception();
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    changed_.notify_all();
-  }
-
-  io::SurveyReader& reader_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::deque<io::LogMessage> queue_;
-  size_t scans_ = 0;
-  bool stop_ = false, done_ = false;
-  std::exception_ptr error_;
-  std::thread thread_;  // last: started once everything above is constructed
-};
 
 }  // namespace
 
@@ -766,7 +694,7 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
     // The log is read and decoded on a thread of its own, a few scans ahead:
     // the messages come in the same order, so the result is the same, but
     // decompressing and decoding the next scans overlaps registering this one.
-    MessagePrefetch prefetch(reader);
+    io::MessagePrefetch prefetch(reader);
     io::LogMessage message;
     while (prefetch.Next(&message)) {
       any_imu = any_imu || message.kind == io::LogMessage::Kind::kImu;
