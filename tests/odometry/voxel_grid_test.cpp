@@ -13,12 +13,9 @@
 namespace forestinv::odometry {
 namespace {
 
-TEST(VoxelCentroids, MatchBruteForceGrouping) {
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(-3, 3);
-  std::vector<Eigen::Vector3d> points(5000);
-  for (auto& p : points) p = Eigen::Vector3d(u(rng), u(rng), u(rng));
-  const double voxel = 0.5;
+// Each voxel's (sum, count) of points, in voxel order (x, then y, then z).
+std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> BruteForceGroups(
+    const std::vector<Eigen::Vector3d>& points, double voxel) {
   std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> groups;
   for (const auto& p : points) {
     auto& g = groups[{int(std::floor(p.x() / voxel)), int(std::floor(p.y() / voxel)), int(std::floor(p.z() / voxel))}];
@@ -26,6 +23,16 @@ TEST(VoxelCentroids, MatchBruteForceGrouping) {
     g.first += p;
     ++g.second;
   }
+  return groups;
+}
+
+TEST(VoxelCentroids, MatchBruteForceGrouping) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-3, 3);
+  std::vector<Eigen::Vector3d> points(5000);
+  for (auto& p : points) p = Eigen::Vector3d(u(rng), u(rng), u(rng));
+  const double voxel = 0.5;
+  auto groups = BruteForceGroups(points, voxel);
   const auto centroids = VoxelCentroids(points, voxel);
   ASSERT_EQ(centroids.size(), groups.size());
   for (const auto& c : centroids) {
@@ -52,13 +59,7 @@ TEST(VoxelCentroids, ComeInVoxelOrderOverAnySpan) {
       std::uniform_real_distribution<double> u(-reach, reach);
       std::vector<Eigen::Vector3d> points(3000);
       for (auto& p : points) p = Eigen::Vector3d(u(rng), u(rng), flat ? 0.2 : u(rng));
-      std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> groups;
-      for (const auto& p : points) {
-        auto& g = groups[{int(std::floor(p.x() / voxel)), int(std::floor(p.y() / voxel)), int(std::floor(p.z() / voxel))}];
-        if (g.second == 0) g.first.setZero();
-        g.first += p;
-        ++g.second;
-      }
+      const auto groups = BruteForceGroups(points, voxel);
       const auto centroids = VoxelCentroids(points, voxel);
       ASSERT_EQ(centroids.size(), groups.size()) << reach << " " << flat;
       size_t i = 0;

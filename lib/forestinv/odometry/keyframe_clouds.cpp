@@ -19,6 +19,20 @@ constexpr float kUnits = 32767.0f;  // stored units of the largest coordinate
 
 std::string Reason() { return errno != 0 ? std::strerror(errno) : "I/O error"; }
 
+// All `bytes` at `offset` through pread or pwrite (`io`), however many calls
+// it takes; false on an error or an early end (errno says which, 0 for the end).
+template <class Io>
+bool Transfer(Io io, int fd, char* data, size_t bytes, uint64_t offset) {
+  for (size_t done = 0; done < bytes;) {
+    errno = 0;
+    const ssize_t n = io(fd, data + done, bytes - done, static_cast<off_t>(offset + done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<size_t>(n);
+  }
+  return true;
+}
+
 }  // namespace
 
 KeyframeClouds::KeyframeClouds(const std::string& spill_dir) : spill_dir_(spill_dir) {
@@ -77,15 +91,9 @@ void KeyframeClouds::Add(int64_t stamp_ns, const Eigen::Isometry3d& world_from_b
     memory_.push_back(std::move(units));
   } else {
     f.offset = stored_bytes_;
-    const char* data = reinterpret_cast<const char*>(units.data());
-    for (size_t done = 0; done < bytes;) {
-      errno = 0;
-      const ssize_t n = ::pwrite(fd_, data + done, bytes - done, static_cast<off_t>(f.offset + done));
-      if (n <= 0) {
-        if (n < 0 && errno == EINTR) continue;
-        throw Error(spill_dir_ + ": cannot write the keyframe clouds' spill file (" + Reason() + ")");
-      }
-      done += static_cast<size_t>(n);
+    char* data = reinterpret_cast<char*>(units.data());
+    if (!Transfer(::pwrite, fd_, data, bytes, f.offset)) {
+      throw Error(spill_dir_ + ": cannot write the keyframe clouds' spill file (" + Reason() + ")");
     }
   }
   stored_bytes_ += bytes;
@@ -101,15 +109,8 @@ std::vector<Eigen::Vector3f> KeyframeClouds::Points(size_t k) const {
   } else {
     read.resize(3 * f.count);
     char* data = reinterpret_cast<char*>(read.data());
-    const size_t bytes = read.size() * sizeof(int16_t);
-    for (size_t done = 0; done < bytes;) {
-      errno = 0;
-      const ssize_t n = ::pread(fd_, data + done, bytes - done, static_cast<off_t>(f.offset + done));
-      if (n <= 0) {
-        if (n < 0 && errno == EINTR) continue;
-        throw Error(spill_dir_ + ": cannot read back the keyframe clouds' spill file (" + Reason() + ")");
-      }
-      done += static_cast<size_t>(n);
+    if (!Transfer(::pread, fd_, data, read.size() * sizeof(int16_t), f.offset)) {
+      throw Error(spill_dir_ + ": cannot read back the keyframe clouds' spill file (" + Reason() + ")");
     }
     units = read.data();
   }
