@@ -15,6 +15,7 @@
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/odometry/cube_budget.hpp"
+#include "odometry/random_points.hpp"
 
 namespace forestinv::odometry {
 namespace {
@@ -26,11 +27,7 @@ struct Reference {
 };
 
 std::vector<Eigen::Vector3f> RandomPoints(size_t n, float extent_m, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-extent_m, extent_m);
-  std::vector<Eigen::Vector3f> points(n);
-  for (auto& p : points) p = Eigen::Vector3f(u(rng), u(rng), 0.3f * u(rng));
-  return points;
+  return testing::RandomSlab(n, extent_m, 0.3f, seed);
 }
 
 // Squared distances of the k nearest living points, ascending.

@@ -9,9 +9,9 @@
 
 #include <atomic>
 #include <filesystem>
-#include <random>
 
 #include "forestinv/core/error.hpp"
+#include "odometry/random_points.hpp"
 
 namespace forestinv::odometry {
 namespace {
@@ -19,11 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::vector<Eigen::Vector3f> Cloud(size_t n, float reach_m, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-reach_m, reach_m);
-  std::vector<Eigen::Vector3f> points(n);
-  for (auto& p : points) p = Eigen::Vector3f(u(rng), u(rng), 0.1f * u(rng));
-  return points;
+  return testing::RandomSlab(n, reach_m, 0.1f, seed);
 }
 
 Eigen::Isometry3d PoseAt(double x) {

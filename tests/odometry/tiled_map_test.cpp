@@ -9,11 +9,11 @@
 
 #include <algorithm>
 #include <limits>
-#include <random>
 #include <tuple>
 
 #include "forestinv/core/error.hpp"
 #include "forestinv/odometry/cube_budget.hpp"
+#include "odometry/random_points.hpp"
 
 namespace forestinv::odometry {
 namespace {
@@ -22,11 +22,7 @@ constexpr double kVoxel = 0.25;
 constexpr double kTile = 4.0;  // 16 voxels
 
 std::vector<Eigen::Vector3f> RandomPoints(size_t n, float extent_m, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-extent_m, extent_m);
-  std::vector<Eigen::Vector3f> points(n);
-  for (auto& p : points) p = Eigen::Vector3f(u(rng), u(rng), 0.2f * u(rng));
-  return points;
+  return testing::RandomSlab(n, extent_m, 0.2f, seed);
 }
 
 std::vector<std::tuple<float, float, float, uint32_t>> Sorted(const std::vector<IkdNeighbour>& points) {
