@@ -11,33 +11,6 @@
 
 namespace forestinv::odometry {
 
-namespace {
-
-bool Disjoint(const Eigen::Vector3f& box_min, const Eigen::Vector3f& box_max, const IkdBox& box) {
-  // A subtree box is closed ([min, max]: its extreme points are in it), the query box half-open.
-  return (box_max.array() < box.min.array()).any() || (box_min.array() >= box.max.array()).any();
-}
-
-bool Inside(const Eigen::Vector3f& box_min, const Eigen::Vector3f& box_max, const IkdBox& box) {
-  return (box_min.array() >= box.min.array()).all() && (box_max.array() < box.max.array()).all();
-}
-
-// Keeps `best` sorted by distance (then by arrival, so ties stay in tree order)
-// and at most k long.
-inline void Offer(const IkdNeighbour& candidate, size_t k, std::vector<IkdNeighbour>* best) {
-  auto it = std::upper_bound(best->begin(), best->end(), candidate,
-                             [](const IkdNeighbour& a, const IkdNeighbour& b) {
-                               return a.squared_distance_m2 < b.squared_distance_m2;
-                             });
-  if (best->size() == k) {
-    if (it == best->end()) return;
-    best->pop_back();
-  }
-  best->insert(it, candidate);
-}
-
-}  // namespace
-
 IkdTree::IkdTree(IkdTreeOptions options) : options_(options) {
   if (!(options_.balance_alpha > 0.5 && options_.balance_alpha < 1)) {
     throw Error("ikd-tree: balance_alpha must be in (0.5, 1)");
@@ -532,12 +505,12 @@ void IkdTree::Compact() {
 int32_t IkdTree::DeleteAt(int32_t n, const IkdBox& box, size_t* count) {
   if (n < 0 || AllDeleted(n)) return n;
   if (IsBucket(n)) {
-    if (Disjoint(BoxMin(n), BoxMax(n), box)) return n;
+    if (box.Misses(BoxMin(n), BoxMax(n))) return n;
     return DeleteInBucket(n, [&](const Eigen::Vector3f& q) { return box.Contains(q); }, count);
   }
-  if (Disjoint(nodes_[n].box_min, nodes_[n].box_max, box)) return n;
+  if (box.Misses(nodes_[n].box_min, nodes_[n].box_max)) return n;
   PushDown(n);
-  if (Inside(nodes_[n].box_min, nodes_[n].box_max, box)) {
+  if (box.Holds(nodes_[n].box_min, nodes_[n].box_max)) {
     Node& nd = nodes_[n];
     *count += nd.size - nd.invalid;
     nd.tree_deleted = nd.deleted = true;
@@ -703,178 +676,6 @@ size_t IkdTree::DeleteBox(const IkdBox& box) {
   return count;
 }
 
-
-void IkdTree::KNearest(const Eigen::Vector3f& query, int k, std::vector<IkdNeighbour>* out,
-                       float max_distance_m) const {
-  out->clear();
-  if (k <= 0 || root_ < 0) return;
-  out->reserve(static_cast<size_t>(k) + 1);
-  float bound2 = std::isinf(max_distance_m) ? max_distance_m : max_distance_m * max_distance_m;
-  KNearestInto(query, static_cast<size_t>(k), out, &bound2);
-}
-
-void IkdTree::KNearestInto(const Eigen::Vector3f& query, size_t k, std::vector<IkdNeighbour>* best,
-                           float* bound2) const {
-  if (k == 0 || root_ < 0) return;
-  // One walk on its own (KNearestInterleaved takes turns between several).
-  thread_local KnnStack pending;
-  pending.Reset(root_);
-  while (KnnStep(query, k, best, bound2, &pending)) {
-  }
-}
-
-void IkdTree::Prefetch(int32_t n, bool whole) const {
-  if (IsBucket(n)) {
-    // Its box and points (the tags are read only for points taken); a far
-    // subtree is often dropped by its box alone: then only the box's line.
-    const char* p = reinterpret_cast<const char*>(&BucketAt(n));
-    const size_t bytes = whole ? offsetof(Bucket, tag) : 1;
-    for (size_t at = 0; at < bytes; at += 64) __builtin_prefetch(p + at);
-    return;
-  }
-  __builtin_prefetch(&nodes_[static_cast<size_t>(n)]);  // one cache line (alignas(64))
-}
-
-bool IkdTree::KnnStep(const Eigen::Vector3f& q, size_t k, std::vector<IkdNeighbour>* best, float* bound2,
-                      KnnStack* pending) const {
-  // A depth-first walk: the far child goes below the near one on the stack,
-  // so the near subtree is searched first and the bound it leaves prunes the
-  // far one. A pending subtree is pruned first by its parent's splitting
-  // plane, which costs no look at its node, then by the node's bounding box.
-  while (!pending->empty()) {
-    float plane_d2 = 0;
-    const int32_t n = pending->Pop(&plane_d2);
-    if (plane_d2 > *bound2) continue;
-    const auto look = [&](const Eigen::Vector3f& point, uint32_t tag) {
-      const float d2 = (point - q).squaredNorm();
-      if (d2 > *bound2) return;
-      Offer({point, tag, d2}, k, best);
-      if (best->size() == k) *bound2 = std::min(*bound2, best->back().squared_distance_m2);
-    };
-    if (IsBucket(n)) {
-      const Bucket& b = BucketAt(n);
-      if (BoxDistance2(n, q) > *bound2) return true;
-      for (int i = 0; i < b.count; ++i) {
-        if (Alive(b, i)) look(b.point[i], b.tag[i]);
-      }
-      return true;
-    }
-    const Node& nd = nodes_[n];
-    if (AllDeleted(n) || BoxDistance2(n, q) > *bound2) return true;
-    if (!nd.deleted) look(nd.point, nd.tag);
-    // Left holds coordinates below the split, right the rest (InsertAt, BuildRange).
-    const float diff = q[nd.axis] - nd.split;
-    const int32_t near = diff < 0 ? nd.left : nd.right;
-    const int32_t far = diff < 0 ? nd.right : nd.left;
-    if (far >= 0) {
-      pending->Push(far, diff * diff);
-      Prefetch(far, /*whole=*/false);
-    }
-    if (near >= 0) {
-      pending->Push(near, 0.0f);
-      Prefetch(near, /*whole=*/true);
-    }
-    return true;
-  }
-  return false;
-}
-
-void IkdTree::KNearestInterleaved(const std::vector<KnnWalk>& walks, size_t k) {
-  // Eight walks in flight: enough to cover a memory access with the others'
-  // turns, few enough that their nodes stay in the cache until their turn.
-  constexpr size_t kLanes = 8;
-  struct Lane {
-    const KnnWalk* walk = nullptr;
-    KnnStack pending;
-  };
-  std::array<Lane, kLanes> lanes;
-  size_t next = 0, active = 0;
-  const auto start = [&](Lane& lane) {
-    lane.walk = nullptr;
-    while (next < walks.size()) {
-      const KnnWalk& w = walks[next++];
-      if (k == 0 || w.tree == nullptr || w.tree->root_ < 0) continue;
-      lane.walk = &w;
-      lane.pending.Reset(w.tree->root_);
-      w.tree->Prefetch(w.tree->root_, /*whole=*/true);
-      return;
-    }
-  };
-  for (Lane& lane : lanes) {
-    start(lane);
-    if (lane.walk != nullptr) ++active;
-  }
-  while (active > 0) {
-    for (Lane& lane : lanes) {
-      if (lane.walk == nullptr) continue;
-      const KnnWalk& w = *lane.walk;
-      if (w.tree->KnnStep(w.point, k, w.best, w.bound2, &lane.pending)) continue;
-      start(lane);
-      if (lane.walk == nullptr) --active;
-    }
-  }
-}
-
-void IkdTree::KNearestBatch(const std::vector<Eigen::Vector3f>& queries, int k,
-                            std::vector<std::vector<IkdNeighbour>>* outs, float max_distance_m) const {
-  outs->resize(queries.size());
-  const float reach2 = std::isinf(max_distance_m) ? max_distance_m : max_distance_m * max_distance_m;
-  std::vector<float> bound2(queries.size(), reach2);
-  std::vector<KnnWalk> walks(queries.size());
-  for (size_t i = 0; i < queries.size(); ++i) {
-    (*outs)[i].clear();
-    walks[i] = {this, queries[i], &(*outs)[i], &bound2[i]};
-  }
-  if (k > 0) KNearestInterleaved(walks, static_cast<size_t>(k));
-}
-
-void IkdTree::RadiusAt(int32_t n, const Eigen::Vector3f& q, float r2, std::vector<IkdNeighbour>* out) const {
-  if (n < 0 || AllDeleted(n) || BoxDistance2(n, q) > r2) return;
-  if (IsBucket(n)) {
-    const Bucket& b = BucketAt(n);
-    for (int i = 0; i < b.count; ++i) {
-      if (!Alive(b, i)) continue;
-      const float d2 = (b.point[i] - q).squaredNorm();
-      if (d2 <= r2) out->push_back({b.point[i], b.tag[i], d2});
-    }
-    return;
-  }
-  const Node& nd = nodes_[n];
-  RadiusAt(nd.left, q, r2, out);
-  if (!nd.deleted) {
-    const float d2 = (nd.point - q).squaredNorm();
-    if (d2 <= r2) out->push_back({nd.point, nd.tag, d2});
-  }
-  RadiusAt(nd.right, q, r2, out);
-}
-
-void IkdTree::RadiusSearch(const Eigen::Vector3f& query, float radius_m, std::vector<IkdNeighbour>* out) const {
-  out->clear();
-  if (root_ >= 0 && radius_m >= 0) RadiusAt(root_, query, radius_m * radius_m, out);
-}
-
-void IkdTree::BoxAt(int32_t n, const IkdBox& box, std::vector<IkdNeighbour>* out) const {
-  if (n < 0 || AllDeleted(n)) return;
-  if (IsBucket(n)) {
-    const Bucket& b = BucketAt(n);
-    if (Disjoint(b.box_min, b.box_max, box)) return;
-    for (int i = 0; i < b.count; ++i) {
-      if (Alive(b, i) && box.Contains(b.point[i])) out->push_back({b.point[i], b.tag[i], 0.0f});
-    }
-    return;
-  }
-  const Node& nd = nodes_[n];
-  if (Disjoint(nd.box_min, nd.box_max, box)) return;
-  BoxAt(nd.left, box, out);
-  if (!nd.deleted && box.Contains(nd.point)) out->push_back({nd.point, nd.tag, 0.0f});
-  BoxAt(nd.right, box, out);
-}
-
-void IkdTree::BoxSearch(const IkdBox& box, std::vector<IkdNeighbour>* out) const {
-  out->clear();
-  BoxAt(root_, box, out);
-}
-
 size_t IkdTree::size() const { return SizeOf(root_) - InvalidOf(root_); }
 
 size_t IkdTree::points_held() const { return SizeOf(root_); }
@@ -886,27 +687,5 @@ int IkdTree::HeightAt(int32_t n) const {
 }
 
 int IkdTree::Height() const { return HeightAt(root_); }
-
-void IkdTree::PointsAt(int32_t n, std::vector<IkdNeighbour>* out) const {
-  if (n < 0 || AllDeleted(n)) return;
-  if (IsBucket(n)) {
-    const Bucket& b = BucketAt(n);
-    for (int i = 0; i < b.count; ++i) {
-      if (Alive(b, i)) out->push_back({b.point[i], b.tag[i], 0.0f});
-    }
-    return;
-  }
-  const Node& nd = nodes_[n];
-  PointsAt(nd.left, out);
-  if (!nd.deleted) out->push_back({nd.point, nd.tag, 0.0f});
-  PointsAt(nd.right, out);
-}
-
-std::vector<IkdNeighbour> IkdTree::Points() const {
-  std::vector<IkdNeighbour> out;
-  out.reserve(size());
-  PointsAt(root_, &out);
-  return out;
-}
 
 }  // namespace forestinv::odometry

@@ -57,6 +57,14 @@ struct IkdBox {
   bool Contains(const Eigen::Vector3f& p) const {
     return (p.array() >= min.array()).all() && (p.array() < max.array()).all();
   }
+  // Against a subtree's bounding box [lo, hi] (closed: its extreme points are
+  // in it; this box is half-open): no point of it inside, or every point.
+  bool Misses(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) const {
+    return (hi.array() < min.array()).any() || (lo.array() >= max.array()).any();
+  }
+  bool Holds(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) const {
+    return (lo.array() >= min.array()).all() && (hi.array() < max.array()).all();
+  }
 };
 
 struct IkdNeighbour {

@@ -37,7 +37,10 @@ struct ScanDiagnostics {
   double degeneracy = 0;  // smallest eigenvalue of the pose information (see RegistrationResult)
   int iterations = 0;
   bool converged = false;
-  double time_ms = 0;       // wall-clock time to process it
+  // Wall-clock time of its step: its preparation (beside the previous scan's
+  // map updates, which are made then) and registration. Summed over a log,
+  // every scan's work once.
+  double time_ms = 0;
   size_t map_points = 0;    // registration map size after inserting it
 };
 
