@@ -51,10 +51,12 @@ void MatchPoints(const std::vector<Eigen::Vector3d>& points_body, const Map& map
   const float reach = static_cast<float>(o.plane_max_neighbour_distance_m);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points_body.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
     // The block's searches run interleaved (IkdTree::KNearestInterleaved).
-    std::vector<Eigen::Vector3f> queries;
-    std::vector<std::vector<IkdNeighbour>> found;
+    // Kept per thread: each query's neighbour list keeps its room from block
+    // to block (else three allocations a query, ~30k a scan).
+    thread_local std::vector<Eigen::Vector3f> queries;
+    thread_local std::vector<std::vector<IkdNeighbour>> found;
     if (search) {
-      queries.reserve(r.size());
+      queries.clear();
       for (size_t i = r.begin(); i != r.end(); ++i) {
         queries.push_back((x.world_from_body * points_body[i] + x.position_m).cast<float>());
       }
