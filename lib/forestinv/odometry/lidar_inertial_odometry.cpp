@@ -183,9 +183,10 @@ class Odometry {
         ++result_.scans_before_init;
         return;
       }
-      scans_.push_back(std::move(message.scan));
+      const int64_t end_ns = ScanEndStamp(message.scan);
+      scans_.push_back({std::move(message.scan), end_ns});
     }
-    while (!scans_.empty() && !imu_.empty() && imu_.back().stamp_ns >= ScanEndStamp(scans_.front())) {
+    while (!scans_.empty() && !imu_.empty() && imu_.back().stamp_ns >= scans_.front().end_ns) {
       ProcessFront();
     }
   }
@@ -253,7 +254,8 @@ class Odometry {
       } else if (ScanEndStamp(scan) <= x_.stamp_ns) {
         ProcessScan(scan, /*still=*/true);
       } else {
-        scans_.push_back(std::move(scan));
+        const int64_t end_ns = ScanEndStamp(scan);
+        scans_.push_back({std::move(scan), end_ns});
       }
     }
     still_scans_.clear();
@@ -337,7 +339,7 @@ class Odometry {
   }
 
   void ProcessFront() {
-    const Scan scan = std::move(scans_.front());
+    const Scan scan = std::move(scans_.front().scan);
     scans_.pop_front();
     ProcessScan(scan, /*still=*/false);
   }
@@ -613,7 +615,13 @@ class Odometry {
   Eigen::Vector3d gravity_ = Eigen::Vector3d::Zero();
   ImuSample last_imu_;
   std::deque<ImuSample> imu_;
-  std::deque<Scan> scans_;
+  // Scans waiting for the IMU to pass their end (checked at every IMU sample:
+  // the end is found once, not on each check).
+  struct WaitingScan {
+    Scan scan;
+    int64_t end_ns = 0;
+  };
+  std::deque<WaitingScan> scans_;
   std::vector<Scan> still_scans_;
   TiledMap map_;
   CubeBudget map_budget_;
