@@ -80,12 +80,14 @@
 // registration (+1 % on 2 threads, -3 % on 1).
 // 2026-12-25 (session 16), a scan's map updates made while the next scan is
 // prepared, the cube slots prefetched on insertion, the output map's slot
-// table up to 3/4 full (was 1/2) and the keyframe clouds spilled to a file as
-// 16-bit coordinates: 20.6k-point survey, 2 threads, median 12.8-13.3 ->
-// 12.2-12.6 ms, 6.0x -> 6.3-6.5x real time, peak 0.61-0.66 -> 0.46-0.49 GB;
-// FORESTINV_BENCH_MAX_REGISTRATION_POINTS=4000 6.4 ms, 10.1x; the 30 s
-// datasheet survey 7.3 -> 6.8 ms, 12.4x; ATE unchanged to the last digit on
-// all three. Tried and dropped: the bucket's distances computed first without
+// table up to 3/4 full (was 1/2), the keyframe clouds spilled to a file as
+// 16-bit coordinates and each thread's search lists reused: 20.6k-point
+// survey, 2 threads, median 12.8-13.3 -> 11.5-12.3 ms (the VM drifted within
+// that over the day; A/B runs each showed their 1-3 %), 6.0x -> 6.4-6.9x real
+// time, peak 0.61-0.66 -> 0.45-0.50 GB; 1 thread 22.9 -> 21.7 ms;
+// FORESTINV_BENCH_MAX_REGISTRATION_POINTS=4000 6.4 ms, 10-11x; the 30 s
+// datasheet survey 7.3 -> 6.5-6.8 ms, 12.4-13.0x; ATE unchanged to the last
+// digit on all three. Tried and dropped: the bucket's distances computed first without
 // branches, then offered (the same), 4 m tiles instead of 8 (the same).
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag;

@@ -51,8 +51,11 @@ struct OdometryOptions {
   // but not its DBH (0.42 cm) and cost 9.9 ms per scan. With the tiled
   // registration map (2026-12-25): all 17.5 ms, 4000 8.7 ms (ATE as above);
   // with its buckets (same day): all 13.3 ms, 4000 6.8 ms; with the map
-  // updates beside the next scan's preparation (same day): all 12.2-12.6 ms,
-  // 4000 6.4 ms.
+  // updates beside the next scan's preparation and fewer allocations (same
+  // day): all 11.5-12.3 ms, 4000 6.4 ms. A default of 6000 (tried): 20k
+  // survey 11.6 -> 7.9 ms per scan in `run`, ATE 0.42 -> 0.46 cm, DBH 0.50 ->
+  // 0.49 cm, but a fifth of the datasheet surveys' scans have more than 6000
+  // centroids and paper-birch-25m's DBH RMSE went 0.32 -> 0.37 cm.
   int max_registration_points = 0;
   // Semantic feedback: per-scan labels, from a log (one PointCloud2 topic
   // with a `label` field of our classes, a message per scan with its stamp and
