@@ -160,7 +160,7 @@ class Odometry {
       return;
     }
     if (message.kind == io::LogMessage::Kind::kImu) {
-      imu_log_.push_back(message.imu);
+      imu_log_.push_back({message.imu.stamp_ns, message.imu.gyro_rad_s});
       if (initialised_) {
         result_.longest_imu_gap_s =
             std::max(result_.longest_imu_gap_s, (message.imu.stamp_ns - imu_log_[imu_log_.size() - 2].stamp_ns) * 1e-9);
@@ -628,7 +628,7 @@ class Odometry {
   VoxelMap output_map_;
   bool trimmed_once_ = false;
   Eigen::Vector3d last_trim_ = Eigen::Vector3d::Zero();
-  std::vector<ImuSample> imu_log_;  // every IMU sample, for the time offset check
+  std::vector<GyroSample> imu_log_;  // every IMU sample's gyro, for the time offset check
   KeyframeClouds keyframe_clouds_;
   std::vector<Eigen::Vector3d> keyframe_points_;  // the open keyframe's, in its frame
   Eigen::Isometry3d keyframe_from_world_ = Eigen::Isometry3d::Identity();

@@ -13,7 +13,7 @@ namespace {
 // any time by linear interpolation of the integral.
 class GyroIntegral {
  public:
-  GyroIntegral(const std::vector<ImuSample>& imu, const Eigen::Vector3d& bias) {
+  GyroIntegral(const std::vector<GyroSample>& imu, const Eigen::Vector3d& bias) {
     stamps_.reserve(imu.size());
     integral_.reserve(imu.size());
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -62,7 +62,7 @@ class GyroIntegral {
 }  // namespace
 
 TimeOffsetEstimate EstimateTimeOffset(const std::vector<io::StampedPose>& trajectory,
-                                      const std::vector<ImuSample>& imu, const Eigen::Vector3d& gyro_bias_rad_s,
+                                      const std::vector<GyroSample>& imu, const Eigen::Vector3d& gyro_bias_rad_s,
                                       double max_offset_s) {
   TimeOffsetEstimate estimate;
   if (imu.size() < 10 || trajectory.size() < 10) return estimate;

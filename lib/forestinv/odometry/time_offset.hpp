@@ -26,10 +26,17 @@ struct TimeOffsetEstimate {
   double rms_at_zero_rad = 0, rms_at_offset_rad = 0;  // misfit per window
 };
 
+// What the check needs of an IMU sample: a third of an ImuSample, for a log
+// kept over a whole survey.
+struct GyroSample {
+  int64_t stamp_ns = 0;
+  Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
+};
+
 // Gyro samples sorted by stamp; windows that touch an IMU gap (a sample
 // spacing over 3× the median) are skipped.
 TimeOffsetEstimate EstimateTimeOffset(const std::vector<io::StampedPose>& trajectory,
-                                      const std::vector<ImuSample>& imu, const Eigen::Vector3d& gyro_bias_rad_s,
+                                      const std::vector<GyroSample>& gyro, const Eigen::Vector3d& gyro_bias_rad_s,
                                       double max_offset_s = 0.1);
 
 }  // namespace forestinv::odometry
