@@ -361,13 +361,9 @@ class Odometry {
   struct PendingMapUpdate {
     bool pending = false;
     size_t diagnostics_index = 0;
-    uint32_t scan_index = 0;
     Eigen::Isometry3d world_from_body = Eigen::Isometry3d::Identity();
-    std::vector<Eigen::Vector3f> world;  // the registration map's new points
-    std::vector<Eigen::Vector3d> kept, sparse;
-    std::vector<double> kept_intensity;
-    std::vector<float> kept_range;
-    int64_t stamp_ns = 0;
+    std::vector<Eigen::Vector3f> world;  // the registration map's new points, world frame
+    PreparedScan scan;                   // its body-frame points for the output map and keyframe cloud
   };
 
   // `predicted`: the poses over the sweep when the caller predicted them (LiDAR-only).
@@ -409,22 +405,16 @@ class Odometry {
     }
     // Votes now: the next scan's preparation reads them.
     for (size_t i = 0; i < s.kept_label.size(); ++i) label_voxels_.Vote(world_from_body * s.kept[i], s.kept_label[i]);
-    u.pending = true;
-    u.diagnostics_index = result_.diagnostics.size();
-    u.scan_index = d.scan_index;
-    u.stamp_ns = d.stamp_ns;
-    u.world_from_body = world_from_body;
-    u.kept = std::move(s.kept);
-    u.sparse = std::move(s.sparse);
-    u.kept_intensity = std::move(s.kept_intensity);
-    u.kept_range = std::move(s.kept_range);
-
     if (!result_.trajectory.empty()) {
       result_.distance_m += (world_from_body.translation() - result_.trajectory.back().world_from_body.translation()).norm();
     }
     result_.trajectory.push_back({d.stamp_ns, world_from_body});
     d.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     result_.diagnostics.push_back(d);
+    u.pending = true;
+    u.diagnostics_index = result_.diagnostics.size() - 1;
+    u.world_from_body = world_from_body;
+    u.scan = std::move(s);
     if (progress) progress(result_.diagnostics.size());
   }
 
@@ -489,32 +479,35 @@ class Odometry {
     PendingMapUpdate& u = pending_;
     if (!u.pending) return;
     u.pending = false;
+    PreparedScan& s = u.scan;
+    const uint32_t scan_index = s.d.scan_index;
     tbb::parallel_invoke(
         [&] {
           std::function<bool(const Eigen::Vector3f&)> admit;
           if (map_budget_.enabled()) admit = [this](const Eigen::Vector3f& p) { return map_budget_.Admit(p); };
-          map_.InsertDownsampled(u.world, std::vector<uint32_t>(u.world.size(), u.scan_index), o_.map_voxel_m, admit);
+          map_.InsertDownsampled(u.world, std::vector<uint32_t>(u.world.size(), scan_index), o_.map_voxel_m, admit);
           TrimMap(u.world_from_body.translation());
           result_.diagnostics[u.diagnostics_index].map_points = map_.size();
         },
         [&] {
-          for (auto& p : u.kept) p = u.world_from_body * p;
-          output_map_.Add(u.kept, u.kept_intensity, u.scan_index, o_.output_keep == "nearest" ? &u.kept_range : nullptr);
-          AddKeyframe(u.scan_index, u.stamp_ns, u.world_from_body);
+          for (auto& p : s.kept) p = u.world_from_body * p;  // now world frame
+          output_map_.Add(s.kept, s.kept_intensity, scan_index, o_.output_keep == "nearest" ? &s.kept_range : nullptr);
+          AddKeyframe(scan_index, s.d.stamp_ns, u.world_from_body);
           const Eigen::Isometry3d keyframe_from_body = keyframe_from_world_ * u.world_from_body;
-          for (const auto& p : u.sparse) keyframe_points_.push_back(keyframe_from_body * p);
+          for (const auto& p : s.sparse) keyframe_points_.push_back(keyframe_from_body * p);
         });
   }
 
   // Keeps the registration map to a square of map_radius_m around the platform
   // (checked when it has moved a quarter of that since the last trim).
-  void TrimMap(const Eigen::Vector3d& p) {
+  // position_m: the platform's, world frame.
+  void TrimMap(const Eigen::Vector3d& position_m) {
     if (o_.map_radius_m <= 0) return;
-    if (trimmed_once_ && (p - last_trim_).head<2>().norm() < 0.25 * o_.map_radius_m) return;
+    if (trimmed_once_ && (position_m - last_trim_).head<2>().norm() < 0.25 * o_.map_radius_m) return;
     trimmed_once_ = true;
-    last_trim_ = p;
+    last_trim_ = position_m;
     const float big = 1e7f, r = static_cast<float>(o_.map_radius_m);
-    const Eigen::Vector3f c = p.cast<float>();
+    const Eigen::Vector3f c = position_m.cast<float>();
     for (int axis = 0; axis < 2; ++axis) {
       IkdBox below{Eigen::Vector3f::Constant(-big), Eigen::Vector3f::Constant(big)};
       IkdBox above = below;
