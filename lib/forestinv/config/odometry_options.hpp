@@ -41,8 +41,8 @@ struct OdometryOptions {
   // costs about as much as a sparse one. Simulated MID360 at 550k points/s
   // (20.6k points per scan, ~10k centroids; 2026-12-24, 2 threads): all
   // 20.7 ms per scan median, ATE 0.42 cm; 6000 14.3 ms, 0.45 cm; 4000 10.5 ms,
-  // 0.49 cm. Off by default: the sparser registration map costs DBH over
-  // long surveys. 4000 against all, with the output-map filter (2026-12-24
+  // 0.49 cm. Was off by default: the sparser registration map seemed to
+  // cost DBH over long surveys. 4000 against all, with the output-map filter (2026-12-24
   // evening): paper-birch-25m 3 min 12.3 -> 8.9 ms per scan, ATE 0.77 ->
   // 0.82 cm, DBH RMSE 0.33 -> 0.35 cm; its 10 min run 96 -> 77 s, ATE 0.87
   // -> 0.91 cm, DBH 0.24 -> 0.39 cm (98.99 % against 99.24 %); VLP-16
@@ -55,8 +55,22 @@ struct OdometryOptions {
   // day): all 11.5-12.3 ms, 4000 6.4 ms. A default of 6000 (tried): 20k
   // survey 11.6 -> 7.9 ms per scan in `run`, ATE 0.42 -> 0.46 cm, DBH 0.50 ->
   // 0.49 cm, but a fifth of the datasheet surveys' scans have more than 6000
-  // centroids and paper-birch-25m's DBH RMSE went 0.32 -> 0.37 cm.
-  int max_registration_points = 0;
+  // centroids and paper-birch-25m's DBH RMSE went 0.32 -> 0.37 cm. That
+  // DBH change was noise (2026-12-25): on paper-birch-25m four trees of 28
+  // move 1-1.7 cm between runs under any perturbation (scan_voxel_m 0.2 ->
+  // 0.199 alone took its RMSE 0.32 -> 0.36; per tree the other 24 stay
+  // within 0.05 cm), so compare runs tree by tree (evaluate inventory
+  // --matches), not by RMSE. 7000 (the default since): the datasheet
+  // surveys' scans never have more (paper-birch-25m 3 min, demo-small and
+  // the VLP-16 transect byte-identical; its 10 min has 2 of 6000 scans
+  // above), and the 20k survey went 11.7 -> 9.1 ms per scan (bench, A/B),
+  // ATE 0.417 -> 0.436 cm, DBH RMSE 0.50 -> 0.54 cm, median error 0.30 ->
+  // 0.37, inside what scan_voxel_m 0.199 / 0.201 alone gave (0.47-0.51,
+  // 0.39). Choosing the registered points by their normals instead
+  // (normal-space sampling from the normals earlier searches found where
+  // each lands, every point still mapped; tried the same day) gave no
+  // better accuracy for the time: 6000 10.2 ms, ATE 0.428 cm.
+  int max_registration_points = 7000;
   // Semantic feedback: per-scan labels, from a log (one PointCloud2 topic
   // with a `label` field of our classes, a message per scan with its stamp and
   // point count, as the simulator's truth_labels.bag) or "network": each scan
