@@ -535,8 +535,10 @@ class Odometry {
   // closure registers.
   void CloseKeyframeCloud() {
     if (keyframe_clouds_.size() == result_.keyframes.size()) return;  // none open
+    const std::vector<Eigen::Vector3d> centroids = VoxelCentroids(keyframe_points_, o_.loop_voxel_m);
     std::vector<Eigen::Vector3f> cloud;
-    for (const auto& p : VoxelCentroids(keyframe_points_, o_.loop_voxel_m)) cloud.push_back(p.cast<float>());
+    cloud.reserve(centroids.size());
+    for (const auto& p : centroids) cloud.push_back(p.cast<float>());
     keyframe_clouds_.Add(result_.keyframes.back().stamp_ns, result_.keyframes.back().world_from_body, cloud);
     keyframe_points_.clear();
   }

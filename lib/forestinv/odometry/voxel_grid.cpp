@@ -86,7 +86,12 @@ std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& 
   for (size_t i = 0; i < points.size(); ++i) keyed[i] = {VoxelKey(points[i], voxel_m), static_cast<uint32_t>(i)};
   CompactKeys(&keyed);
   RadixSortByKey(&keyed);
+  // Sized first: a keyframe cloud's 200k points are nearly as many voxels,
+  // and growing the vector copied and faulted in its 5 MB over and over.
+  size_t voxels = 0;
+  for (size_t i = 0; i < keyed.size(); ++i) voxels += i == 0 || keyed[i].first != keyed[i - 1].first;
   std::vector<Eigen::Vector3d> out;
+  out.reserve(voxels);
   for (size_t i = 0; i < keyed.size();) {
     size_t j = i;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
