@@ -196,10 +196,18 @@ std::vector<uint32_t> VoxelMap::MostHitNeighbourHits() const {
   // find every neighbour (a hash lookup per neighbour was 26 cache misses).
   const size_t n = xyz_.size();
   std::vector<std::pair<uint64_t, uint32_t>> sorted(n);
-  for (size_t k = 0; k < n; ++k) sorted[k] = {VoxelKey(xyz_[k], voxel_m_), static_cast<uint32_t>(k)};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k != r.end(); ++k) sorted[k] = {VoxelKey(xyz_[k], voxel_m_), static_cast<uint32_t>(k)};
+  });
   RadixSortByKey(&sorted);
   constexpr uint64_t kY = uint64_t{1} << 21, kX = uint64_t{1} << 42;
-  std::vector<uint32_t> most(n, 0);  // per point
+  // The hits in key order too, and the answers first in key order: the walks
+  // then read and write side by side (reading each neighbour's hits through
+  // its point index was a cache miss per neighbour, most of the filter's time).
+  std::vector<uint32_t> hits(n), best_sorted(n, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) hits[i] = obs_[sorted[i].second].hits;
+  });
   // Read-only walks over chunks, each writing its own points: the same result on any thread count.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
     for (int dx = -1; dx <= 1; ++dx) {
@@ -217,15 +225,19 @@ std::vector<uint32_t> VoxelMap::MostHitNeighbourHits() const {
           const uint64_t lo = lowest(i), hi = lo + 2;
           while (j < n && sorted[j].first < lo) ++j;
           const Eigen::Vector3i v = VoxelOfKey(sorted[i].first);
-          uint32_t& best = most[sorted[i].second];
+          uint32_t& best = best_sorted[i];
           for (size_t m = j; m < n && sorted[m].first <= hi; ++m) {
             // A run can cross a packing edge (z wrapping into y): only true neighbours count.
             if (m == i || (VoxelOfKey(sorted[m].first) - v).cwiseAbs().maxCoeff() > 1) continue;
-            best = std::max(best, obs_[sorted[m].second].hits);
+            best = std::max(best, hits[m]);
           }
         }
       }
     }
+  });
+  std::vector<uint32_t> most(n);  // per point
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) most[sorted[i].second] = best_sorted[i];
   });
   return most;
 }
