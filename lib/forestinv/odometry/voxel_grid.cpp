@@ -248,24 +248,36 @@ PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped) const {
     const std::vector<uint32_t> most = MostHitNeighbourHits();
     for (size_t k = 0; k < xyz_.size(); ++k) keep[k] = obs_[k].hits >= min_hit_fraction * most[k];
   }
+  // Copied block by block on both threads, each block's points to where the
+  // blocks before it end: the same cloud, in the order the points entered.
+  constexpr size_t kBlock = 65536;
+  const size_t n = xyz_.size(), blocks = (n + kBlock - 1) / kBlock;
+  std::vector<size_t> start(blocks + 1, 0);
+  for (size_t b = 0; b < blocks; ++b) {
+    const auto first = keep.begin() + static_cast<std::ptrdiff_t>(b * kBlock);
+    const auto last = keep.begin() + static_cast<std::ptrdiff_t>(std::min(n, (b + 1) * kBlock));
+    start[b + 1] = start[b] + static_cast<size_t>(std::count(first, last, uint8_t{1}));
+  }
+  const size_t kept = start[blocks];
   PointCloud cloud;
   auto& intensity = cloud.AddField("intensity", FieldType::kFloat32);
   auto& scan = cloud.AddField("scan_index", FieldType::kUInt32);
-  const size_t kept = static_cast<size_t>(std::count(keep.begin(), keep.end(), uint8_t{1}));
-  cloud.xyz.reserve(kept);
-  intensity.reserve(kept);
-  scan.reserve(kept);
-  size_t left_out = 0;
-  for (size_t k = 0; k < xyz_.size(); ++k) {
-    if (!keep[k]) {
-      ++left_out;
-      continue;
+  cloud.xyz.resize(kept);
+  intensity.resize(kept);
+  scan.resize(kept);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 1), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t b = r.begin(); b != r.end(); ++b) {
+      size_t at = start[b];
+      for (size_t k = b * kBlock; k < std::min(n, (b + 1) * kBlock); ++k) {
+        if (!keep[k]) continue;
+        cloud.xyz[at] = xyz_[k];
+        intensity[at] = intensity_[k];
+        scan[at] = scan_index_[k];
+        ++at;
+      }
     }
-    cloud.xyz.push_back(xyz_[k]);
-    intensity.push_back(intensity_[k]);
-    scan.push_back(scan_index_[k]);
-  }
-  if (dropped != nullptr) *dropped = left_out;
+  });
+  if (dropped != nullptr) *dropped = n - kept;
   return cloud;
 }
 
