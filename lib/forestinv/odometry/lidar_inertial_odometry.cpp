@@ -1,10 +1,13 @@
 #include "forestinv/odometry/lidar_inertial_odometry.hpp"
 
+#include <malloc.h>
+
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <deque>
 #include <memory>
+#include <mutex>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -675,6 +678,20 @@ class ScanLabelJoin {
   bool have_ = false;
 };
 
+// Every scan allocates and frees a few MB (its points, keys, centroids,
+// neighbour lists) on both threads. With glibc's defaults, blocks from
+// 128 KB up may come from mmap and freed heap tops above twice that go back
+// to the system, so scans faulted their buffers in afresh (page faults are
+// slow on a VM). Blocks up to 32 MB now come from the heap and stay there
+// (the runner trims the heap after each stage).
+void TuneAllocatorForOdometry() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  });
+}
+
 }  // namespace
 
 ScanLabeller LabelsFromLog(io::SurveyReader& labels) {
@@ -687,6 +704,7 @@ OdometryResult RunOdometry(io::SurveyReader& reader, const config::OdometryOptio
                            const ScanLabeller& labeller, const std::string& spill_dir) {
   std::string why;
   if (!options.Check(&why)) throw Error("odometry." + why);
+  TuneAllocatorForOdometry();
   const bool lidar_only = reader.Summary().imu_topic.empty();
   Odometry odometry(options, imu_from_lidar, lidar_only, static_cast<bool>(labeller), spill_dir);
   odometry.progress = progress;
