@@ -70,6 +70,11 @@ TEST(VoxelCentroids, ComeInVoxelOrderOverAnySpan) {
   }
 }
 
+// The output map holds its points in float (voxel_grid.hpp): its points are
+// compared as floats. (Not as double(float(p)): GCC 12.2 at -O2 drops that
+// round trip for the two components it vectorises.)
+Eigen::Vector3f AsStored(const Eigen::Vector3d& p) { return p.cast<float>(); }
+
 TEST(VoxelMap, KeepsTheFirstPointPerVoxelWithItsFields) {
   VoxelMap map(0.1);
   map.Add({Eigen::Vector3d(0.01, 0.01, 0.01), Eigen::Vector3d(0.5, 0, 0)}, {10, 20}, 0);
@@ -77,7 +82,7 @@ TEST(VoxelMap, KeepsTheFirstPointPerVoxelWithItsFields) {
   const PointCloud cloud = map.ToCloud();
   ASSERT_EQ(cloud.size(), 3u);
   cloud.CheckConsistent();
-  EXPECT_EQ(cloud.xyz[0], Eigen::Vector3d(0.01, 0.01, 0.01));
+  EXPECT_EQ(AsStored(cloud.xyz[0]), AsStored(Eigen::Vector3d(0.01, 0.01, 0.01)));
   EXPECT_EQ(cloud.Field("intensity")[0], 10);
   EXPECT_EQ(cloud.Field("scan_index")[0], 0);
   EXPECT_EQ(cloud.Field("intensity")[2], 40);
@@ -97,7 +102,7 @@ TEST(VoxelMap, KeepsTheVoxelWhoseKeyIsZero) {
   map.Add({p}, {}, 1);
   const PointCloud cloud = map.ToCloud();
   ASSERT_EQ(cloud.size(), 2u);
-  EXPECT_EQ(cloud.xyz[0], p);
+  EXPECT_EQ(AsStored(cloud.xyz[0]), AsStored(p));  // up to 3 cm off, 524 km from the origin
   EXPECT_EQ(map.hits(0), 3u);  // the three points of the corner voxel
   EXPECT_EQ(cloud.xyz[1], Eigen::Vector3d(1, 2, 3));
 }
@@ -117,19 +122,19 @@ TEST(VoxelMap, MatchesASetOfVoxelKeysWhileItsTableGrows) {
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   VoxelMap map(0.13);
   std::set<uint64_t> seen;
-  std::vector<Eigen::Vector3d> expected;
+  std::vector<Eigen::Vector3f> expected;
   for (int scan = 0; scan < 30; ++scan) {
     std::vector<Eigen::Vector3d> points(10000);
     for (auto& p : points) {
       p = Eigen::Vector3d(u(rng), u(rng), u(rng));
-      if (seen.insert(VoxelKey(p, 0.13)).second) expected.push_back(p);
+      if (seen.insert(VoxelKey(p, 0.13)).second) expected.push_back(AsStored(p));
     }
     map.Add(points, {}, static_cast<uint32_t>(scan));
   }
   ASSERT_GT(expected.size(), 60000u);
   const PointCloud cloud = map.ToCloud();
   ASSERT_EQ(cloud.size(), expected.size());
-  EXPECT_EQ(cloud.xyz, expected);
+  for (size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(AsStored(cloud.xyz[i]), expected[i]) << i;
 }
 
 // With ranges, each voxel keeps the point measured from nearest, with that
@@ -142,7 +147,7 @@ TEST(VoxelMap, WithRangesKeepsTheNearestObservationPerVoxel) {
   VoxelMap map(0.1);
   struct Best {
     size_t order;  // index of the voxel's first point among all voxels
-    Eigen::Vector3d xyz;
+    Eigen::Vector3f xyz;
     float range, intensity;
     uint32_t scan;
   };
@@ -159,9 +164,9 @@ TEST(VoxelMap, WithRangesKeepsTheNearestObservationPerVoxel) {
       auto it = best.find(key);
       const float value = static_cast<float>(intensity[i]);
       if (it == best.end()) {
-        best.emplace(key, Best{best.size(), points[i], ranges[i], value, scan});
+        best.emplace(key, Best{best.size(), AsStored(points[i]), ranges[i], value, scan});
       } else if (ranges[i] < it->second.range) {
-        it->second = Best{it->second.order, points[i], ranges[i], value, scan};
+        it->second = Best{it->second.order, AsStored(points[i]), ranges[i], value, scan};
       }
     }
     map.Add(points, intensity, scan, &ranges);
@@ -172,7 +177,7 @@ TEST(VoxelMap, WithRangesKeepsTheNearestObservationPerVoxel) {
   ASSERT_EQ(cloud.size(), expected.size());
   ASSERT_GT(cloud.size(), 40000u);
   for (size_t i = 0; i < cloud.size(); ++i) {
-    ASSERT_EQ(cloud.xyz[i], expected[i]->xyz) << i;
+    ASSERT_EQ(AsStored(cloud.xyz[i]), expected[i]->xyz) << i;
     ASSERT_EQ(cloud.Field("intensity")[i], expected[i]->intensity) << i;
     ASSERT_EQ(cloud.Field("scan_index")[i], expected[i]->scan) << i;
   }

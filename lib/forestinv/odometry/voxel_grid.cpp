@@ -171,7 +171,7 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
     const float intensity_i = intensity.empty() ? 0.0f : static_cast<float>(intensity[i]);
     if (added) {
       slot_point_[slot] = static_cast<uint32_t>(xyz_.size());
-      xyz_.push_back(points_world[i]);
+      xyz_.push_back(points_world[i].cast<float>());
       intensity_.push_back(intensity_i);
       scan_index_.push_back(scan_index);
       obs_.push_back({ranges != nullptr ? (*ranges)[i] : 0.0f, 1});
@@ -181,7 +181,7 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
     Observations& o = obs_[k];
     if (o.hits < std::numeric_limits<uint32_t>::max()) ++o.hits;
     if (ranges != nullptr && (*ranges)[i] < o.range) {
-      xyz_[k] = points_world[i];
+      xyz_[k] = points_world[i].cast<float>();
       intensity_[k] = intensity_i;
       scan_index_[k] = scan_index;
       o.range = (*ranges)[i];
@@ -195,10 +195,14 @@ std::vector<uint32_t> VoxelMap::MostHitNeighbourHits() const {
   // forward as the voxel does, so nine forward walks over the sorted array
   // find every neighbour (a hash lookup per neighbour was 26 cache misses).
   const size_t n = xyz_.size();
-  std::vector<std::pair<uint64_t, uint32_t>> sorted(n);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t k = r.begin(); k != r.end(); ++k) sorted[k] = {VoxelKey(xyz_[k], voxel_m_), static_cast<uint32_t>(k)};
-  });
+  // Each voxel's key from the table (its point, in float, could round across
+  // a voxel's face), then in key order (keys are unique: any start order
+  // sorts the same).
+  std::vector<std::pair<uint64_t, uint32_t>> sorted;
+  sorted.reserve(n);
+  for (size_t slot = 0; slot < slots_.size(); ++slot) {
+    if (slots_[slot] != kEmpty) sorted.emplace_back(slots_[slot] - 1, slot_point_[slot]);
+  }
   RadixSortByKey(&sorted);
   constexpr uint64_t kY = uint64_t{1} << 21, kX = uint64_t{1} << 42;
   // The hits in key order too, and the answers first in key order: the walks
@@ -270,7 +274,7 @@ PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped) const {
       size_t at = start[b];
       for (size_t k = b * kBlock; k < std::min(n, (b + 1) * kBlock); ++k) {
         if (!keep[k]) continue;
-        cloud.xyz[at] = xyz_[k];
+        cloud.xyz[at] = xyz_[k].cast<double>();
         intensity[at] = intensity_[k];
         scan[at] = scan_index_[k];
         ++at;

@@ -78,7 +78,11 @@ class VoxelMap {
   // doubling copied all of them at once (scans of 100-240 ms on a 60 s
   // survey, the old and new buffers both held meanwhile).
   ChunkedVector<Observations> obs_;
-  ChunkedVector<Eigen::Vector3d> xyz_;
+  // In float: 12 bytes a voxel less over millions (a 10-minute survey's
+  // 4.9M: peak memory 0.86 -> 0.80 GB), and fine enough for a 5 cm map: a
+  // float's step is 8 µm at 100 m from the map's origin, 61 µm at 1 km, 1 mm
+  // at 16 km.
+  ChunkedVector<Eigen::Vector3f> xyz_;
   ChunkedVector<float> intensity_;
   ChunkedVector<uint32_t> scan_index_;
 };
