@@ -7,7 +7,7 @@
 // Points lie on random surfaces (planes of a few metres) within 60 m of the
 // sensor, as a forest scan's do. Prints the time per point (counter time_per_point).
 // Also the output map (VoxelMap) at the end of a survey: ToCloud with the
-// rarely-hit filter over 2M voxels of 5 cm (counter time_per_voxel).
+// rarely-hit filter over 3.6M voxels of 5 cm from 300 scans (counter time_per_voxel).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>

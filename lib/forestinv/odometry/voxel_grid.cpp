@@ -207,7 +207,7 @@ std::vector<uint32_t> VoxelMap::MostHitNeighbourHits() const {
   constexpr uint64_t kY = uint64_t{1} << 21, kX = uint64_t{1} << 42;
   // The hits in key order too, and the answers first in key order: the walks
   // then read and write side by side (reading each neighbour's hits through
-  // its point index was a cache miss per neighbour, most of the filter's time).
+  // its point index was a cache miss per neighbour).
   std::vector<uint32_t> hits(n), best_sorted(n, 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i != r.end(); ++i) hits[i] = obs_[sorted[i].second].hits;
