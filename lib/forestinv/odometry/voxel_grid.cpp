@@ -82,23 +82,30 @@ void CompactKeys(std::vector<std::pair<uint64_t, uint32_t>>* keyed) {
 }  // namespace
 
 std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& points, double voxel_m) {
-  std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
-  for (size_t i = 0; i < points.size(); ++i) keyed[i] = {VoxelKey(points[i], voxel_m), static_cast<uint32_t>(i)};
+  // Keys and sums on every thread (a keyframe cloud's 200k points closed
+  // while the other core waited); each voxel's sum still runs over its points
+  // in their order, so the result is the same on any thread count.
+  const size_t n = points.size();
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) keyed[i] = {VoxelKey(points[i], voxel_m), static_cast<uint32_t>(i)};
+  });
   CompactKeys(&keyed);
   RadixSortByKey(&keyed);
-  // Sized first: a keyframe cloud's 200k points are nearly as many voxels,
-  // and growing the vector copied and faulted in its 5 MB over and over.
-  size_t voxels = 0;
-  for (size_t i = 0; i < keyed.size(); ++i) voxels += i == 0 || keyed[i].first != keyed[i - 1].first;
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(voxels);
-  for (size_t i = 0; i < keyed.size();) {
-    size_t j = i;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (; j < keyed.size() && keyed[j].first == keyed[i].first; ++j) sum += points[keyed[j].second];
-    out.push_back(sum / static_cast<double>(j - i));
-    i = j;
+  std::vector<uint32_t> starts;  // where each voxel's run of keys starts, then the end
+  for (size_t i = 0; i < n; ++i) {
+    if (i == 0 || keyed[i].first != keyed[i - 1].first) starts.push_back(static_cast<uint32_t>(i));
   }
+  starts.push_back(static_cast<uint32_t>(n));
+  const size_t voxels = starts.size() - 1;
+  std::vector<Eigen::Vector3d> out(voxels);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, voxels, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t v = r.begin(); v != r.end(); ++v) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (uint32_t j = starts[v]; j < starts[v + 1]; ++j) sum += points[keyed[j].second];
+      out[v] = sum / static_cast<double>(starts[v + 1] - starts[v]);
+    }
+  });
   return out;
 }
 
