@@ -93,8 +93,8 @@
 // (the 20k survey's ~10k centroids capped; the datasheet survey's scans have
 // fewer), the allocator kept from faulting pages in, the output map in float
 // and voxel centroids on both threads: 20k survey median 11.7 -> 8.7-9.1 ms,
-// 9.3x real time, ATE 0.417 -> 0.436 cm; without the cap
-// (FORESTINV_BENCH_MAX_REGISTRATION_POINTS=0) as before.
+// 9.3x real time, ATE 0.417 -> 0.436 cm (FORESTINV_BENCH_MAX_REGISTRATION_POINTS=0
+// registers every centroid).
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag;
 // FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s
