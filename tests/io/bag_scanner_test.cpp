@@ -1,4 +1,5 @@
 #include "forestinv/io/bag_scanner.hpp"
+#include "forestinv/io/rosbag_reader.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -267,6 +268,30 @@ TEST(BagScanner, IndexedRecordProblemChecksRecordsInCompressedChunks) {
     EXPECT_EQ(IndexProblem(dir / "longer.bag", head), "");
     EXPECT_THAT(IndexedRecordProblem(dir / "longer.bag", head), HasSubstr(" unreadable ("));
   }
+}
+
+// IndexedRecordProblem decodes LZ4 chunks without their content checksum
+// (rosbag verifies it when it reads them): a chunk whose checksum is wrong
+// passes the check, and reading it then fails with an error naming the bag.
+TEST(BagScanner, Lz4ChecksumIsLeftToRosbagAndStillCaught) {
+  ScratchDir dir;
+  const std::string path = Survey(dir, BagCompression::kLz4);
+  const BagFileHead head = ReadBagFileHead(path);
+  std::string bytes = testing::ReadFile(path);
+  const ChunkSpan chunk = FindChunk(bytes, "lz4");
+  bytes[chunk.end - 1] = static_cast<char>(bytes[chunk.end - 1] ^ 0x5a);  // the frame's last byte: its checksum
+  const std::string damaged = dir / "checksum.bag";
+  testing::WriteFile(damaged, bytes);
+  EXPECT_EQ(IndexProblem(damaged, head), "");
+  EXPECT_EQ(IndexedRecordProblem(damaged, head), "");
+  // (Opening reads the first messages already, to describe the log.)
+  const std::string error = testing::ErrorOf([&] {
+    auto reader = OpenRosbag(damaged, {});
+    LogMessage m;
+    while (reader->Next(&m)) {
+    }
+  });
+  EXPECT_THAT(error, HasSubstr(damaged + ": "));
 }
 
 TEST(BagScanner, RealBz2BagCutInHalf) {

@@ -1,6 +1,7 @@
 #include "forestinv/io/bag_scanner.hpp"
 
 #include <bzlib.h>
+#include <lz4frame.h>
 #include <roslz4/lz4s.h>
 
 #include <algorithm>
@@ -173,6 +174,33 @@ std::string Decompress(const std::string& compression, std::vector<uint8_t>& in,
                                              reinterpret_cast<char*>(out->data()), &out_size);
   if (rc != ROSLZ4_OK) return "lz4 error " + std::to_string(rc);
   if (out_size != declared) return "decompressed size differs from the chunk header";
+  return "";
+}
+
+// Decompresses a chunk for IndexedRecordProblem's look at its records, which
+// rosbag then reads (and checks) again. An LZ4 chunk is decoded without its
+// content checksum: rosbag's own decompression verifies it, and roslz4
+// spent more on that checksum than on the decoding (the 20k-point survey's
+// 326 MB: ~0.35 s of the stage's 0.45 s opening; liblz4 without it 0.085 s).
+// liblz4 reads roslz4's frames (the LZ4 frame format); a chunk it refuses
+// gets roslz4's verdict, so the check refuses nothing rosbag would read.
+std::string DecompressToCheck(const std::string& compression, std::vector<uint8_t>& in, uint32_t declared,
+                              std::vector<uint8_t>* out) {
+  if (compression != "lz4" || declared > kLz4MaxRatio * in.size() + kLz4FrameSlack) {
+    return Decompress(compression, in, declared, out);
+  }
+  out->resize(declared);
+  LZ4F_dctx* dctx = nullptr;
+  if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION))) {
+    return Decompress(compression, in, declared, out);
+  }
+  LZ4F_decompressOptions_t options{};
+  options.skipChecksums = 1;
+  size_t produced = declared, consumed = in.size();
+  const size_t rc = LZ4F_decompress(dctx, out->data(), &produced, in.data(), &consumed, &options);
+  LZ4F_freeDecompressionContext(dctx);
+  // 0: the frame ended, within the chunk's bytes and at its declared size.
+  if (LZ4F_isError(rc) || rc != 0 || produced != declared) return Decompress(compression, in, declared, out);
   return "";
 }
 
@@ -383,7 +411,7 @@ std::string IndexedRecordProblem(const std::string& path, const BagFileHead& hea
       // checks no size); the records are checked in the bytes decompressed here.
       compressed.resize(r.data_len);
       std::string why = ReadAt(in, r.data_pos, r.data_len, compressed.data()) ? "" : "read error";
-      if (why.empty()) why = Decompress(compression, compressed, declared, &decompressed);
+      if (why.empty()) why = DecompressToCheck(compression, compressed, declared, &decompressed);
       if (!why.empty()) return "chunk" + at + " unreadable (" + why + ")";
       chunk.bytes = &decompressed;
       chunk.size = decompressed.size();
