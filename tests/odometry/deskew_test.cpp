@@ -64,6 +64,46 @@ TEST(Deskew, PointsMoveToTheEndOfTheSweep) {
   EXPECT_GT(worst_skewed, 0.1);
 }
 
+// Several IMU samples over the sweep, points in and out of time order and
+// some before the first sample: each lands where its own sample's pose puts it
+// (BodyPoseAt), seen from the end pose.
+TEST(Deskew, EachPointTakesItsOwnSamplesPose) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<PoseSample> samples;
+  for (int k = 0; k < 21; ++k) {
+    PoseSample s;
+    s.stamp_ns = 10'000'000 + int64_t{k} * 5'000'000;
+    s.world_from_body = ExpSO3(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+    s.position_m = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 3;
+    s.velocity_m_s = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    s.rates.omega_body_rad_s = Eigen::Vector3d(u(rng), u(rng), u(rng)) * (k % 2 == 0 ? 3.0 : 0.001);
+    s.rates.accel_world_m_s2 = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    samples.push_back(s);
+  }
+  Eigen::Isometry3d imu_from_lidar = Eigen::Isometry3d::Identity();
+  imu_from_lidar.translation() = Eigen::Vector3d(0.05, -0.02, 0.1);
+  imu_from_lidar.linear() = ExpSO3(Eigen::Vector3d(0.1, 0.2, -0.3));
+  Scan scan;
+  scan.stamp_ns = 0;
+  auto& offsets = scan.cloud.AddField(fields::kTimeOffsetNs, FieldType::kInt32);
+  std::uniform_int_distribution<int64_t> when(0, 120'000'000);  // 0-10 ms precede the first sample
+  for (int i = 0; i < 3000; ++i) {
+    scan.cloud.xyz.push_back(Eigen::Vector3d(u(rng), u(rng), u(rng)) * 30);
+    offsets.push_back(static_cast<double>(i < 2000 ? int64_t{i} * 60'000 : when(rng)));
+  }
+  const int64_t end = 110'000'000;
+  const auto body = DeskewScan(scan, samples, imu_from_lidar, end);
+  const Eigen::Isometry3d end_from_world = BodyPoseAt(samples, end).inverse();
+  double worst = 0;
+  for (size_t i = 0; i < body.size(); ++i) {
+    const int64_t t = static_cast<int64_t>(offsets[i]);
+    const Eigen::Vector3d expected = end_from_world * (BodyPoseAt(samples, t) * (imu_from_lidar * scan.cloud.xyz[i]));
+    worst = std::max(worst, (body[i] - expected).norm());
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
 TEST(Deskew, BodyPoseAtPicksTheSampleBefore) {
   PoseSample a, b;
   a.stamp_ns = 0;
