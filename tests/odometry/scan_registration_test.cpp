@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <random>
 
@@ -108,6 +109,50 @@ TEST(FitPlane, SpreadTellsAStringOfPointsFromAPatch) {
   }
   ASSERT_TRUE(FitPlane(patch, &plane));
   EXPECT_NEAR(plane.spread, 1.0, 1e-3);
+}
+
+// FitPlane's own eigen solver against Eigen's iterative one, on four-point
+// neighbourhoods of every shape registration meets: flat patches with
+// millimetre noise, thick blobs, strings of points, a nearly isotropic cloud.
+TEST(FitPlane, AgreesWithEigensSolver) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_real_distribution<double> u(0, 1);
+  int compared = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int shape = trial % 4;
+    const Eigen::Vector3d centre(20 * u(rng), 20 * u(rng), 3 * u(rng));
+    const Eigen::Matrix3d turn = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+    const Eigen::Vector3d scale = shape == 0   ? Eigen::Vector3d(0.05, 0.04, 0.001 * u(rng))
+                                  : shape == 1 ? Eigen::Vector3d(0.05, 0.03, 0.02)
+                                  : shape == 2 ? Eigen::Vector3d(0.2, 0.002 * u(rng), 0.001 * u(rng))
+                                               : Eigen::Vector3d(0.05, 0.05, 0.049);
+    std::vector<IkdNeighbour> pts;
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d local(scale.x() * g(rng), scale.y() * g(rng), scale.z() * g(rng));
+      pts.push_back({(centre + turn * local).cast<float>(), 0, 0});
+    }
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) mean += p.point.cast<double>() / 4.0;
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const auto& p : pts) scatter += (p.point.cast<double>() - mean) * (p.point.cast<double>() - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+    const Eigen::Vector3d l = eig.eigenvalues();
+    Plane plane;
+    const bool found = FitPlane(pts, &plane);
+    if (!(l(1) > 1e-10 * std::max(1.0, l(2)))) {
+      EXPECT_FALSE(found);
+      continue;
+    }
+    ASSERT_TRUE(found) << "trial " << trial;
+    EXPECT_NEAR(plane.spread, std::sqrt(l(1) / l(2)), 1e-6) << "trial " << trial;
+    // The normal is defined where the smallest spread stands apart from the next.
+    if (l(1) - l(0) > 1e-3 * l(2)) {
+      EXPECT_GT(std::abs(plane.normal.dot(eig.eigenvectors().col(0))), 1 - 1e-9) << "trial " << trial;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 14000);
 }
 
 TEST(RegisterScan, ConvergesToTheTruePoseFromAWrongPrior) {
