@@ -152,6 +152,28 @@ TEST_F(OdometrySurveyTest, ACapOnRegisteredPointsBoundsEachScan) {
   EXPECT_LE(ate.max_m, 0.10);
 }
 
+// map_dense_radius_m (on by default): points whose neighbourhood is mapped
+// densely already are not added, so the registration map is smaller than
+// with every point added to its voxel (0), and the trajectory as good.
+TEST_F(OdometrySurveyTest, DenselyMappedNeighbourhoodsAddNoPoints) {
+  const config::InputOptions input = SimInput();
+  config::OdometryOptions options;
+  ASSERT_GT(options.map_dense_radius_m, options.map_voxel_m);
+  options.map_dense_radius_m = 0;
+  auto reader = io::OpenSurvey(survey_ + "/survey.bag", input);
+  const OdometryResult every = RunOdometry(*reader, options, ImuFromLidar(input));
+  ASSERT_FALSE(result_->diagnostics.empty());
+  ASSERT_FALSE(every.diagnostics.empty());
+  const size_t dense = result_->diagnostics.back().map_points, all = every.diagnostics.back().map_points;
+  const auto truth = io::ReadTum(survey_ + "/trajectory.tum");
+  const testing::Ate ate_dense = testing::ComputeAte(result_->trajectory, truth);
+  const testing::Ate ate_all = testing::ComputeAte(every.trajectory, truth);
+  std::printf("registration map %zu points (every point offered: %zu); ATE RMSE %.2f cm (%.2f cm)\n", dense, all,
+              ate_dense.rmse_m * 100, ate_all.rmse_m * 100);
+  EXPECT_LT(double(dense), 0.95 * double(all));  // 0.90 on this 20 s survey; more the longer it runs
+  EXPECT_LE(ate_dense.rmse_m, ate_all.rmse_m + 0.002);
+}
+
 TEST_F(OdometrySurveyTest, SameResultOnOneThread) {
   const OdometryResult one = RunOnSurvey(survey_, 1);
   ASSERT_EQ(one.trajectory.size(), result_->trajectory.size());

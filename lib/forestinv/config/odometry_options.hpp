@@ -154,6 +154,23 @@ struct OdometryOptions {
   // 2026-12-25): ATE 0.77 -> 0.69 cm on the 3-min loop and 0.87 -> 0.73 cm on
   // the 10-min one, ~10 % faster, but DBH RMSE 0.33 -> 0.42 and 0.23 -> 0.51 cm.
   double map_voxel_m = 0.05;
+  // A registered point whose plane_neighbours nearest registration-map points
+  // all lie within this distance (m) is not added to the map: its
+  // neighbourhood is mapped densely enough, and what it would add is another
+  // voxel of a surface already sampled around it, mostly the far side of the
+  // range noise, which repeated passes otherwise keep filling. 0 adds every
+  // point to its voxel (FAST-LIO2's rule); below map_voxel_m it changes
+  // little (a voxel's nearest points are about a voxel apart). Simulated
+  // surveys, 2 threads (2026-12-25), 0 -> 0.075: the 60 s 20k-point survey's
+  // registration map 1.72 -> 1.38 M points, front-end 6.36 -> 5.64 s, ATE
+  // 0.44 cm either way; paper-birch-25m 3 min 2.63 -> 1.99 M, front-end 11.8
+  // -> 10.6 s, ATE 0.77 -> 0.76 cm, DBH RMSE 0.32 / 0.36 -> 0.36 / 0.40 cm
+  // (two runs, scan_voxel_m 0.2 / 0.199: the same four trees that jump under
+  // any perturbation; bias -0.19 / -0.16 -> -0.15 / -0.13); its 10 min 4.78
+  // -> 3.48 M, ATE 0.87 -> 0.80 cm, DBH 0.23 -> 0.27 cm; the VLP-16 transect
+  // unchanged (its rings are sparser than that). 0.1 cost ATE (0.99 cm on
+  // the 3 min) and a tree.
+  double map_dense_radius_m = 0.075;
   // Map points farther than this from the platform (along x or y) are deleted
   // from the registration map (m); 0 keeps everything.
   double map_radius_m = 0.0;
@@ -321,6 +338,8 @@ struct OdometryOptions {
     v("converge_translation_m", converge_translation_m, "stop iterating below this update (m)");
     v("converge_rotation_deg", converge_rotation_deg, "... and this rotation update (deg)");
     v("map_voxel_m", map_voxel_m, "on-tree voxel downsampling of the registration map (m)");
+    v("map_dense_radius_m", map_dense_radius_m,
+      "a registered point whose nearest map points all lie within this (m) is not added to the registration map; 0 adds all");
     v("map_radius_m", map_radius_m, "delete map points farther than this from the platform (m); 0 keeps all");
     v("map_cube_m", map_cube_m, "side of the cubes the registration map's point budget is counted in (m)");
     v("map_cube_points", map_cube_points, "most registration-map voxels per map_cube_m cube (0 = no limit)");

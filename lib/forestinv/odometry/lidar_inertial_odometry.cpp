@@ -51,6 +51,18 @@ bool VoxelHasMoreCentralNeighbour(const Eigen::Vector3f& p, const MapNeighbours&
   return false;
 }
 
+// Whether all of point i's registration neighbours (the plane_neighbours it
+// was registered with) lie within radius_m of p: its neighbourhood is mapped
+// densely enough (odometry.map_dense_radius_m).
+bool NeighbourhoodMapped(const Eigen::Vector3f& p, const MapNeighbours& nearest, size_t i, double radius_m) {
+  if (radius_m <= 0 || i >= nearest.count.size() || nearest.k == 0 || nearest.count[i] < nearest.k) return false;
+  const float r2 = static_cast<float>(radius_m * radius_m);
+  for (size_t j = 0; j < nearest.count[i]; ++j) {
+    if ((nearest.points[i * nearest.k + j] - p).squaredNorm() > r2) return false;
+  }
+  return true;
+}
+
 // At most `most` of `points` (0: all), evenly spaced (every size/most-th, in
 // their order): `points` itself when it has no more, else *subset, filled.
 const std::vector<Eigen::Vector3d>& EvenSubset(const std::vector<Eigen::Vector3d>& points, size_t most,
@@ -399,7 +411,8 @@ class Odometry {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, registered.size(), 2048), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t i = r.begin(); i != r.end(); ++i) {
         placed[i] = (world_from_body * registered[i]).cast<float>();
-        offer[i] = !VoxelHasMoreCentralNeighbour(placed[i], nearest, i, o_.map_voxel_m);
+        offer[i] = !VoxelHasMoreCentralNeighbour(placed[i], nearest, i, o_.map_voxel_m) &&
+                   !NeighbourhoodMapped(placed[i], nearest, i, o_.map_dense_radius_m);
       }
     });
     u.world.clear();
