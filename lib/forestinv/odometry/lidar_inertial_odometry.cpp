@@ -411,8 +411,9 @@ class Odometry {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, registered.size(), 2048), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t i = r.begin(); i != r.end(); ++i) {
         placed[i] = (world_from_body * registered[i]).cast<float>();
-        offer[i] = !VoxelHasMoreCentralNeighbour(placed[i], nearest, i, o_.map_voxel_m) &&
-                   !NeighbourhoodMapped(placed[i], nearest, i, o_.map_dense_radius_m);
+        // The cheaper test first (four distances; the other divides by the voxel).
+        offer[i] = !NeighbourhoodMapped(placed[i], nearest, i, o_.map_dense_radius_m) &&
+                   !VoxelHasMoreCentralNeighbour(placed[i], nearest, i, o_.map_voxel_m);
       }
     });
     u.world.clear();
