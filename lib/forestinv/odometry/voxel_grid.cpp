@@ -137,11 +137,40 @@ void VoxelMap::Grow() {
   old.swap(slots_);
   old_point.swap(slot_point_);
   ++bits_;
-  used_ = 0;
-  for (size_t s = 0; s < old.size(); ++s) {
-    if (old[s] == kEmpty) continue;
-    bool added = false;
-    slot_point_[InsertKey(old[s] - 1, &added)] = old_point[s];
+  const size_t used = used_;
+  // A key's home is the top bits of its hash, so the old table's first half
+  // moves to the new one's first half (bar keys whose probe run wrapped
+  // around): each half on its own thread, each placing only what stays
+  // inside its half, the rest placed after. The table holds the same keys;
+  // where exactly does not matter (every answer looks keys up, or sorts them:
+  // MostHitNeighbourHits). Growing on one thread took 17-73 ms at a time
+  // while the other waited.
+  const size_t old_half = old.size() / 2, new_half = slots_.size() / 2;
+  std::vector<size_t> spilled[2];
+  tbb::parallel_for(0, 2, [&](int part) {
+    const size_t begin = static_cast<size_t>(part) * new_half, end = begin + new_half;
+    for (size_t s = static_cast<size_t>(part) * old_half, last = s + old_half; s < last; ++s) {
+      if (old[s] == kEmpty) continue;
+      size_t t = Home(old[s] - 1);
+      if (t < begin || t >= end) {
+        spilled[part].push_back(s);
+        continue;
+      }
+      while (t < end && slots_[t] != kEmpty) ++t;
+      if (t == end) {
+        spilled[part].push_back(s);
+        continue;
+      }
+      slots_[t] = old[s];
+      slot_point_[t] = old_point[s];
+    }
+  });
+  used_ = used - spilled[0].size() - spilled[1].size();
+  for (const auto& part : spilled) {
+    for (const size_t s : part) {
+      bool added = false;
+      slot_point_[InsertKey(old[s] - 1, &added)] = old_point[s];
+    }
   }
 }
 
