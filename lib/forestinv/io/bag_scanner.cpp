@@ -3,6 +3,9 @@
 #include <bzlib.h>
 #include <lz4frame.h>
 #include <roslz4/lz4s.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <cstring>
@@ -388,58 +391,86 @@ std::string IndexProblem(const std::string& path, const BagFileHead& head) {
   return "";
 }
 
-std::string IndexedRecordProblem(const std::string& path, const BagFileHead& head) {
-  std::ifstream in(path, std::ios::binary);
+namespace {
+
+// IndexedRecordProblem for one chunk (and the index data records after it).
+std::string ChunkRecordProblem(std::ifstream& in, const BagFileHead& head, const ChunkInfo& info,
+                               std::vector<uint8_t>& compressed, std::vector<uint8_t>& decompressed) {
   FileRecord r;
-  std::vector<uint8_t> compressed, decompressed;
-  for (const ChunkInfo& info : ReadChunkInfos(in, head)) {
-    const std::string at = " at byte " + std::to_string(info.chunk_pos);
-    if (!ReadRecord(in, info.chunk_pos, head.file_size, &r).empty() || Op(r.fields) != kOpChunk) {
-      return "chunk info points at no chunk" + at;
+  const std::string at = " at byte " + std::to_string(info.chunk_pos);
+  if (!ReadRecord(in, info.chunk_pos, head.file_size, &r).empty() || Op(r.fields) != kOpChunk) {
+    return "chunk info points at no chunk" + at;
+  }
+  uint32_t declared = 0;
+  Get(r.fields, "size", &declared);
+  const std::string compression = GetString(r.fields, "compression");
+  ChunkBytes chunk;
+  if (compression == "none") {
+    chunk.file = &in;
+    chunk.file_pos = r.data_pos;
+    chunk.size = r.data_len;  // rosbag reads what the record holds
+  } else if (info.connections > 0) {
+    // rosbag decompresses into a buffer of the declared size, and a bz2
+    // stream that ends short of it leaves the rest unwritten (its bz2 path
+    // checks no size); the records are checked in the bytes decompressed here.
+    compressed.resize(r.data_len);
+    std::string why = ReadAt(in, r.data_pos, r.data_len, compressed.data()) ? "" : "read error";
+    if (why.empty()) why = DecompressToCheck(compression, compressed, declared, &decompressed);
+    if (!why.empty()) return "chunk" + at + " unreadable (" + why + ")";
+    chunk.bytes = &decompressed;
+    chunk.size = decompressed.size();
+  }
+  // The index data records after the chunk, one per connection.
+  uint64_t pos = r.end;
+  for (uint32_t k = 0; k < info.connections; ++k, pos = r.end) {
+    if (!ReadRecord(in, pos, head.file_size, &r).empty() || Op(r.fields) != kOpIndexData) {
+      return "chunk" + at + " lacks its index data records";
     }
-    uint32_t declared = 0;
-    Get(r.fields, "size", &declared);
-    const std::string compression = GetString(r.fields, "compression");
-    ChunkBytes chunk;
-    if (compression == "none") {
-      chunk.file = &in;
-      chunk.file_pos = r.data_pos;
-      chunk.size = r.data_len;  // rosbag reads what the record holds
-    } else if (info.connections > 0) {
-      // rosbag decompresses into a buffer of the declared size, and a bz2
-      // stream that ends short of it leaves the rest unwritten (its bz2 path
-      // checks no size); the records are checked in the bytes decompressed here.
-      compressed.resize(r.data_len);
-      std::string why = ReadAt(in, r.data_pos, r.data_len, compressed.data()) ? "" : "read error";
-      if (why.empty()) why = DecompressToCheck(compression, compressed, declared, &decompressed);
-      if (!why.empty()) return "chunk" + at + " unreadable (" + why + ")";
-      chunk.bytes = &decompressed;
-      chunk.size = decompressed.size();
+    uint32_t ver = 0, count = 0;
+    Get(r.fields, "ver", &ver);
+    Get(r.fields, "count", &count);
+    std::vector<uint8_t> entries(r.data_len);
+    if (ver != 1 || uint64_t(count) * kIndexEntryBytes != r.data_len ||
+        !ReadAt(in, r.data_pos, r.data_len, entries.data())) {
+      return "malformed index data record at byte " + std::to_string(pos);
     }
-    // The index data records after the chunk, one per connection.
-    uint64_t pos = r.end;
-    for (uint32_t k = 0; k < info.connections; ++k, pos = r.end) {
-      if (!ReadRecord(in, pos, head.file_size, &r).empty() || Op(r.fields) != kOpIndexData) {
-        return "chunk" + at + " lacks its index data records";
+    for (uint32_t e = 0; e < count; ++e) {
+      uint32_t offset = 0;
+      std::memcpy(&offset, entries.data() + e * kIndexEntryBytes + 8, 4);
+      const std::string problem = IndexedRecordProblemAt(chunk, offset);
+      if (!problem.empty()) {
+        return "chunk" + at + ": the message record its index puts at offset " + std::to_string(offset) + " " +
+               problem;
       }
-      uint32_t ver = 0, count = 0;
-      Get(r.fields, "ver", &ver);
-      Get(r.fields, "count", &count);
-      std::vector<uint8_t> entries(r.data_len);
-      if (ver != 1 || uint64_t(count) * kIndexEntryBytes != r.data_len ||
-          !ReadAt(in, r.data_pos, r.data_len, entries.data())) {
-        return "malformed index data record at byte " + std::to_string(pos);
-      }
-      for (uint32_t e = 0; e < count; ++e) {
-        uint32_t offset = 0;
-        std::memcpy(&offset, entries.data() + e * kIndexEntryBytes + 8, 4);
-        const std::string problem = IndexedRecordProblemAt(chunk, offset);
-        if (!problem.empty()) {
-          return "chunk" + at + ": the message record its index puts at offset " + std::to_string(offset) + " " +
-                 problem;
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string IndexedRecordProblem(const std::string& path, const BagFileHead& head) {
+  std::vector<ChunkInfo> infos;
+  {
+    std::ifstream in(path, std::ios::binary);
+    infos = ReadChunkInfos(in, head);
+  }
+  // The chunks on every thread (each decompressed to be looked at: most of
+  // a bag's opening), a run of them per thread (so its buffers are
+  // allocated and faulted in once), the first problem in file order reported.
+  std::vector<std::string> problems(infos.size());
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, infos.size()),
+      [&](const tbb::blocked_range<size_t>& range) {
+        std::ifstream in(path, std::ios::binary);
+        std::vector<uint8_t> compressed, decompressed;
+        for (size_t c = range.begin(); c != range.end(); ++c) {
+          problems[c] = ChunkRecordProblem(in, head, infos[c], compressed, decompressed);
         }
-      }
-    }
+      },
+      tbb::static_partitioner());
+  for (const std::string& p : problems) {
+    if (!p.empty()) return p;
   }
   return "";
 }
