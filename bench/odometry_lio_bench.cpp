@@ -95,6 +95,20 @@
 // and voxel centroids on both threads: 20k survey median 11.7 -> 8.7-9.1 ms,
 // 9.3x real time, ATE 0.417 -> 0.436 cm (FORESTINV_BENCH_MAX_REGISTRATION_POINTS=0
 // registers every centroid).
+// 2026-12-25 (session 18), the deskew without matrices (each IMU sample's
+// motion premultiplied by the end pose), plane fits by Newton's method on the
+// characteristic cubic, points whose neighbourhood the map already samples
+// densely left out of it (odometry.map_dense_radius_m 0.075) and the output
+// map's table grown on both threads: 20k survey, 2 threads, A/B back to back,
+// median 9.2-9.4 -> 7.75-7.95 ms, 8.6-8.9x -> 10.0-10.1x real time, ATE 0.436
+// -> 0.440 cm (the map rule; the rest left the trajectory to the last digit).
+// Tried and dropped: the two maps' updates and the next scan's preparation
+// as one three-way invoke (no change), the keyframe cloud's centroids summed
+// scan by scan in a hash (median 9.0 -> 9.6 ms: a cache miss per point where
+// one sort per keyframe had none), the tiles' insertions on one thread (9.0
+// -> 10.1 ms), max_registration_points 6000 / 5000 (9.7x / 10.9x but ATE
+// 0.455 / 0.468 cm, and the datasheet survey's scans capped too), and
+// map_dense_radius_m 0.1 (ATE 0.77 -> 0.99 cm on the 3-minute loop).
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag;
 // FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s

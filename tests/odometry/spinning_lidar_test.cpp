@@ -35,7 +35,9 @@ TEST(SpinningLidarTransect, DriftStaysUnderHalfAPercentOfTheDistance) {
   Eigen::Isometry3d imu_from_lidar = Eigen::Isometry3d::Identity();
   imu_from_lidar.translation() = Eigen::Vector3d(0, 0, 0.25);
   config::OdometryOptions options;
-  options.plane_min_spread = 0.1;  // as configs/velodyne_vlp16.json (`--sensor vlp16`) sets it
+  // As configs/velodyne_vlp16.json (`--sensor vlp16`) sets them.
+  options.plane_min_spread = 0.1;
+  options.map_dense_radius_m = 0;
   const OdometryResult r = RunOdometry(*reader, options, imu_from_lidar);
   const auto truth = io::ReadTum(survey + "/trajectory.tum");
   const testing::Ate ate = testing::ComputeAte(r.trajectory, truth);

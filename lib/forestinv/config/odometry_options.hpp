@@ -167,9 +167,10 @@ struct OdometryOptions {
   // -> 10.6 s, ATE 0.77 -> 0.76 cm, DBH RMSE 0.32 / 0.36 -> 0.36 / 0.40 cm
   // (two runs, scan_voxel_m 0.2 / 0.199: the same four trees that jump under
   // any perturbation; bias -0.19 / -0.16 -> -0.15 / -0.13); its 10 min 4.78
-  // -> 3.48 M, ATE 0.87 -> 0.80 cm, DBH 0.23 -> 0.27 cm; the VLP-16 transect
-  // unchanged (its rings are sparser than that). 0.1 cost ATE (0.99 cm on
-  // the 3 min) and a tree.
+  // -> 3.48 M, ATE 0.87 -> 0.80 cm, DBH 0.23 -> 0.27 cm. 0.1 cost ATE (0.99
+  // cm on the 3 min) and a tree. The spinning-LiDAR presets set 0: the
+  // VLP-16 transect's ATE went 3.74 -> 3.87 cm with it (a ring maps its
+  // neighbourhood densely along itself only).
   double map_dense_radius_m = 0.075;
   // Map points farther than this from the platform (along x or y) are deleted
   // from the registration map (m); 0 keeps everything.
