@@ -184,7 +184,7 @@ std::string Decompress(const std::string& compression, std::vector<uint8_t>& in,
 // rosbag then reads (and checks) again. An LZ4 chunk is decoded without its
 // content checksum: rosbag's own decompression verifies it, and roslz4
 // spent more on that checksum than on the decoding (the 20k-point survey's
-// 326 MB: ~0.35 s of the stage's 0.45 s opening; liblz4 without it 0.085 s).
+// 326 MB: 0.28 s, most of the stage's 0.45 s opening; liblz4 without it 0.074 s).
 // liblz4 reads roslz4's frames (the LZ4 frame format); a chunk it refuses
 // gets roslz4's verdict, so the check refuses nothing rosbag would read.
 std::string DecompressToCheck(const std::string& compression, std::vector<uint8_t>& in, uint32_t declared,

@@ -84,20 +84,17 @@ void MatchPoints(const std::vector<Eigen::Vector3d>& points_body, const Map& map
 constexpr double kResearchTranslationM = 0.01;
 constexpr double kResearchRotationRad = 0.1 * M_PI / 180.0;
 
-}  // namespace
-
-namespace {
-
 // The eigenvalues l0 <= l1 <= l2 of a scatter matrix (symmetric, positive
 // semi-definite) and the eigenvector of l0, for a plane fit: l0 by Newton's
 // method on the characteristic polynomial from 0 (left of its smallest root,
 // where the cubic rises and is concave, so every step stays left of l0 and
 // the iteration cannot overshoot), l1 and l2 from the polynomial's other
 // coefficients, the vector as the widest cross product of two rows of
-// S - l0 I. Eigen's closed-form solver spent half its time in atan2, sin and
-// cos and computed all three vectors: this is ~3x faster on a scan's 7000
-// plane fits. False when l0 does not settle (near a double root, where
-// Newton slows down), and the caller asks Eigen.
+// S - l0 I. Eigen's closed-form solver spent much of its time in atan2, sin
+// and cos and computed all three vectors: this takes ~0.6 of its time
+// (perf, the 20k-point survey: 4.5 -> 2.7 % of the stage). False when l0
+// does not settle (near a double root, where Newton slows down), and the
+// caller asks Eigen.
 bool SmallestEigenpair(const Eigen::Matrix3d& s, Eigen::Vector3d* normal, double* l1, double* l2) {
   const double c2 = s.trace();
   const double c1 = s(0, 0) * s(1, 1) - s(0, 1) * s(0, 1) + s(0, 0) * s(2, 2) - s(0, 2) * s(0, 2) +
