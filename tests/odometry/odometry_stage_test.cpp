@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "forestinv/config/sectioned_config.hpp"
 #include "forestinv/core/error.hpp"
@@ -63,6 +64,32 @@ TEST(OdometryStage, WritesItsOutputsFromASurveyLog) {
   EXPECT_GT(map.size(), 10000u);
   EXPECT_TRUE(map.HasField("intensity"));
   EXPECT_TRUE(map.HasField("scan_index"));
+  // Each point's time lies within its scan's sweep (the simulator's MID360:
+  // 0.1 s before the scan's stamp in the trajectory), and its Livox line.
+  ASSERT_TRUE(map.HasField("gps_time"));
+  ASSERT_TRUE(map.HasField("ring"));
+  size_t outside = 0;
+  std::set<int> lines;
+  for (size_t i = 0; i < map.size(); ++i) {
+    const size_t scan = static_cast<size_t>(map.Field("scan_index")[i]);
+    ASSERT_LT(scan, trajectory.size());
+    const double end_s = static_cast<double>(trajectory[scan].stamp_ns) * 1e-9;
+    const double t = map.Field("gps_time")[i];
+    if (!(t > end_s - 0.1 - 1e-4 && t <= end_s + 1e-4)) ++outside;
+    lines.insert(static_cast<int>(map.Field("ring")[i]));
+  }
+  EXPECT_EQ(outside, 0u);
+  EXPECT_EQ(lines, (std::set<int>{0, 1, 2, 3}));
+  // The same map as LAS, its time as the LAS GPS time.
+  const PointCloud las = io::ReadPointCloud(context.OutputPath("map.las"));
+  ASSERT_EQ(las.size(), map.size());
+  ASSERT_TRUE(las.HasField("gps_time"));
+  ASSERT_TRUE(las.HasField("scan_index"));
+  for (size_t i = 0; i < map.size(); i += 97) {
+    EXPECT_NEAR((las.xyz[i] - map.xyz[i]).norm(), 0.0, 1e-3) << i;
+    EXPECT_NEAR(las.Field("gps_time")[i], map.Field("gps_time")[i], 1e-6) << i;
+    EXPECT_EQ(las.Field("scan_index")[i], map.Field("scan_index")[i]) << i;
+  }
 
   std::ifstream csv(context.OutputPath("diagnostics.csv"));
   std::string line;

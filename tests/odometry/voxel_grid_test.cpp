@@ -148,39 +148,54 @@ TEST(VoxelMap, WithRangesKeepsTheNearestObservationPerVoxel) {
   struct Best {
     size_t order;  // index of the voxel's first point among all voxels
     Eigen::Vector3f xyz;
-    float range, intensity;
+    float range, intensity, time;
     uint32_t scan;
+    uint16_t ring;
   };
   std::map<uint64_t, Best> best;
+  std::uniform_real_distribution<float> sweep(-0.1f, 0.0f);
+  std::vector<int64_t> stamps_ns;  // by scan index
   for (uint32_t scan = 0; scan < 20; ++scan) {
+    stamps_ns.push_back(int64_t{1'700'000'000'123'456'789} + int64_t{scan} * 100'000'000);
     std::vector<Eigen::Vector3d> points(8000);
     std::vector<double> intensity(points.size());
-    std::vector<float> ranges(points.size());
+    std::vector<float> ranges(points.size()), times(points.size());
+    std::vector<uint16_t> rings(points.size());
     for (size_t i = 0; i < points.size(); ++i) {
       points[i] = Eigen::Vector3d(u(rng), u(rng), u(rng));
       intensity[i] = static_cast<double>(scan * 10000 + i);
       ranges[i] = range(rng);
+      times[i] = sweep(rng);
+      rings[i] = static_cast<uint16_t>(i % 64);
       const uint64_t key = VoxelKey(points[i], 0.1);
       auto it = best.find(key);
       const float value = static_cast<float>(intensity[i]);
       if (it == best.end()) {
-        best.emplace(key, Best{best.size(), AsStored(points[i]), ranges[i], value, scan});
+        best.emplace(key, Best{best.size(), AsStored(points[i]), ranges[i], value, times[i], scan, rings[i]});
       } else if (ranges[i] < it->second.range) {
-        it->second = Best{it->second.order, AsStored(points[i]), ranges[i], value, scan};
+        it->second = Best{it->second.order, AsStored(points[i]), ranges[i], value, times[i], scan, rings[i]};
       }
     }
-    map.Add(points, intensity, scan, &ranges);
+    map.Add(points, intensity, scan, &ranges, &times, &rings);
   }
   std::vector<const Best*> expected(best.size());
   for (const auto& [key, b] : best) expected[b.order] = &b;
-  const PointCloud cloud = map.ToCloud();
+  const PointCloud cloud = map.ToCloud(0, nullptr, &stamps_ns);
   ASSERT_EQ(cloud.size(), expected.size());
   ASSERT_GT(cloud.size(), 40000u);
+  ASSERT_TRUE(cloud.HasField("gps_time"));
+  ASSERT_TRUE(cloud.HasField("ring"));
   for (size_t i = 0; i < cloud.size(); ++i) {
     ASSERT_EQ(AsStored(cloud.xyz[i]), expected[i]->xyz) << i;
     ASSERT_EQ(cloud.Field("intensity")[i], expected[i]->intensity) << i;
     ASSERT_EQ(cloud.Field("scan_index")[i], expected[i]->scan) << i;
+    ASSERT_EQ(cloud.Field("ring")[i], expected[i]->ring) << i;
+    // The scan's stamp (1.7e9 s: a double's step there is 0.24 µs) plus the point's time.
+    const double stamp_s = 1'700'000'000.123456789 + 0.1 * expected[i]->scan;
+    ASSERT_NEAR(cloud.Field("gps_time")[i], stamp_s + expected[i]->time, 1e-6) << i;
   }
+  // Without the scans' stamps there is no absolute time to give.
+  EXPECT_FALSE(map.ToCloud().HasField("gps_time"));
 }
 
 // Hits against a brute-force count per voxel, and the rarely-hit filter

@@ -2,6 +2,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -216,7 +217,10 @@ class Odometry {
     // clouds): freed before the output map is copied out, which lowers the
     // stage's peak memory by the tree's size.
     map_ = TiledMap(MapTileSize(o_.map_voxel_m));
-    result_.map = output_map_.ToCloud(o_.output_min_hit_fraction, &result_.map_rarely_hit_dropped);
+    std::vector<int64_t> scan_stamps_ns;  // by scan index
+    scan_stamps_ns.reserve(result_.trajectory.size());
+    for (const auto& pose : result_.trajectory) scan_stamps_ns.push_back(pose.stamp_ns);
+    result_.map = output_map_.ToCloud(o_.output_min_hit_fraction, &result_.map_rarely_hit_dropped, &scan_stamps_ns);
     output_map_ = VoxelMap(o_.output_voxel_m);
     result_.map_budget_refused = map_budget_.refused();
     result_.front_end_trajectory = result_.trajectory;
@@ -366,6 +370,8 @@ class Odometry {
     std::vector<Eigen::Vector3d> kept;  // body frame, in range (the output map's points)
     std::vector<double> kept_intensity;
     std::vector<float> kept_range;
+    std::vector<float> kept_time;    // seconds from the scan's end stamp (d.stamp_ns)
+    std::vector<uint16_t> kept_ring;  // when the scan has rings (or Livox lines)
     std::vector<uint8_t> kept_label;      // when labelled scans vote (scan_labels_stride > 1)
     std::vector<Eigen::Vector3d> sparse;  // voxel centroids of kept (or of its non-foliage)
   };
@@ -454,6 +460,8 @@ class Odometry {
     d.stamp_ns = end_ns;
     d.raw_points = scan.cloud.size();
     const PointField* intensity = scan.cloud.FindField(fields::kIntensity);
+    const PointField* time = scan.cloud.FindField(fields::kTimeOffsetNs);
+    const PointField* ring = scan.cloud.FindField(fields::kRing);
     // Semantic feedback: a labelled scan's foliage goes to the output map
     // only; between labelled scans (scan_labels_stride), the foliage is where
     // labelled scans saw it, placed with the prediction.
@@ -463,12 +471,19 @@ class Odometry {
     const Eigen::Isometry3d predicted_pose = Pose(x_);
     std::vector<Eigen::Vector3d> not_foliage;
     s.kept.reserve(body.size());
+    s.kept_range.reserve(body.size());
+    s.kept_time.reserve(body.size());
+    if (intensity != nullptr) s.kept_intensity.reserve(body.size());
+    if (ring != nullptr) s.kept_ring.reserve(body.size());
     for (size_t i = 0; i < body.size(); ++i) {
       const double range = scan.cloud.xyz[i].norm();
       if (!(range >= o_.min_range_m && range <= o_.max_range_m)) continue;
       s.kept.push_back(body[i]);
       s.kept_range.push_back(static_cast<float>(range));
       if (intensity != nullptr) s.kept_intensity.push_back(intensity->values[i]);
+      s.kept_time.push_back(static_cast<float>(
+          (static_cast<double>(scan.stamp_ns - end_ns) + (time != nullptr ? time->values[i] : 0.0)) * 1e-9));
+      if (ring != nullptr) s.kept_ring.push_back(static_cast<uint16_t>(std::clamp(ring->values[i], 0.0, 65535.0)));
       bool foliage = false;
       if (label != nullptr) {
         foliage = label->values[i] == static_cast<double>(SemanticClass::kFoliage);
@@ -508,7 +523,8 @@ class Odometry {
         },
         [&] {
           for (auto& p : s.kept) p = u.world_from_body * p;  // now world frame
-          output_map_.Add(s.kept, s.kept_intensity, scan_index, o_.output_keep == "nearest" ? &s.kept_range : nullptr);
+          output_map_.Add(s.kept, s.kept_intensity, scan_index, o_.output_keep == "nearest" ? &s.kept_range : nullptr,
+                          &s.kept_time, s.kept_ring.empty() ? nullptr : &s.kept_ring);
           AddKeyframe(scan_index, s.d.stamp_ns, u.world_from_body);
           const Eigen::Isometry3d keyframe_from_body = keyframe_from_world_ * u.world_from_body;
           for (const auto& p : s.sparse) keyframe_points_.push_back(keyframe_from_body * p);

@@ -175,8 +175,18 @@ void VoxelMap::Grow() {
 }
 
 void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
-                   uint32_t scan_index, const std::vector<float>* ranges) {
+                   uint32_t scan_index, const std::vector<float>* ranges, const std::vector<float>* time_s,
+                   const std::vector<uint16_t>* ring) {
   const size_t n = points_world.size();
+  // The first times or rings: every point before them gets zeros.
+  if (time_s != nullptr && !has_time_) {
+    has_time_ = true;
+    while (time_.size() < xyz_.size()) time_.push_back(0.0f);
+  }
+  if (ring != nullptr && !has_ring_) {
+    has_ring_ = true;
+    while (ring_.size() < xyz_.size()) ring_.push_back(0);
+  }
   // Room for every point first, so the slots stay put while the loop below
   // looks ahead into them. At most three quarters full: a hit's probe run
   // stays within its first cache line or two (8 slots a line), and the table
@@ -211,6 +221,8 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
       intensity_.push_back(intensity_i);
       scan_index_.push_back(scan_index);
       obs_.push_back({ranges != nullptr ? (*ranges)[i] : 0.0f, 1});
+      if (has_time_) time_.push_back(time_s != nullptr ? (*time_s)[i] : 0.0f);
+      if (has_ring_) ring_.push_back(ring != nullptr ? (*ring)[i] : uint16_t{0});
       continue;
     }
     const uint32_t k = slot_point_[slot];
@@ -221,6 +233,8 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
       intensity_[k] = intensity_i;
       scan_index_[k] = scan_index;
       o.range = (*ranges)[i];
+      if (has_time_) time_[k] = time_s != nullptr ? (*time_s)[i] : 0.0f;
+      if (has_ring_) ring_[k] = ring != nullptr ? (*ring)[i] : uint16_t{0};
     }
   }
 }
@@ -282,7 +296,8 @@ std::vector<uint32_t> VoxelMap::MostHitNeighbourHits() const {
   return most;
 }
 
-PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped) const {
+PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped,
+                             const std::vector<int64_t>* scan_stamps_ns) const {
   std::vector<uint8_t> keep(xyz_.size(), 1);
   if (min_hit_fraction > 0) {
     const std::vector<uint32_t> most = MostHitNeighbourHits();
@@ -302,9 +317,20 @@ PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped) const {
   PointCloud cloud;
   auto& intensity = cloud.AddField("intensity", FieldType::kFloat32);
   auto& scan = cloud.AddField("scan_index", FieldType::kUInt32);
+  const bool with_time = has_time_ && scan_stamps_ns != nullptr;
+  std::vector<double>* time = with_time ? &cloud.AddField("gps_time", FieldType::kFloat64) : nullptr;
+  std::vector<double>* ring = has_ring_ ? &cloud.AddField("ring", FieldType::kUInt16) : nullptr;
   cloud.xyz.resize(kept);
   intensity.resize(kept);
   scan.resize(kept);
+  if (time != nullptr) time->resize(kept);
+  if (ring != nullptr) ring->resize(kept);
+  std::vector<double> stamps_s;  // each scan's stamp in seconds (whole and fractional parts apart)
+  if (with_time) {
+    for (const int64_t ns : *scan_stamps_ns) {
+      stamps_s.push_back(static_cast<double>(ns / 1'000'000'000) + static_cast<double>(ns % 1'000'000'000) * 1e-9);
+    }
+  }
   tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 1), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t b = r.begin(); b != r.end(); ++b) {
       size_t at = start[b];
@@ -313,6 +339,11 @@ PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped) const {
         cloud.xyz[at] = xyz_[k].cast<double>();
         intensity[at] = intensity_[k];
         scan[at] = scan_index_[k];
+        if (time != nullptr) {
+          const uint32_t si = scan_index_[k];
+          (*time)[at] = (si < stamps_s.size() ? stamps_s[si] : 0.0) + static_cast<double>(time_[k]);
+        }
+        if (ring != nullptr) (*ring)[at] = ring_[k];
         ++at;
       }
     }

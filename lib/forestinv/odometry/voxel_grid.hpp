@@ -32,19 +32,26 @@ class VoxelMap {
   // With `ranges` (one per point, its distance from the sensor), a point
   // replaces its voxel's earlier one when it was measured from nearer: the
   // map keeps each voxel's closest observation instead of its first.
+  // `time_s` (each point's time, seconds from its scan's stamp) and `ring`
+  // (its laser ring or Livox line) are kept with the voxel's point.
   void Add(const std::vector<Eigen::Vector3d>& points_world, const std::vector<double>& intensity,
-           uint32_t scan_index, const std::vector<float>* ranges = nullptr);
+           uint32_t scan_index, const std::vector<float>* ranges = nullptr, const std::vector<float>* time_s = nullptr,
+           const std::vector<uint16_t>* ring = nullptr);
   size_t size() const { return xyz_.size(); }
   // How many points fell into the voxel of point k (every scan's, the kept
   // one's included).
   uint32_t hits(size_t k) const { return obs_[k].hits; }
-  // Points in the order they entered, with fields "intensity" (float32) and
-  // "scan_index" (uint32). With min_hit_fraction > 0, a voxel hit fewer times
+  // Points in the order they entered, with fields "intensity" (float32),
+  // "scan_index" (uint32), "gps_time" (float64: the scan's stamp from
+  // scan_stamps_ns, indexed by scan index, plus the point's time; when the
+  // points came with times and the stamps are given) and "ring" (uint16, when
+  // they came with rings). With min_hit_fraction > 0, a voxel hit fewer times
   // than that fraction of the most-hit voxel among its 26 neighbours is left
   // out: the thin shell of range noise either side of a surface, which over
   // repeated passes fills voxels the surface itself does not cross. *dropped
   // (when given) gets how many were left out.
-  PointCloud ToCloud(double min_hit_fraction = 0, size_t* dropped = nullptr) const;
+  PointCloud ToCloud(double min_hit_fraction = 0, size_t* dropped = nullptr,
+                     const std::vector<int64_t>* scan_stamps_ns = nullptr) const;
 
  private:
   // Open addressing over the voxel keys, each slot holding key + 1 (VoxelKey
@@ -85,6 +92,11 @@ class VoxelMap {
   ChunkedVector<Eigen::Vector3f> xyz_;
   ChunkedVector<float> intensity_;
   ChunkedVector<uint32_t> scan_index_;
+  // Seconds from the scan's stamp (a float's step is 7 ns within a 0.1 s
+  // sweep) and ring; filled once any Add brought them (zeros before).
+  ChunkedVector<float> time_;
+  ChunkedVector<uint16_t> ring_;
+  bool has_time_ = false, has_ring_ = false;
 };
 
 }  // namespace forestinv::odometry

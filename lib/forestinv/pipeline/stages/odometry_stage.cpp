@@ -1,6 +1,7 @@
 #include "forestinv/pipeline/stages/odometry_stage.hpp"
 
 #include <fmt/format.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,6 +15,7 @@
 #include "forestinv/core/xyz_qxyzw.hpp"
 #include "forestinv/io/cloud_file.hpp"
 #include "forestinv/io/csv_writer.hpp"
+#include "forestinv/io/las.hpp"
 #include "forestinv/io/survey_reader.hpp"
 #include "forestinv/io/tum.hpp"
 #include "forestinv/odometry/lidar_inertial_odometry.hpp"
@@ -124,8 +126,8 @@ class OdometryStage : public Stage {
   std::vector<std::string> Inputs(InputKind /*kind*/) const override { return {kLogInput}; }
   bool AppliesTo(InputKind kind) const override { return kind == InputKind::kSurveyLog; }
   std::vector<std::string> Outputs() const override {
-    return {"odometry/trajectory.tum", "odometry/keyframes.tum", "odometry/map.pcd", "odometry/diagnostics.csv",
-            "odometry/loops.csv", "odometry/georeference.json"};
+    return {"odometry/trajectory.tum", "odometry/keyframes.tum", "odometry/map.pcd", "odometry/map.las",
+            "odometry/diagnostics.csv", "odometry/loops.csv", "odometry/georeference.json"};
   }
   nlohmann::json Params(const config::Config& config) const override {
     nlohmann::json params = {{"input", config.ToJson()["input"]}, {"odometry", config.ToJson()["odometry"]}};
@@ -135,7 +137,8 @@ class OdometryStage : public Stage {
     }
     return params;
   }
-  int Version() const override { return 3; }  // 2: loop closure and pose graph; 3: GNSS georeference
+  // 2: loop closure and pose graph; 3: GNSS georeference; 4: map.las, the map's gps_time and ring.
+  int Version() const override { return 4; }
 
   StageResult Run(const StageContext& context) const override {
     const config::OdometryOptions& options = context.config->odometry;
@@ -184,7 +187,11 @@ class OdometryStage : public Stage {
     std::vector<io::StampedPose> keyframes;
     for (const auto& k : r.keyframes) keyframes.push_back({k.stamp_ns, k.world_from_body});
     io::WriteTum(context.OutputPath("keyframes.tum"), keyframes);
-    io::WritePointCloud(context.OutputPath("map.pcd"), r.map);
+    // The map as PCD, and the same for LAS tools (gps_time as LAS GPS time,
+    // seconds on the log's clock; scan_index and ring as extra bytes), side
+    // by side: each is a serial pass over the map (~0.1 s for 2M points).
+    tbb::parallel_invoke([&] { io::WritePointCloud(context.OutputPath("map.pcd"), r.map); },
+                         [&] { io::WriteLas(context.OutputPath("map.las"), r.map); });
     WriteDiagnostics(context.OutputPath("diagnostics.csv"), r.diagnostics);
     WriteLoops(context.OutputPath("loops.csv"), r);
     const nlohmann::json georeference = GeoreferenceJson(r, reader->Summary().gnss_topic);
