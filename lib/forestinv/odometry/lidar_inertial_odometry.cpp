@@ -483,7 +483,10 @@ class Odometry {
       if (intensity != nullptr) s.kept_intensity.push_back(intensity->values[i]);
       s.kept_time.push_back(static_cast<float>(
           (static_cast<double>(scan.stamp_ns - end_ns) + (time != nullptr ? time->values[i] : 0.0)) * 1e-9));
-      if (ring != nullptr) s.kept_ring.push_back(static_cast<uint16_t>(std::clamp(ring->values[i], 0.0, 65535.0)));
+      if (ring != nullptr) {
+        const double r = ring->values[i];
+        s.kept_ring.push_back(r >= 0 && r <= 65535 ? static_cast<uint16_t>(r) : uint16_t{0});  // (NaN: 0)
+      }
       bool foliage = false;
       if (label != nullptr) {
         foliage = label->values[i] == static_cast<double>(SemanticClass::kFoliage);
