@@ -1,7 +1,6 @@
 #include "forestinv/io/bag_scanner.hpp"
 
 #include <bzlib.h>
-#include <lz4frame.h>
 #include <roslz4/lz4s.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -15,6 +14,7 @@
 #include <set>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/io/mcap_compression.hpp"
 
 namespace forestinv::io {
 namespace {
@@ -188,22 +188,16 @@ std::string Decompress(const std::string& compression, std::vector<uint8_t>& in,
 // liblz4 reads roslz4's frames (the LZ4 frame format); a chunk it refuses
 // gets roslz4's verdict, so the check refuses nothing rosbag would read.
 std::string DecompressToCheck(const std::string& compression, std::vector<uint8_t>& in, uint32_t declared,
-                              std::vector<uint8_t>* out) {
+                              Decompressor& lz4, std::vector<uint8_t>* out) {
   if (compression != "lz4" || declared > kLz4MaxRatio * in.size() + kLz4FrameSlack) {
     return Decompress(compression, in, declared, out);
   }
   out->resize(declared);
-  LZ4F_dctx* dctx = nullptr;
-  if (LZ4F_isError(LZ4F_createDecompressionContext(&dctx, LZ4F_VERSION))) {
+  try {
+    lz4.Decompress("lz4", in.data(), in.size(), out->data(), declared, /*verify_checksum=*/false);
+  } catch (const Error&) {
     return Decompress(compression, in, declared, out);
   }
-  LZ4F_decompressOptions_t options{};
-  options.skipChecksums = 1;
-  size_t produced = declared, consumed = in.size();
-  const size_t rc = LZ4F_decompress(dctx, out->data(), &produced, in.data(), &consumed, &options);
-  LZ4F_freeDecompressionContext(dctx);
-  // 0: the frame ended, within the chunk's bytes and at its declared size.
-  if (LZ4F_isError(rc) || rc != 0 || produced != declared) return Decompress(compression, in, declared, out);
   return "";
 }
 
@@ -394,7 +388,7 @@ std::string IndexProblem(const std::string& path, const BagFileHead& head) {
 namespace {
 
 // IndexedRecordProblem for one chunk (and the index data records after it).
-std::string ChunkRecordProblem(std::ifstream& in, const BagFileHead& head, const ChunkInfo& info,
+std::string ChunkRecordProblem(std::ifstream& in, const BagFileHead& head, const ChunkInfo& info, Decompressor& lz4,
                                std::vector<uint8_t>& compressed, std::vector<uint8_t>& decompressed) {
   FileRecord r;
   const std::string at = " at byte " + std::to_string(info.chunk_pos);
@@ -415,7 +409,7 @@ std::string ChunkRecordProblem(std::ifstream& in, const BagFileHead& head, const
     // checks no size); the records are checked in the bytes decompressed here.
     compressed.resize(r.data_len);
     std::string why = ReadAt(in, r.data_pos, r.data_len, compressed.data()) ? "" : "read error";
-    if (why.empty()) why = DecompressToCheck(compression, compressed, declared, &decompressed);
+    if (why.empty()) why = DecompressToCheck(compression, compressed, declared, lz4, &decompressed);
     if (!why.empty()) return "chunk" + at + " unreadable (" + why + ")";
     chunk.bytes = &decompressed;
     chunk.size = decompressed.size();
@@ -464,8 +458,9 @@ std::string IndexedRecordProblem(const std::string& path, const BagFileHead& hea
       [&](const tbb::blocked_range<size_t>& range) {
         std::ifstream in(path, std::ios::binary);
         std::vector<uint8_t> compressed, decompressed;
+        Decompressor lz4;
         for (size_t c = range.begin(); c != range.end(); ++c) {
-          problems[c] = ChunkRecordProblem(in, head, infos[c], compressed, decompressed);
+          problems[c] = ChunkRecordProblem(in, head, infos[c], lz4, compressed, decompressed);
         }
       },
       tbb::static_partitioner());

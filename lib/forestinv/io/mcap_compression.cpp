@@ -24,7 +24,7 @@ Decompressor::~Decompressor() {
 }
 
 void Decompressor::Decompress(const std::string& compression, const uint8_t* in, size_t in_size, uint8_t* out,
-                              size_t out_size) {
+                              size_t out_size, bool verify_checksum) {
   if (compression.empty()) {
     if (in_size != out_size) {
       throw Error("uncompressed records of " + std::to_string(in_size) + " bytes where the chunk declares " +
@@ -49,11 +49,13 @@ void Decompressor::Decompress(const std::string& compression, const uint8_t* in,
       if (LZ4F_isError(e)) throw Error(std::string("lz4: ") + LZ4F_getErrorName(e));
     }
     LZ4F_resetDecompressionContext(impl_->lz4);
+    LZ4F_decompressOptions_t options{};
+    options.skipChecksums = verify_checksum ? 0 : 1;
     size_t done_in = 0, done_out = 0;
     // One frame; LZ4F_decompress returns 0 once the frame is complete.
     for (;;) {
       size_t src = in_size - done_in, dst = out_size - done_out;
-      const size_t hint = LZ4F_decompress(impl_->lz4, out + done_out, &dst, in + done_in, &src, nullptr);
+      const size_t hint = LZ4F_decompress(impl_->lz4, out + done_out, &dst, in + done_in, &src, &options);
       if (LZ4F_isError(hint)) throw Error(std::string("lz4: ") + LZ4F_getErrorName(hint));
       done_in += src;
       done_out += dst;

@@ -27,9 +27,11 @@ class Decompressor {
   Decompressor& operator=(const Decompressor&) = delete;
   // Decompresses exactly `out_size` bytes. Throws Error (without a path; the
   // caller names the file and chunk) on an unknown compression, corrupt data
-  // or a size that does not match.
+  // or a size that does not match. With verify_checksum false an lz4 frame's
+  // checksums are neither computed nor checked (for a look at bytes that are
+  // decompressed and checked again when they are read: bag_scanner.cpp).
   void Decompress(const std::string& compression, const uint8_t* in, size_t in_size, uint8_t* out,
-                  size_t out_size);
+                  size_t out_size, bool verify_checksum = true);
   // A zstd frame whose content size is in its header (rosbag2 writes those).
   std::vector<uint8_t> DecompressZstdFrame(const uint8_t* in, size_t in_size);
 

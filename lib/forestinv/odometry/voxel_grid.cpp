@@ -325,11 +325,9 @@ PointCloud VoxelMap::ToCloud(double min_hit_fraction, size_t* dropped,
   scan.resize(kept);
   if (time != nullptr) time->resize(kept);
   if (ring != nullptr) ring->resize(kept);
-  std::vector<double> stamps_s;  // each scan's stamp in seconds (whole and fractional parts apart)
+  std::vector<double> stamps_s;  // each scan's stamp in seconds
   if (with_time) {
-    for (const int64_t ns : *scan_stamps_ns) {
-      stamps_s.push_back(static_cast<double>(ns / 1'000'000'000) + static_cast<double>(ns % 1'000'000'000) * 1e-9);
-    }
+    for (const int64_t ns : *scan_stamps_ns) stamps_s.push_back(static_cast<double>(ns) * 1e-9);
   }
   tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 1), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t b = r.begin(); b != r.end(); ++b) {
