@@ -4,4 +4,4 @@ target_compile_options(forestinv PRIVATE ${FORESTINV_WARNINGS})
 target_link_libraries(forestinv PRIVATE forestinv_pipeline CLI11::CLI11)
 target_compile_definitions(forestinv PRIVATE FORESTINV_VERSION="${PROJECT_VERSION}")
 set_target_properties(forestinv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-add_dependencies(forestinv forestinv_torch)  # the network plugin it loads on demand
+add_dependencies(forestinv ${FORESTINV_PLUGINS})  # the plugins it loads on demand

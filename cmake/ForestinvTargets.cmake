@@ -33,9 +33,7 @@ function(forestinv_test_module module)
   target_compile_options(${_target} PRIVATE ${FORESTINV_WARNINGS})
   target_include_directories(${_target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${_target} PRIVATE ${ARGN} forestinv_test_support GTest::gtest GTest::gmock GTest::gtest_main)
-  if(TARGET forestinv_torch)
-    add_dependencies(${_target} forestinv_torch)  # loaded by tests that run a network
-  endif()
+  add_dependencies(${_target} ${FORESTINV_PLUGINS})  # loaded by tests that read rasters, run a network, ...
   if(module STREQUAL "e2e" OR module STREQUAL "faults")
     add_dependencies(${_target} forestinv)  # end-to-end and fault tests run the real binary
   endif()

@@ -10,7 +10,7 @@ PACKAGES=(
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libtorch-dev
   librosbag-storage-dev libsensor-msgs-dev libroslz4-dev python3-ament-package
-  libbz2-dev liblz4-dev libzstd-dev libsqlite3-dev
+  libbz2-dev liblz4-dev libzstd-dev libsqlite3-dev libpng-dev
   snakemake chromium
   libgtest-dev libgmock-dev libbenchmark-dev
 )

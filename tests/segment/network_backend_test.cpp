@@ -55,7 +55,7 @@ TEST_F(NetworkBackendTest, ADamagedPluginIsAClearError) {
         }
         std::exit(0);
       },
-      ::testing::ExitedWithCode(1), "libforestinv_torch.so: cannot load the range-image network plugin");
+      ::testing::ExitedWithCode(1), "libforestinv_torch.so: cannot load the plugin for the range-image network");
 }
 
 }  // namespace

@@ -1,19 +1,16 @@
 #include "forestinv/io/pcd.hpp"
 
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cstring>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/core/plugin.hpp"
 #include "forestinv/io/cloud_file.hpp"
 #include "forestinv/io/pcd_binary.hpp"
+#include "forestinv/io/pcl_backend.hpp"
 
 namespace forestinv::io {
 namespace {
@@ -22,31 +19,50 @@ constexpr size_t kBlockBytes = size_t{4} << 20;
 
 // PointCloud type of a PCL datatype; 64-bit integers have no exact one.
 bool FieldTypeOfPcl(uint8_t datatype, FieldType* type) {
-  using T = pcl::PCLPointField;
-  switch (datatype) {
-    case T::BOOL:
-    case T::UINT8: *type = FieldType::kUInt8; return true;
-    case T::INT8: *type = FieldType::kInt8; return true;
-    case T::INT16: *type = FieldType::kInt16; return true;
-    case T::UINT16: *type = FieldType::kUInt16; return true;
-    case T::INT32: *type = FieldType::kInt32; return true;
-    case T::UINT32: *type = FieldType::kUInt32; return true;
-    case T::FLOAT32: *type = FieldType::kFloat32; return true;
-    case T::FLOAT64:
-    case T::INT64:
-    case T::UINT64: *type = FieldType::kFloat64; return true;
-    default: return false;
+  using T = PcdDatatype;
+  switch (T(datatype)) {
+    case T::kBool:
+    case T::kUInt8: *type = FieldType::kUInt8; return true;
+    case T::kInt8: *type = FieldType::kInt8; return true;
+    case T::kInt16: *type = FieldType::kInt16; return true;
+    case T::kUInt16: *type = FieldType::kUInt16; return true;
+    case T::kInt32: *type = FieldType::kInt32; return true;
+    case T::kUInt32: *type = FieldType::kUInt32; return true;
+    case T::kFloat32: *type = FieldType::kFloat32; return true;
+    case T::kFloat64:
+    case T::kInt64:
+    case T::kUInt64: *type = FieldType::kFloat64; return true;
   }
+  return false;
+}
+
+// Bytes of one value of a PCL datatype (known to FieldTypeOfPcl).
+uint32_t PclFieldSize(uint8_t datatype) {
+  using T = PcdDatatype;
+  switch (T(datatype)) {
+    case T::kBool:
+    case T::kInt8:
+    case T::kUInt8: return 1;
+    case T::kInt16:
+    case T::kUInt16: return 2;
+    case T::kInt32:
+    case T::kUInt32:
+    case T::kFloat32: return 4;
+    case T::kFloat64:
+    case T::kInt64:
+    case T::kUInt64: return 8;
+  }
+  return 0;
 }
 
 double LoadPcl(uint8_t datatype, const uint8_t* p) {
   const char* c = reinterpret_cast<const char*>(p);
-  if (datatype == pcl::PCLPointField::INT64) {
+  if (PcdDatatype(datatype) == PcdDatatype::kInt64) {
     int64_t v;
     std::memcpy(&v, c, sizeof v);
     return double(v);
   }
-  if (datatype == pcl::PCLPointField::UINT64) {
+  if (PcdDatatype(datatype) == PcdDatatype::kUInt64) {
     uint64_t v;
     std::memcpy(&v, c, sizeof v);
     return double(v);
@@ -81,27 +97,18 @@ char PcdTypeLetter(FieldType type) {
 
 }  // namespace
 
+const PclBackend& Pcl() {
+  static LazyPlugin<PclBackend> plugin(kPclPluginFile, kPclBackendEntry, kPclBackendAbi, "ascii and compressed PCD files (PCL's reader)");
+  return plugin.Get();
+}
+
 PointCloud ReadPcd(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such file");
   PointCloud fast;
   if (ReadBinaryPcd(path, &fast)) return fast;
-  pcl::PCLPointCloud2 blob;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  pcl::PCDReader reader;
-  // PCL prints its own complaints; the Error below is the one line a user sees.
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   // The VIEWPOINT (origin, orientation) is not applied, as in PCL itself: the
   // points are taken as stored.
-  int rc = -1;
-  try {
-    rc = reader.read(path, blob, origin, orientation, version);
-  } catch (const std::exception& e) {
-    // Its header parser throws on some damage (std::out_of_range from at()).
-    throw Error(path + ": not a readable PCD file (PCL's reader failed: " + e.what() + ")");
-  }
-  if (rc < 0) throw Error(path + ": not a readable PCD file (PCL's reader failed on its data)");
+  const PcdBlob blob = Pcl().ReadPcd(path);
   if (blob.data.size() < size_t(blob.row_step) * blob.height ||
       size_t(blob.point_step) * blob.width > blob.row_step) {
     throw Error(path + ": PCD data shorter than its header says (" + std::to_string(blob.data.size()) + " bytes)");
@@ -116,14 +123,14 @@ PointCloud ReadPcd(const std::string& path) {
     cloud.AddField(name, type);
     return cloud.fields().size() - 1;
   };
-  for (const pcl::PCLPointField& f : blob.fields) {
+  for (const PcdBlob::Field& f : blob.fields) {
     if (f.name.empty() || f.name == "_") continue;
     FieldType type;
     if (!FieldTypeOfPcl(f.datatype, &type)) {
       throw Error(path + ": PCD field '" + f.name + "' has unknown datatype " + std::to_string(f.datatype));
     }
     const uint32_t count = std::max<uint32_t>(1, f.count);
-    const uint32_t size = uint32_t(pcl::getFieldSize(f.datatype));
+    const uint32_t size = PclFieldSize(f.datatype);
     Column c;
     c.offset = f.offset;
     c.datatype = f.datatype;

@@ -1,7 +1,7 @@
 #pragma once
-// PCL's PCD point clouds. Reading goes through pcl::PCDReader (ascii, binary
-// and binary_compressed); writing is binary, own code. PCL stays out of this
-// header so only pcd.cpp pays its compile time.
+// PCL's PCD point clouds. Binary files are read by own code (pcd_binary.hpp);
+// others (ascii, binary_compressed) through pcl::PCDReader, in the plugin
+// libforestinv_pcl.so (pcl_backend.hpp). Writing is binary, own code.
 #include <string>
 
 #include "forestinv/core/point_cloud.hpp"

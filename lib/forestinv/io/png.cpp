@@ -1,31 +1,63 @@
 #include "forestinv/io/png.hpp"
 
+#include <png.h>
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "forestinv/core/error.hpp"
 
 namespace forestinv::io {
 
-void WritePng(const std::string& path, int width, int height, int channels, const std::vector<uint8_t>& pixels) {
+std::vector<uint8_t> EncodePng(int width, int height, int channels, const std::vector<uint8_t>& pixels,
+                               const std::string& what) {
   if (width <= 0 || height <= 0 || (channels != 1 && channels != 3 && channels != 4) ||
       pixels.size() != static_cast<size_t>(width) * height * channels) {
-    throw Error(path + ": cannot write a " + std::to_string(width) + "x" + std::to_string(height) + "x" +
+    throw Error(what + ": cannot write a " + std::to_string(width) + "x" + std::to_string(height) + "x" +
                 std::to_string(channels) + " PNG from " + std::to_string(pixels.size()) + " bytes");
   }
-  const int type = channels == 1 ? CV_8UC1 : channels == 3 ? CV_8UC3 : CV_8UC4;
-  // OpenCV keeps colour images as BGR(A).
-  cv::Mat image(height, width, type, const_cast<uint8_t*>(pixels.data()));
-  cv::Mat stored = image;
-  if (channels == 3) cv::cvtColor(image, stored, cv::COLOR_RGB2BGR);
-  if (channels == 4) cv::cvtColor(image, stored, cv::COLOR_RGBA2BGRA);
-  std::vector<uint8_t> bytes;
-  if (!cv::imencode(".png", stored, bytes)) throw Error(path + ": PNG encoding failed");
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(width);
+  image.height = static_cast<png_uint_32>(height);
+  image.format = channels == 1 ? PNG_FORMAT_GRAY : channels == 3 ? PNG_FORMAT_RGB : PNG_FORMAT_RGBA;
+  // One pass into a buffer of the largest size the image can take.
+  png_alloc_size_t size = PNG_IMAGE_PNG_SIZE_MAX(image);
+  std::vector<uint8_t> bytes(size);
+  if (!png_image_write_to_memory(&image, bytes.data(), &size, 0, pixels.data(), 0, nullptr)) {
+    const std::string why = image.message;
+    png_image_free(&image);
+    throw Error(what + ": PNG encoding failed (" + why + ")");
+  }
+  bytes.resize(size);
+  bytes.shrink_to_fit();
+  return bytes;
+}
+
+std::vector<uint8_t> DecodePngRgb(const std::vector<uint8_t>& png, int* width, int* height) {
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  const auto fail = [&](const std::string& why) {
+    png_image_free(&image);
+    return Error("not a PNG image (" + std::to_string(png.size()) + " bytes: " + why + ")");
+  };
+  if (png.empty() || !png_image_begin_read_from_memory(&image, png.data(), png.size())) {
+    throw fail(png.empty() ? "empty" : image.message);
+  }
+  image.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> rgb(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr)) throw fail(image.message);
+  *width = static_cast<int>(image.width);
+  *height = static_cast<int>(image.height);
+  return rgb;
+}
+
+void WritePng(const std::string& path, int width, int height, int channels, const std::vector<uint8_t>& pixels) {
+  const std::vector<uint8_t> bytes = EncodePng(width, height, channels, pixels, path);
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

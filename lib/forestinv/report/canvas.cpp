@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "forestinv/core/error.hpp"
+#include "forestinv/io/png.hpp"
 
 namespace forestinv::report {
 
@@ -158,28 +158,12 @@ RgbImage Canvas::Image() const {
 std::vector<uint8_t> Canvas::Png() const { return EncodePng(Image()); }
 
 std::vector<uint8_t> EncodePng(const RgbImage& image) {
-  if (image.width <= 0 || image.height <= 0 ||
-      image.rgb.size() != 3 * static_cast<size_t>(image.width) * image.height) {
-    throw Error("PNG of " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                " pixels from " + std::to_string(image.rgb.size()) + " bytes");
-  }
-  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<uint8_t> bytes;
-  if (!cv::imencode(".png", bgr, bytes, {cv::IMWRITE_PNG_COMPRESSION, 6})) throw Error("PNG encoding failed");
-  return bytes;
+  return io::EncodePng(image.width, image.height, 3, image.rgb, "image");
 }
 
 RgbImage DecodePng(const std::vector<uint8_t>& png) {
-  const cv::Mat bgr = png.empty() ? cv::Mat() : cv::imdecode(png, cv::IMREAD_COLOR);
-  if (bgr.empty()) throw Error("not a PNG image (" + std::to_string(png.size()) + " bytes)");
   RgbImage image;
-  image.width = bgr.cols;
-  image.height = bgr.rows;
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  image.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
+  image.rgb = io::DecodePngRgb(png, &image.width, &image.height);
   return image;
 }
 

@@ -64,7 +64,7 @@ class Canvas {
   std::unique_ptr<Impl> impl_;
 };
 
-// PNG bytes of an image (zlib level 6; the same image, the same bytes).
+// PNG bytes of an image (libpng's defaults; the same image, the same bytes).
 std::vector<uint8_t> EncodePng(const RgbImage& image);
 // Decodes PNG bytes to RGB; throws Error when they are not an image.
 RgbImage DecodePng(const std::vector<uint8_t>& png);

@@ -63,15 +63,14 @@ class NetworkBackend {
 // Bumped whenever the classes above (or the structs they pass) change, so a
 // stale plugin from another build is refused instead of crashing.
 inline constexpr int kNetworkBackendAbi = 1;
-// The plugin's one exported symbol: extern "C" const NetworkBackend* <this>(int abi),
-// returning nullptr when `abi` is not the plugin's own.
+// The plugin's one exported symbol: extern "C" const void* <this>(int abi), a
+// NetworkBackend*, or nullptr when `abi` is not the plugin's own.
 inline constexpr const char* kNetworkBackendEntry = "forestinv_torch_backend";
 inline constexpr const char* kNetworkPluginFile = "libforestinv_torch.so";
 
-// Loads the plugin once (thread-safe). Throws Error naming every place it
-// looked when it is missing, and dlerror()'s reason when it does not load.
-// Search order: $FORESTINV_PLUGIN_DIR, the executable's folder, <exe>/../lib/forestinv,
-// then the build tree this library was compiled in.
+// Loads the plugin once (thread-safe; core/plugin.hpp says where it looks).
+// Throws Error naming every place it looked when it is missing, and dlerror()'s
+// reason when it does not load.
 const NetworkBackend& TorchBackend();
 
 }  // namespace forestinv::segment

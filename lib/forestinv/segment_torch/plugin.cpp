@@ -27,9 +27,8 @@ class TorchNetworkBackend final : public NetworkBackend {
 }  // namespace
 }  // namespace forestinv::segment
 
-extern "C" __attribute__((visibility("default"))) const forestinv::segment::NetworkBackend* forestinv_torch_backend(
-    int abi) {
+extern "C" __attribute__((visibility("default"))) const void* forestinv_torch_backend(int abi) {
   if (abi != forestinv::segment::kNetworkBackendAbi) return nullptr;
   static const forestinv::segment::TorchNetworkBackend backend;
-  return &backend;
+  return static_cast<const forestinv::segment::NetworkBackend*>(&backend);
 }

@@ -1,14 +1,14 @@
-#include "forestinv/io/crs.hpp"
+#include "forestinv/io_gdal/gdal_impl.hpp"
 
 #include <ogr_spatialref.h>
 
 #include <cstdlib>
 
-namespace forestinv::io {
+namespace forestinv::io::gdal {
 
 std::string CrsWktOfEpsg(int code) {
   OGRSpatialReference srs;
-  if (code <= 0 || srs.importFromEPSG(code) != OGRERR_NONE) return "";
+  if (srs.importFromEPSG(code) != OGRERR_NONE) return "";
   char* text = nullptr;
   if (srs.exportToWkt(&text) != OGRERR_NONE || text == nullptr) {
     CPLFree(text);
@@ -20,7 +20,6 @@ std::string CrsWktOfEpsg(int code) {
 }
 
 int EpsgOfCrsWkt(const std::string& wkt) {
-  if (wkt.empty()) return 0;
   OGRSpatialReference srs;
   if (srs.importFromWkt(wkt.c_str()) != OGRERR_NONE) return 0;
   const char* key = srs.IsProjected() ? "PROJCS" : srs.IsGeographic() ? "GEOGCS" : nullptr;
@@ -34,4 +33,4 @@ int EpsgOfCrsWkt(const std::string& wkt) {
   return std::atoi(code);
 }
 
-}  // namespace forestinv::io
+}  // namespace forestinv::io::gdal

@@ -1,13 +1,14 @@
-#include "forestinv/io/geotiff.hpp"
+#include "forestinv/io_gdal/gdal_impl.hpp"
 
 #include <gdal_priv.h>
 
+#include <cmath>
 #include <memory>
 #include <mutex>
 
 #include "forestinv/core/error.hpp"
 
-namespace forestinv::io {
+namespace forestinv::io::gdal {
 namespace {
 
 void RegisterOnce() {
@@ -69,4 +70,4 @@ Raster ReadGeoTiff(const std::string& path, std::string* crs_wkt) {
   return r;
 }
 
-}  // namespace forestinv::io
+}  // namespace forestinv::io::gdal
