@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -34,8 +35,13 @@ void ReexecWithHugePages(int argc, char** argv) {
   if (!TransparentHugePagesAvailable()) return;
   const std::string value = tunables != nullptr && *tunables ? std::string(tunables) + ":" + kTunable : kTunable;
   if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0 || setenv(kGuard, "1", 1) != 0) return;
-  execv("/proc/self/exe", argv);
-  // execv failed (no /proc, say): carry on with normal pages.
+  // The executable's own path, not /proc/self/exe: the process is named
+  // after the file it runs, and `top` or `ps` should show forestinv, not exe.
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return;
+  execv(self.c_str(), argv);
+  // execv failed: carry on with normal pages.
 }
 
 }  // namespace forestinv::app
