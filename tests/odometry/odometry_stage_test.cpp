@@ -96,8 +96,19 @@ TEST(OdometryStage, WritesItsOutputsFromASurveyLog) {
   size_t rows = 0;
   std::getline(csv, line);
   EXPECT_EQ(line.rfind("scan_index,stamp_s,", 0), 0u) << line;
-  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(line.substr(line.size() - std::string(",map_points,output_map_voxels").size()),
+            ",map_points,output_map_voxels")
+      << line;
+  size_t voxels = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    // The output map only gains voxels; it drops the rarely-hit ones when written.
+    const size_t now = std::stoul(line.substr(line.rfind(',') + 1));
+    EXPECT_GE(now, voxels) << line;
+    voxels = now;
+  }
   EXPECT_EQ(rows, trajectory.size());
+  EXPECT_EQ(voxels, map.size() + result.metrics["map_rarely_hit_voxels_dropped"].get<size_t>());
   for (const char* key : {"distance_m", "ms_per_scan_median", "ms_per_scan_p95", "keyframes", "map_points"}) {
     EXPECT_TRUE(result.metrics.contains(key)) << key;
   }

@@ -137,6 +137,51 @@ TEST(VoxelMap, MatchesASetOfVoxelKeysWhileItsTableGrows) {
   for (size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(AsStored(cloud.xyz[i]), expected[i]) << i;
 }
 
+// With a cube budget, against brute force: a point opens a voxel only while
+// its cube holds fewer than the budget; points in voxels already open still
+// count as hits (and, with ranges, still replace the voxel's point), while
+// the table grows.
+TEST(VoxelMap, ABudgetOpensAtMostSoManyVoxelsPerCube) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  const double voxel = 0.05, cube = 0.5;
+  const uint32_t budget = 40;  // a 0.5 m cube holds 1000 voxels of 5 cm
+  VoxelMap map(voxel, cube, budget);
+  std::map<uint64_t, uint32_t> opened;  // per cube
+  std::map<uint64_t, size_t> index;     // per open voxel: its point's position in the map
+  std::vector<uint32_t> hits;
+  uint64_t refused = 0;
+  for (int scan = 0; scan < 20; ++scan) {
+    std::vector<Eigen::Vector3d> points(5000);
+    std::vector<float> ranges(points.size(), 1.0f);
+    for (auto& p : points) {
+      p = Eigen::Vector3d(u(rng), u(rng), u(rng));
+      const uint64_t key = VoxelKey(p, voxel);
+      if (index.count(key)) {
+        ++hits[index[key]];
+      } else if (opened[VoxelKey(p, cube)] < budget) {
+        ++opened[VoxelKey(p, cube)];
+        index[key] = hits.size();
+        hits.push_back(1);
+      } else {
+        ++refused;
+      }
+    }
+    map.Add(points, {}, static_cast<uint32_t>(scan), &ranges);
+  }
+  ASSERT_EQ(map.size(), hits.size());
+  EXPECT_EQ(map.refused(), refused);
+  EXPECT_GT(refused, 20000u);  // the budget did bind: 8 x 8 x 8 cubes of 40
+  EXPECT_EQ(map.size(), 512u * budget);
+  for (size_t k = 0; k < hits.size(); ++k) ASSERT_EQ(map.hits(k), hits[k]) << k;
+  // No budget: every voxel opens.
+  VoxelMap all(voxel);
+  std::vector<Eigen::Vector3d> one = {{0.01, 0.01, 0.01}, {0.07, 0.01, 0.01}};
+  all.Add(one, {}, 0);
+  EXPECT_EQ(all.size(), 2u);
+  EXPECT_EQ(all.refused(), 0u);
+}
+
 // With ranges, each voxel keeps the point measured from nearest, with that
 // point's fields; against brute force over random points and ranges while the
 // table grows (a point's slot must survive every rehash).

@@ -50,6 +50,7 @@ bool OdometryOptions::Check(std::string* why) const {
   }
   if (!Positive(map_cube_m)) return Reject(why, "map_cube_m", "> 0");
   if (map_cube_points < 0) return Reject(why, "map_cube_points", ">= 0");
+  if (output_cube_points < 0) return Reject(why, "output_cube_points", ">= 0");
   if (!(map_dense_radius_m >= 0) || !std::isfinite(map_dense_radius_m)) {
     return Reject(why, "map_dense_radius_m", ">= 0");
   }

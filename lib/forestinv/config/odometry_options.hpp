@@ -203,6 +203,19 @@ struct OdometryOptions {
   // -0.19; VLP-16 transect 0.54 -> 0.40, F1 0.983 -> 0.992; demo-small 0.45
   // -> 0.61, bias +0.27 -> +0.17. 0.05 and 0.2 did worse on the 10 minutes.
   double output_min_hit_fraction = 0.1;
+  // A budget on the output map's growth like map_cube_points: a map_cube_m
+  // cube admits at most this many output voxels (0 = no budget); a point that
+  // would open a voxel in a full cube is left out. Off by default, like
+  // map_cube_points. On the simulated 10-minute paper-birch loop (2026-12-25;
+  // diagnostics.csv's map_points and output_map_voxels) without budgets the
+  // registration map grew 1.06 M -> 3.48 M points from minute 1 to 10 (+0.16 M
+  // in the tenth) and the output map 1.40 M -> 4.86 M voxels (+0.24 M); with
+  // output 250 / registration 150 to 2.85 M (+0.08 M) and 4.18 M (+0.14 M),
+  // ATE 0.80 -> 0.84 cm, peak memory about the same. Halved, the growth does
+  // not stop: the cubes short of their budget (ground, bark) keep opening
+  // voxels in their range-noise shell. 300 / 200 on the 3 minute loop left one
+  // of 28 trees without a DBH.
+  int output_cube_points = 0;
 
   // --- Keyframes ---
   double keyframe_distance_m = 1.0;
@@ -342,12 +355,13 @@ struct OdometryOptions {
     v("map_dense_radius_m", map_dense_radius_m,
       "a registered point whose nearest map points all lie within this (m) is not added to the registration map; 0 adds all");
     v("map_radius_m", map_radius_m, "delete map points farther than this from the platform (m); 0 keeps all");
-    v("map_cube_m", map_cube_m, "side of the cubes the registration map's point budget is counted in (m)");
+    v("map_cube_m", map_cube_m, "side of the cubes the maps' point budgets are counted in (m)");
     v("map_cube_points", map_cube_points, "most registration-map voxels per map_cube_m cube (0 = no limit)");
     v("output_voxel_m", output_voxel_m, "voxel size of the output map (m)");
     v("output_keep", output_keep, "point each output-map voxel keeps: nearest (to the sensor) | first (seen)");
     v("output_min_hit_fraction", output_min_hit_fraction,
       "leave out output-map voxels hit fewer times than this fraction of their most-hit neighbour (0 keeps all)");
+    v("output_cube_points", output_cube_points, "most output-map voxels per map_cube_m cube (0 = no limit)");
     v("keyframe_distance_m", keyframe_distance_m, "new keyframe after this distance (m)");
     v("keyframe_angle_deg", keyframe_angle_deg, "... or this rotation (deg)");
     v("loop_closure", loop_closure, "close loops and optimise the keyframe pose graph");

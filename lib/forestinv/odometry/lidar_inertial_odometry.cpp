@@ -157,7 +157,7 @@ class Odometry {
         init_(options),
         map_(MapTileSize(options.map_voxel_m)),
         map_budget_(options.map_cube_m, static_cast<uint32_t>(options.map_cube_points)),
-        output_map_(options.output_voxel_m),
+        output_map_(options.output_voxel_m, options.map_cube_m, static_cast<uint32_t>(options.output_cube_points)),
         keyframe_clouds_(spill_dir),
         registration_options_(options) {
     result_.lidar_only = lidar_only;
@@ -221,6 +221,7 @@ class Odometry {
     scan_stamps_ns.reserve(result_.trajectory.size());
     for (const auto& pose : result_.trajectory) scan_stamps_ns.push_back(pose.stamp_ns);
     result_.map = output_map_.ToCloud(o_.output_min_hit_fraction, &result_.map_rarely_hit_dropped, &scan_stamps_ns);
+    result_.map_refused = output_map_.refused();
     output_map_ = VoxelMap(o_.output_voxel_m);
     result_.map_budget_refused = map_budget_.refused();
     result_.front_end_trajectory = result_.trajectory;
@@ -528,6 +529,7 @@ class Odometry {
           for (auto& p : s.kept) p = u.world_from_body * p;  // now world frame
           output_map_.Add(s.kept, s.kept_intensity, scan_index, o_.output_keep == "nearest" ? &s.kept_range : nullptr,
                           &s.kept_time, s.kept_ring.empty() ? nullptr : &s.kept_ring);
+          result_.diagnostics[u.diagnostics_index].output_map_voxels = output_map_.size();
           AddKeyframe(scan_index, s.d.stamp_ns, u.world_from_body);
           const Eigen::Isometry3d keyframe_from_body = keyframe_from_world_ * u.world_from_body;
           for (const auto& p : s.sparse) keyframe_points_.push_back(keyframe_from_body * p);

@@ -42,6 +42,7 @@ struct ScanDiagnostics {
   // every scan's work once.
   double time_ms = 0;
   size_t map_points = 0;    // registration map size after inserting it
+  size_t output_map_voxels = 0;  // output map's voxels after adding it (before the rarely-hit ones are dropped)
 };
 
 struct Keyframe {
@@ -63,6 +64,7 @@ struct OdometryResult {
   size_t scans_before_init = 0;  // scans skipped while the IMU initialised
   uint64_t map_budget_refused = 0;  // points kept out of a full cube of the registration map (map_cube_points)
   size_t map_rarely_hit_dropped = 0;  // output-map voxels left out (output_min_hit_fraction)
+  uint64_t map_refused = 0;  // points kept out of a full cube of the output map (output_cube_points)
   // With scan labels (odometry.scan_labels): scans that had labels and those
   // that had none (registered whole), and the foliage points left out.
   size_t scans_labelled = 0, scans_unlabelled = 0;

@@ -109,12 +109,12 @@ std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& 
   return out;
 }
 
-VoxelMap::VoxelMap(double voxel_m)
-    : voxel_m_(voxel_m), slots_(size_t{1} << bits_), slot_point_(size_t{1} << bits_) {
+VoxelMap::VoxelMap(double voxel_m, double cube_m, uint32_t cube_points)
+    : voxel_m_(voxel_m), slots_(size_t{1} << bits_), slot_point_(size_t{1} << bits_), budget_(cube_m, cube_points) {
   if (!(voxel_m > 0)) throw Error("odometry: output voxel size must be > 0");
 }
 
-size_t VoxelMap::InsertKey(uint64_t key, bool* added) {
+size_t VoxelMap::InsertKey(uint64_t key, bool* added, const Eigen::Vector3d* p) {
   const size_t mask = slots_.size() - 1;
   const uint64_t stored = key + 1;
   for (size_t s = Home(key);; s = (s + 1) & mask) {
@@ -123,6 +123,7 @@ size_t VoxelMap::InsertKey(uint64_t key, bool* added) {
       return s;
     }
     if (slots_[s] == kEmpty) {
+      if (p != nullptr && budget_.enabled() && !budget_.Admit(p->cast<float>())) return kRefused;
       slots_[s] = stored;
       ++used_;
       *added = true;
@@ -213,7 +214,8 @@ void VoxelMap::Add(const std::vector<Eigen::Vector3d>& points_world, const std::
       }
     }
     bool added = false;
-    const size_t slot = InsertKey(keys[i], &added);
+    const size_t slot = InsertKey(keys[i], &added, &points_world[i]);
+    if (slot == kRefused) continue;
     const float intensity_i = intensity.empty() ? 0.0f : static_cast<float>(intensity[i]);
     if (added) {
       slot_point_[slot] = static_cast<uint32_t>(xyz_.size());

@@ -10,6 +10,7 @@
 #include "forestinv/core/chunked_vector.hpp"
 #include "forestinv/core/huge_page_array.hpp"
 #include "forestinv/core/point_cloud.hpp"
+#include "forestinv/odometry/cube_budget.hpp"
 
 namespace forestinv::odometry {
 
@@ -27,7 +28,9 @@ std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3d>& 
 // intensity and scan index.
 class VoxelMap {
  public:
-  explicit VoxelMap(double voxel_m);
+  // With cube_points > 0, a cube of cube_m admits at most that many voxels
+  // (CubeBudget): a point that would open a voxel in a full cube is left out.
+  explicit VoxelMap(double voxel_m, double cube_m = 0.5, uint32_t cube_points = 0);
   // Adds points (world frame) from scan `scan_index`; intensity may be empty.
   // With `ranges` (one per point, its distance from the sensor), a point
   // replaces its voxel's earlier one when it was measured from nearer: the
@@ -38,6 +41,8 @@ class VoxelMap {
            uint32_t scan_index, const std::vector<float>* ranges = nullptr, const std::vector<float>* time_s = nullptr,
            const std::vector<uint16_t>* ring = nullptr);
   size_t size() const { return xyz_.size(); }
+  // Points left out because their voxel's cube was full (cube_points).
+  uint64_t refused() const { return budget_.refused(); }
   // How many points fell into the voxel of point k (every scan's, the kept
   // one's included).
   uint32_t hits(size_t k) const { return obs_[k].hits; }
@@ -59,8 +64,10 @@ class VoxelMap {
   // voxels without a heap node each, as std::unordered_map would allocate.
   static constexpr uint64_t kEmpty = 0;
   // The key's slot; *added is true when the key was new (its point index is
-  // then to be set).
-  size_t InsertKey(uint64_t key, bool* added);
+  // then to be set). With `p`, kRefused and nothing added when the key is new
+  // and the budget refuses p a voxel.
+  static constexpr size_t kRefused = ~size_t{0};
+  size_t InsertKey(uint64_t key, bool* added, const Eigen::Vector3d* p = nullptr);
   // The key's first slot to probe: Fibonacci hashing (the product's top
   // bits) spreads the packed x|y|z keys.
   size_t Home(uint64_t key) const { return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits_)); }
@@ -75,6 +82,7 @@ class VoxelMap {
   HugePageArray<uint64_t> slots_;
   HugePageArray<uint32_t> slot_point_;  // per slot: index into xyz_ of its voxel's point
   size_t used_ = 0;
+  CubeBudget budget_;
   // Per point, together (one cache line per update): its distance from the
   // sensor when measured (with ranges; else 0) and its voxel's hits.
   struct Observations {

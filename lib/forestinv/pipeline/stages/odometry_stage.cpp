@@ -32,7 +32,8 @@ constexpr const char* kNetworkLabels = "network";
 
 void WriteDiagnostics(const std::string& path, const std::vector<odometry::ScanDiagnostics>& diagnostics) {
   io::CsvWriter csv(path, {"scan_index", "stamp_s", "raw_points", "registered_points", "inliers",
-                           "rms_residual_m", "degeneracy", "iterations", "converged", "time_ms", "map_points"});
+                           "rms_residual_m", "degeneracy", "iterations", "converged", "time_ms", "map_points",
+                           "output_map_voxels"});
   for (const auto& d : diagnostics) {
     csv.Add(static_cast<int64_t>(d.scan_index))
         .Add(io::FormatStampSeconds(d.stamp_ns))
@@ -44,7 +45,8 @@ void WriteDiagnostics(const std::string& path, const std::vector<odometry::ScanD
         .Add(d.iterations)
         .Add(d.converged)
         .Add(d.time_ms, 2)
-        .Add(d.map_points);
+        .Add(d.map_points)
+        .Add(d.output_map_voxels);
     csv.EndRow();
   }
   csv.Close();
@@ -138,7 +140,8 @@ class OdometryStage : public Stage {
     return params;
   }
   // 2: loop closure and pose graph; 3: GNSS georeference; 4: map.las, the map's gps_time and ring.
-  int Version() const override { return 4; }
+  // 5: diagnostics.csv's output_map_voxels.
+  int Version() const override { return 5; }
 
   StageResult Run(const StageContext& context) const override {
     const config::OdometryOptions& options = context.config->odometry;
@@ -218,6 +221,7 @@ class OdometryStage : public Stage {
                       {"registration_map_points", r.diagnostics.empty() ? size_t{0} : r.diagnostics.back().map_points},
                       {"registration_map_refused_points", r.map_budget_refused},
                       {"map_rarely_hit_voxels_dropped", r.map_rarely_hit_dropped},
+                      {"map_refused_points", r.map_refused},
                       {"scans_labelled", r.scans_labelled},
                       {"scans_unlabelled", r.scans_unlabelled},
                       {"scans_labels_transferred", r.scans_labels_transferred},
