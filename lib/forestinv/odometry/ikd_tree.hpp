@@ -173,12 +173,16 @@ class IkdTree {
   // on the odometry's 20k-point survey (1 thread, 2026-12-25) buckets of 8 /
   // 16 / 32 / 64 took kNN 18.2 -> 16.3 / 14.2 / 13.1 / 13.2 ms per scan and
   // insertion 8.6 -> 5.4 / 4.8 / 4.1 / 3.9 ms; the answers are the same.
+  // A search reads the box, count and deleted bits first, so they share the
+  // first cache line (with count and deleted after the tags, that line was a
+  // miss of its own on every bucket a search scanned: the prefetch covers the
+  // box and points only).
   struct alignas(64) Bucket {
     Eigen::Vector3f box_min, box_max;  // of its points, deleted ones included
+    uint8_t count = 0;     // points held
+    uint32_t deleted = 0;  // bit i: point i is deleted
     Eigen::Vector3f point[kBucketPoints];
     uint32_t tag[kBucketPoints];
-    uint8_t count = 0;    // points held
-    uint32_t deleted = 0;  // bit i: point i is deleted
   };
 
   int32_t NewNode(const Eigen::Vector3f& point, uint32_t tag);
