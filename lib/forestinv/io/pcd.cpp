@@ -17,7 +17,8 @@ namespace {
 
 constexpr size_t kBlockBytes = size_t{4} << 20;
 
-// PointCloud type of a PCL datatype; 64-bit integers have no exact one.
+// PointCloud type of a PCL datatype; 64-bit integers have no exact one
+// (float64, of the same size).
 bool FieldTypeOfPcl(uint8_t datatype, FieldType* type) {
   using T = PcdDatatype;
   switch (T(datatype)) {
@@ -34,25 +35,6 @@ bool FieldTypeOfPcl(uint8_t datatype, FieldType* type) {
     case T::kUInt64: *type = FieldType::kFloat64; return true;
   }
   return false;
-}
-
-// Bytes of one value of a PCL datatype (known to FieldTypeOfPcl).
-uint32_t PclFieldSize(uint8_t datatype) {
-  using T = PcdDatatype;
-  switch (T(datatype)) {
-    case T::kBool:
-    case T::kInt8:
-    case T::kUInt8: return 1;
-    case T::kInt16:
-    case T::kUInt16: return 2;
-    case T::kInt32:
-    case T::kUInt32:
-    case T::kFloat32: return 4;
-    case T::kFloat64:
-    case T::kInt64:
-    case T::kUInt64: return 8;
-  }
-  return 0;
 }
 
 double LoadPcl(uint8_t datatype, const uint8_t* p) {
@@ -130,7 +112,7 @@ PointCloud ReadPcd(const std::string& path) {
       throw Error(path + ": PCD field '" + f.name + "' has unknown datatype " + std::to_string(f.datatype));
     }
     const uint32_t count = std::max<uint32_t>(1, f.count);
-    const uint32_t size = PclFieldSize(f.datatype);
+    const uint32_t size = uint32_t(FieldTypeSize(type));  // 64-bit integers: 8, as float64
     Column c;
     c.offset = f.offset;
     c.datatype = f.datatype;
