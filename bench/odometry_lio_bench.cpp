@@ -109,6 +109,13 @@
 // -> 10.1 ms), max_registration_points 6000 / 5000 (9.7x / 10.9x but ATE
 // 0.455 / 0.468 cm, and the datasheet survey's scans capped too), and
 // map_dense_radius_m 0.1 (ATE 0.77 -> 0.99 cm on the 3-minute loop).
+// 2026-12-25 (session 19), another VM, whose memory answers a dependent load
+// over 128-256 MB in 205-221 ns (13-17 ns within its L3): session 18's HEAD
+// gives median 11.4-13.4 ms, 6.4-7.6x, ATE 0.440422 cm (identical). A
+// bucket's count and deleted bits moved onto its first cache line (they were
+// a demand miss per bucket scanned): 3 A/B pairs 6.84/6.49/6.48 ->
+// 7.32/6.59/6.57x, same answers. 12 or 16 interleaved walks instead of 8:
+// slower (6.63/6.93x and 6.42/6.28x against 6.77/7.25x).
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag;
 // FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s
