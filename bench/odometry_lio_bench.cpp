@@ -115,7 +115,9 @@
 // bucket's count and deleted bits moved onto its first cache line (they were
 // a demand miss per bucket scanned): 3 A/B pairs 6.84/6.49/6.48 ->
 // 7.32/6.59/6.57x, same answers. 12 or 16 interleaved walks instead of 8:
-// slower (6.63/6.93x and 6.42/6.28x against 6.77/7.25x).
+// slower (6.63/6.93x and 6.42/6.28x against 6.77/7.25x). The registration's
+// searches in Z-order of 0.25 m cells instead of the scan's voxel order
+// (bit-identical results): no change (3 pairs, means 7.98 -> 7.95x).
 // FORESTINV_BENCH_SURVEY=DIR runs on an existing survey; FORESTINV_BENCH_PROFILE=1
 // prints the error every 10 s and how much of it is a time lag;
 // FORESTINV_BENCH_POINTS_PER_SECOND=N simulates the MID360 firing N points/s
