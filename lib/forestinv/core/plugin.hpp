@@ -5,8 +5,9 @@
 // not: libtorch costs ~1.3 s of CPU, GDAL (and OpenCV's imgcodecs through it)
 // ~90 ms, PCL's io ~30 ms, which `forestinv --help`, every stage and every test
 // process would pay. Each plugin exports one extern "C" entry point,
-// `const Backend* entry(int abi)`, returning its backend, or nullptr when `abi`
-// is not its own (a plugin left from another build).
+// `const void* entry(int abi)`, returning its backend (a pointer to its
+// interface class), or nullptr when `abi` is not its own (a plugin left from
+// another build).
 #include <mutex>
 #include <string>
 
