@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+#include <string>
+
 #include "forestinv/core/error.hpp"
 #include "support/test_support.hpp"
 
@@ -40,6 +44,30 @@ TEST(GeoTiffTest, BilinearSampleBetweenCellCentres) {
 
 TEST(GeoTiffTest, MissingFileIsNamed) {
   EXPECT_THROW(ReadGeoTiff("/nonexistent/dem.tif"), Error);
+}
+
+// A damaged raster is one Error naming the file; GDAL prints nothing of its own.
+TEST(GeoTiffTest, ADamagedFileIsOneErrorAndNoGdalChatter) {
+  ::forestinv::testing::ScratchDir dir;
+  WriteGeoTiff(dir / "dem.tif", Raster(64, 64, 0.0, 64.0, 1.0, 1.0f));
+  std::string bytes;
+  {
+    std::ifstream in(dir / "dem.tif", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 200u);
+  // Keep the header and directory, lose the compressed strips' end.
+  std::ofstream(dir / "cut.tif", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  ::testing::internal::CaptureStderr();
+  std::string what;
+  try {
+    ReadGeoTiff(dir / "cut.tif");
+  } catch (const Error& e) {
+    what = e.what();
+  }
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(what.rfind(dir / "cut.tif" + ": ", 0), 0u) << what;
+  EXPECT_EQ(printed, "");
 }
 
 }  // namespace

@@ -49,4 +49,16 @@ class LazyPlugin {
   const Backend* backend_ = nullptr;
 };
 
+// The body of a plugin's entry point: its one backend, `Impl`, seen as
+// `Interface`, or nullptr when the caller was built for another `abi`:
+//   extern "C" __attribute__((visibility("default"))) const void* entry(int abi) {
+//     return PluginBackend<Interface, Impl>(abi, kInterfaceAbi);
+//   }
+template <class Interface, class Impl>
+const void* PluginBackend(int abi, int own_abi) {
+  if (abi != own_abi) return nullptr;
+  static const Impl backend;
+  return static_cast<const Interface*>(&backend);
+}
+
 }  // namespace forestinv

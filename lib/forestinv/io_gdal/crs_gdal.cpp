@@ -7,6 +7,7 @@
 namespace forestinv::io::gdal {
 
 std::string CrsWktOfEpsg(int code) {
+  Initialise();
   OGRSpatialReference srs;
   if (srs.importFromEPSG(code) != OGRERR_NONE) return "";
   char* text = nullptr;
@@ -20,6 +21,7 @@ std::string CrsWktOfEpsg(int code) {
 }
 
 int EpsgOfCrsWkt(const std::string& wkt) {
+  Initialise();
   OGRSpatialReference srs;
   if (srs.importFromWkt(wkt.c_str()) != OGRERR_NONE) return 0;
   const char* key = srs.IsProjected() ? "PROJCS" : srs.IsGeographic() ? "GEOGCS" : nullptr;

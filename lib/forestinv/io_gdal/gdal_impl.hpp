@@ -6,6 +6,10 @@
 
 namespace forestinv::io::gdal {
 
+// Registers GDAL's drivers and silences its own error printing, once (every
+// entry below calls it).
+void Initialise();
+
 void WriteGeoTiff(const std::string& path, const Raster& raster, const std::string& crs_wkt);
 Raster ReadGeoTiff(const std::string& path, std::string* crs_wkt);
 std::string CrsWktOfEpsg(int code);

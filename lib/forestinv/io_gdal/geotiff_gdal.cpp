@@ -9,12 +9,18 @@
 #include "forestinv/core/error.hpp"
 
 namespace forestinv::io::gdal {
-namespace {
 
-void RegisterOnce() {
+void Initialise() {
   static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
+  std::call_once(once, [] {
+    GDALAllRegister();
+    // GDAL prints each error itself ("ERROR 1: ..."); the Error thrown with
+    // CPLGetLastErrorMsg() is the one line a user sees.
+    CPLSetErrorHandler(CPLQuietErrorHandler);
+  });
 }
+
+namespace {
 
 struct DatasetCloser {
   void operator()(GDALDataset* d) const { GDALClose(d); }
@@ -24,7 +30,7 @@ using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
 }  // namespace
 
 void WriteGeoTiff(const std::string& path, const Raster& raster, const std::string& crs_wkt) {
-  RegisterOnce();
+  Initialise();
   if (raster.width <= 0 || raster.height <= 0) throw Error(path + ": cannot write an empty raster");
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
   if (driver == nullptr) throw Error(path + ": GDAL has no GTiff driver");
@@ -46,7 +52,7 @@ void WriteGeoTiff(const std::string& path, const Raster& raster, const std::stri
 }
 
 Raster ReadGeoTiff(const std::string& path, std::string* crs_wkt) {
-  RegisterOnce();
+  Initialise();
   DatasetPtr ds(static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
   if (!ds) throw Error(path + ": cannot open as a raster (" + CPLGetLastErrorMsg() + ")");
   double t[6];

@@ -1,4 +1,5 @@
 // The plugin's entry point: the one symbol libforestinv_gdal.so exports.
+#include "forestinv/core/plugin.hpp"
 #include "forestinv/io/gdal_backend.hpp"
 #include "forestinv/io_gdal/gdal_impl.hpp"
 
@@ -21,7 +22,6 @@ class GdalLibraryBackend final : public GdalBackend {
 }  // namespace forestinv::io
 
 extern "C" __attribute__((visibility("default"))) const void* forestinv_gdal_backend(int abi) {
-  if (abi != forestinv::io::kGdalBackendAbi) return nullptr;
-  static const forestinv::io::GdalLibraryBackend backend;
-  return static_cast<const forestinv::io::GdalBackend*>(&backend);
+  using namespace forestinv::io;
+  return forestinv::PluginBackend<GdalBackend, GdalLibraryBackend>(abi, kGdalBackendAbi);
 }

@@ -7,6 +7,7 @@
 #include <exception>
 #include <utility>
 
+#include "forestinv/core/plugin.hpp"
 #include "forestinv/core/error.hpp"
 #include "forestinv/io/pcl_backend.hpp"
 
@@ -55,7 +56,6 @@ class PclLibraryBackend final : public PclBackend {
 }  // namespace forestinv::io
 
 extern "C" __attribute__((visibility("default"))) const void* forestinv_pcl_backend(int abi) {
-  if (abi != forestinv::io::kPclBackendAbi) return nullptr;
-  static const forestinv::io::PclLibraryBackend backend;
-  return static_cast<const forestinv::io::PclBackend*>(&backend);
+  using namespace forestinv::io;
+  return forestinv::PluginBackend<PclBackend, PclLibraryBackend>(abi, kPclBackendAbi);
 }

@@ -1,4 +1,5 @@
 // The plugin's entry point: the one symbol libforestinv_torch.so exports.
+#include "forestinv/core/plugin.hpp"
 #include "forestinv/segment_torch/range_model_file.hpp"
 #include "forestinv/segment_torch/torch_backend.hpp"
 
@@ -28,7 +29,6 @@ class TorchNetworkBackend final : public NetworkBackend {
 }  // namespace forestinv::segment
 
 extern "C" __attribute__((visibility("default"))) const void* forestinv_torch_backend(int abi) {
-  if (abi != forestinv::segment::kNetworkBackendAbi) return nullptr;
-  static const forestinv::segment::TorchNetworkBackend backend;
-  return static_cast<const forestinv::segment::NetworkBackend*>(&backend);
+  using namespace forestinv::segment;
+  return forestinv::PluginBackend<NetworkBackend, TorchNetworkBackend>(abi, kNetworkBackendAbi);
 }
